@@ -1,0 +1,28 @@
+# kpnslam_add_test(<name> SOURCES <files...> LIBS <targets...> LABELS <labels...>
+#                  [TIMEOUT <seconds>])
+# One GoogleTest executable, each TEST registered with ctest by
+# gtest_discover_tests, labelled (unit, integration, dataset, qemu) and given
+# KPNSLAM_DATA so dataset tests find ../shared/data or skip with a message.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(kpnslam_add_test name)
+    cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+    if(NOT T_TIMEOUT)
+        set(T_TIMEOUT 300)
+    endif()
+    if(NOT T_LABELS)
+        set(T_LABELS unit)
+    endif()
+    add_executable(${name} ${T_SOURCES})
+    target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main
+                          kpnslam::warnings)
+    target_compile_definitions(${name} PRIVATE
+        KPNSLAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    gtest_discover_tests(${name}
+        DISCOVERY_TIMEOUT 60
+        PROPERTIES
+            LABELS "${T_LABELS}"
+            TIMEOUT ${T_TIMEOUT}
+            ENVIRONMENT "KPNSLAM_DATA=${KPNSLAM_DATA_DIR};KPNSLAM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endfunction()

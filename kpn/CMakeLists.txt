@@ -1,0 +1,13 @@
+# kpn: the Kahn Process Network runtime. Knows nothing of SLAM.
+add_library(kpn
+    src/log.cpp
+)
+add_library(kpn::kpn ALIAS kpn)
+target_include_directories(kpn PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(kpn PUBLIC Threads::Threads PRIVATE yaml-cpp kpnslam::warnings)
+
+if(KPNSLAM_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
+endif()

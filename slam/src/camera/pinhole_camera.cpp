@@ -1,0 +1,74 @@
+#include "slam/camera/pinhole_camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <opencv2/calib3d.hpp>
+
+namespace slam {
+
+kpn::Result<PinholeCamera> PinholeCamera::create(const CameraIntrinsics& in) {
+    auto bad = [](const std::string& what) { return kpn::Error("invalid calibration: " + what); };
+    if (!(in.fx > 0) || !std::isfinite(in.fx)) return bad("fx must be > 0, got " + std::to_string(in.fx));
+    if (!(in.fy > 0) || !std::isfinite(in.fy)) return bad("fy must be > 0, got " + std::to_string(in.fy));
+    if (in.width <= 0 || in.height <= 0)
+        return bad("image size must be positive, got " + std::to_string(in.width) + "x" +
+                   std::to_string(in.height));
+    if (!(in.cx > 0 && in.cx < in.width)) return bad("cx must lie inside the image width, got " + std::to_string(in.cx));
+    if (!(in.cy > 0 && in.cy < in.height)) return bad("cy must lie inside the image height, got " + std::to_string(in.cy));
+    if (!(in.fps > 0) || !std::isfinite(in.fps)) return bad("fps must be > 0, got " + std::to_string(in.fps));
+    for (double d : in.distortion)
+        if (!std::isfinite(d)) return bad("distortion coefficients must be finite");
+    return PinholeCamera(in);
+}
+
+PinholeCamera::PinholeCamera(const CameraIntrinsics& in) : in_(in) {
+    if (!distorted()) {
+        bounds_ = {0.0, static_cast<double>(in.width), 0.0, static_cast<double>(in.height)};
+        return;
+    }
+    const float w = static_cast<float>(in.width), h = static_cast<float>(in.height);
+    std::vector<cv::Point2f> corners = {{0, 0}, {w, 0}, {0, h}, {w, h}};
+    auto u = undistortPoints(corners);
+    bounds_ = {std::min(u[0].x, u[2].x), std::max(u[1].x, u[3].x), std::min(u[0].y, u[1].y),
+               std::max(u[2].y, u[3].y)};
+}
+
+bool PinholeCamera::distorted() const {
+    return std::any_of(in_.distortion.begin(), in_.distortion.end(), [](double d) { return d != 0.0; });
+}
+
+cv::Mat PinholeCamera::K() const {
+    cv::Mat K = cv::Mat::eye(3, 3, CV_64F);
+    K.at<double>(0, 0) = in_.fx;
+    K.at<double>(1, 1) = in_.fy;
+    K.at<double>(0, 2) = in_.cx;
+    K.at<double>(1, 2) = in_.cy;
+    return K;
+}
+
+cv::Mat PinholeCamera::distCoeffs() const {
+    cv::Mat D(1, 5, CV_64F);
+    for (int i = 0; i < 5; ++i) D.at<double>(0, i) = in_.distortion[static_cast<size_t>(i)];
+    return D;
+}
+
+Eigen::Matrix3d PinholeCamera::Keigen() const {
+    Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+    K(0, 0) = in_.fx;
+    K(1, 1) = in_.fy;
+    K(0, 2) = in_.cx;
+    K(1, 2) = in_.cy;
+    return K;
+}
+
+std::vector<cv::Point2f> PinholeCamera::undistortPoints(const std::vector<cv::Point2f>& pts) const {
+    if (!distorted() || pts.empty()) return pts;
+    std::vector<cv::Point2f> out;
+    cv::Mat Km = K();
+    cv::undistortPoints(pts, out, Km, distCoeffs(), cv::noArray(), Km);
+    return out;
+}
+
+}  // namespace slam

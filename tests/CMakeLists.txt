@@ -1,0 +1,7 @@
+add_subdirectory(kpn)
+if(KPNSLAM_BUILD_SLAM)
+    add_subdirectory(slam)
+endif()
+if(KPNSLAM_BUILD_DAEMON AND KPNSLAM_BUILD_SLAM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/daemon/CMakeLists.txt)
+    add_subdirectory(daemon)
+endif()
