@@ -43,3 +43,6 @@ if(KPNSLAM_BUILD_TESTS)
 endif()
 
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/kpnslam OPTIONAL)
+
+# .deb packaging, unit/udev/sysusers install rules (toolchains/, packaging/, docs/cross.md)
+include(KpnslamPackaging)
