@@ -1,0 +1,53 @@
+#pragma once
+// The map: every keyframe and map point, by id (ordered, so iteration is
+// deterministic), plus the id counters. Owns the objects through shared_ptr;
+// clear() breaks the keyframe <-> point cycles.
+// Thread-compatibility: accesses are serialised by the pipeline.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "slam/data/keyframe.h"
+#include "slam/data/map_point.h"
+
+namespace slam {
+
+class Map {
+public:
+    Map() = default;
+    ~Map() { clear(); }
+    Map(const Map&) = delete;
+    Map& operator=(const Map&) = delete;
+
+    uint64_t nextKeyFrameId() { return nextKfId_++; }
+    uint64_t nextMapPointId() { return nextMpId_++; }
+
+    void addKeyFrame(const KeyFramePtr& kf) { keyframes_[kf->id()] = kf; }
+    void addMapPoint(const MapPointPtr& mp) { points_[mp->id()] = mp; }
+    void eraseKeyFrame(uint64_t id) { keyframes_.erase(id); }
+    void eraseMapPoint(uint64_t id) { points_.erase(id); }
+
+    const std::map<uint64_t, KeyFramePtr>& keyframes() const { return keyframes_; }
+    const std::map<uint64_t, MapPointPtr>& mapPoints() const { return points_; }
+    size_t numKeyFrames() const { return keyframes_.size(); }
+    size_t numMapPoints() const { return points_.size(); }
+
+    // Drops points and keyframes that were set bad (keeps memory bounded by
+    // what the map holds).
+    void purgeBad();
+    void clear();
+
+    // Keyframes ever created (for the keyframe trajectory of culled ones too).
+    const KeyFramePtr& firstKeyFrame() const { return first_; }
+    void setFirstKeyFrame(const KeyFramePtr& kf) { first_ = kf; }
+
+private:
+    std::map<uint64_t, KeyFramePtr> keyframes_;
+    std::map<uint64_t, MapPointPtr> points_;
+    KeyFramePtr first_;
+    uint64_t nextKfId_ = 0, nextMpId_ = 0;
+};
+
+}  // namespace slam

@@ -1,0 +1,101 @@
+#pragma once
+// A 3D landmark: position, representative descriptor, viewing direction and
+// scale-invariance distances, and the keyframes that observe it.
+//
+// Thread-compatibility: not internally synchronised. The pipeline serialises
+// every access to map objects (docs/determinism.md): tracking and mapping
+// never touch the map at the same time, which is also what makes results
+// independent of thread timing.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace slam {
+
+class KeyFrame;
+class MapPoint;
+struct ScaleLevels;
+using KeyFramePtr = std::shared_ptr<KeyFrame>;
+using MapPointPtr = std::shared_ptr<MapPoint>;
+
+class MapPoint {
+public:
+    MapPoint(uint64_t id, const Eigen::Vector3d& position, const KeyFramePtr& reference);
+
+    uint64_t id() const { return id_; }
+    const Eigen::Vector3d& position() const { return position_; }
+    void setPosition(const Eigen::Vector3d& p) { position_ = p; }
+    const Eigen::Vector3d& normal() const { return normal_; }
+    const cv::Mat& descriptor() const { return descriptor_; }  // 1x32 CV_8U
+    const uint8_t* descriptorData() const { return descriptor_.ptr<uint8_t>(0); }
+
+    // Observations ordered by keyframe id, so iteration is deterministic.
+    struct Observation {
+        KeyFramePtr keyframe;
+        int index;
+    };
+    const std::map<uint64_t, Observation>& observations() const { return observations_; }
+    int numObservations() const { return static_cast<int>(observations_.size()); }
+    void addObservation(const KeyFramePtr& kf, int index);
+    // Returns true when the point lost so many views that it was set bad.
+    bool eraseObservation(const KeyFrame& kf);
+    int indexIn(const KeyFrame& kf) const;
+    bool isObservedBy(const KeyFrame& kf) const;
+
+    const KeyFramePtr& referenceKeyFrame() const { return reference_; }
+    uint64_t firstKeyFrameId() const { return firstKfId_; }
+
+    bool isBad() const { return bad_; }
+    // Detaches the point from every keyframe (breaks the ownership cycle).
+    void setBad();
+    // Moves all observations to `other` and sets this point bad.
+    void replaceWith(const MapPointPtr& other);
+    const MapPointPtr& replacement() const { return replacedBy_; }
+
+    void increaseVisible(int n = 1) { visible_ += n; }
+    void increaseFound(int n = 1) { found_ += n; }
+    int visible() const { return visible_; }
+    int found() const { return found_; }
+    float foundRatio() const { return visible_ > 0 ? static_cast<float>(found_) / static_cast<float>(visible_) : 0.f; }
+
+    // Chooses the observation descriptor with the least median distance to the others.
+    void computeDistinctiveDescriptor();
+    // Mean viewing direction and [min, max] distance at which the point stays
+    // observable (from the reference keyframe's pyramid level).
+    void updateNormalAndDepth(const ScaleLevels& levels);
+    double minDistance() const { return 0.8 * minDistance_; }
+    double maxDistance() const { return 1.2 * maxDistance_; }
+    int predictLevel(double dist, const ScaleLevels& levels) const;
+
+    // Per-frame scratch owned by tracking (which frame last projected it, where).
+    struct TrackScratch {
+        bool inView = false;
+        double projX = 0, projY = 0, viewCos = 0;
+        int level = 0;
+        uint64_t lastFrameSeen = UINT64_MAX;
+        uint64_t localForFrame = UINT64_MAX;
+    };
+    TrackScratch track;
+    // Per-keyframe scratch owned by mapping.
+    uint64_t fuseCandidateForKf = UINT64_MAX;
+    uint64_t localBaForKf = UINT64_MAX;
+
+private:
+    uint64_t id_;
+    uint64_t firstKfId_;
+    Eigen::Vector3d position_;
+    Eigen::Vector3d normal_ = Eigen::Vector3d::Zero();
+    cv::Mat descriptor_;
+    std::map<uint64_t, Observation> observations_;
+    KeyFramePtr reference_;
+    MapPointPtr replacedBy_;
+    double minDistance_ = 0, maxDistance_ = 0;
+    int visible_ = 1, found_ = 1;
+    bool bad_ = false;
+};
+
+}  // namespace slam

@@ -1,0 +1,99 @@
+#pragma once
+// Tracking: the sequential, per-frame part of the SLAM front end. Given a
+// frame whose features were already extracted (the order-independent part,
+// done by any replica), it estimates the pose against the map: monocular
+// initialisation, constant-velocity motion model, reference-keyframe
+// fallback, local-map tracking, relocalisation, and the keyframe decision.
+//
+// Bound to one thread at a time; reads and writes the map only inside
+// track(), which the pipeline serialises with local mapping.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "slam/data/frame.h"
+#include "slam/data/map.h"
+
+namespace slam {
+
+class PinholeCamera;
+
+enum class TrackingState { NotInitialized, Ok, Lost };
+const char* toString(TrackingState s);
+
+struct TrackingParams {
+    int minInitFeatures = 100;    // features a frame needs to start initialisation
+    int minInitMatches = 100;     // matches between the two initial frames
+    int maxFramesBetweenKeyFrames = 20;  // fps (ORB-SLAM2: mMaxFrames)
+    int minFramesBetweenKeyFrames = 0;
+    float refRatio = 0.9f;        // monocular thRefRatio
+    int minTrackedInliers = 30;
+    int resetKeyFrames = 5;       // lost with this many keyframes or fewer: reset
+    int localKeyFrameLimit = 80;
+    uint64_t seed = 0;            // RANSAC seeds derive from it and the frame id
+};
+
+struct TrackingResult {
+    TrackingState state = TrackingState::NotInitialized;
+    std::optional<SE3> Tcw;
+    // Keyframes created by this frame, in the order local mapping must take them.
+    std::vector<KeyFramePtr> newKeyFrames;
+    bool mapReset = false;
+    int inliers = 0;
+};
+
+class Tracking {
+public:
+    Tracking(Map& map, const PinholeCamera& camera, const ScaleLevels& levels, TrackingParams params);
+    ~Tracking();
+
+    TrackingResult track(std::unique_ptr<Frame> frame);
+
+    TrackingState state() const { return state_; }
+    // Reference keyframe and relative pose of each tracked frame, so the
+    // trajectory follows later map corrections.
+    struct FrameRecord {
+        uint64_t frameId;
+        double timestamp;
+        KeyFramePtr reference;
+        SE3 Tcr;
+    };
+    const std::vector<FrameRecord>& records() const { return records_; }
+
+private:
+    bool initialise(TrackingResult& out);
+    void createInitialMap(const std::vector<Eigen::Vector3d>& points, const std::vector<char>& triangulated,
+                          const SE3& T21, TrackingResult& out);
+    bool trackWithMotionModel();
+    bool trackReferenceKeyFrame();
+    bool trackLocalMap();
+    bool relocalise();
+    void updateLocalMap();
+    void searchLocalPoints();
+    int optimizeCurrentPose();
+    bool needNewKeyFrame() const;
+    KeyFramePtr createKeyFrame();
+    void reset();
+
+    Map& map_;
+    const PinholeCamera& camera_;
+    const ScaleLevels& levels_;
+    TrackingParams params_;
+
+    TrackingState state_ = TrackingState::NotInitialized;
+    std::unique_ptr<Frame> current_, last_, initial_;
+    std::vector<int> initMatches_;
+    std::vector<cv::Point2f> initPrevMatched_;
+    std::optional<SE3> velocity_;
+    KeyFramePtr referenceKf_, lastKf_;
+    uint64_t lastKfFrameId_ = 0, lastRelocFrameId_ = 0;
+    int matchesInliers_ = 0;
+    std::vector<KeyFramePtr> localKeyFrames_;
+    std::vector<MapPointPtr> localPoints_;
+    std::vector<FrameRecord> records_;
+};
+
+}  // namespace slam

@@ -1,0 +1,285 @@
+#include "map_matching.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "slam/camera/pinhole_camera.h"
+#include "slam/match/descriptor.h"
+
+namespace slam::matching {
+
+void RotationHistogram::add(float angleDiffDeg, int matchIndex) {
+    float rot = angleDiffDeg;
+    while (rot < 0.f) rot += 360.f;
+    while (rot >= 360.f) rot -= 360.f;
+    int bin = static_cast<int>(std::lround(rot * (1.0f / 360.f) * kBins));
+    if (bin == kBins) bin = 0;
+    bins_[bin].push_back(matchIndex);
+}
+
+std::vector<int> RotationHistogram::rejected() const {
+    int m1 = -1, m2 = -1, m3 = -1;
+    size_t c1 = 0, c2 = 0, c3 = 0;
+    for (int i = 0; i < kBins; ++i) {
+        const size_t s = bins_[i].size();
+        if (s > c1) {
+            c3 = c2; m3 = m2; c2 = c1; m2 = m1; c1 = s; m1 = i;
+        } else if (s > c2) {
+            c3 = c2; m3 = m2; c2 = s; m2 = i;
+        } else if (s > c3) {
+            c3 = s; m3 = i;
+        }
+    }
+    // Secondary bins only count when they are not much weaker than the main one.
+    if (static_cast<double>(c2) < 0.1 * static_cast<double>(c1)) { m2 = -1; m3 = -1; }
+    else if (static_cast<double>(c3) < 0.1 * static_cast<double>(c1)) m3 = -1;
+    std::vector<int> out;
+    for (int i = 0; i < kBins; ++i) {
+        if (i == m1 || i == m2 || i == m3) continue;
+        out.insert(out.end(), bins_[i].begin(), bins_[i].end());
+    }
+    return out;
+}
+
+namespace {
+
+double radiusByViewingCos(double viewCos) { return viewCos > 0.998 ? 2.5 : 4.0; }
+
+}  // namespace
+
+int searchLocalPoints(Frame& frame, const std::vector<MapPointPtr>& points, double th, float nnRatio) {
+    int matches = 0;
+    const auto& levels = frame.levels();
+    for (const auto& mp : points) {
+        if (!mp->track.inView || mp->isBad()) continue;
+        const int level = mp->track.level;
+        const double r = th * radiusByViewingCos(mp->track.viewCos) * static_cast<double>(levels.scale[static_cast<size_t>(level)]);
+        auto cand = frame.grid().featuresInArea(static_cast<float>(mp->track.projX), static_cast<float>(mp->track.projY),
+                                                static_cast<float>(r), level - 1, level);
+        if (cand.empty()) continue;
+        int best = 256, best2 = 256, bestLevel = -1, bestLevel2 = -1, bestIdx = -1;
+        for (size_t idx : cand) {
+            const int i = static_cast<int>(idx);
+            const auto& existing = frame.mapPoints[idx];
+            if (existing && existing->numObservations() > 0) continue;
+            const int d = descriptorDistance(mp->descriptorData(), frame.descriptor(i));
+            const int oct = frame.keysUn()[idx].octave;
+            if (d < best) {
+                best2 = best; bestLevel2 = bestLevel;
+                best = d; bestLevel = oct; bestIdx = i;
+            } else if (d < best2) {
+                bestLevel2 = oct; best2 = d;
+            }
+        }
+        if (best > kThHigh) continue;
+        if (bestLevel == bestLevel2 && static_cast<float>(best) > nnRatio * static_cast<float>(best2)) continue;
+        frame.mapPoints[static_cast<size_t>(bestIdx)] = mp;
+        ++matches;
+    }
+    return matches;
+}
+
+int searchFromLastFrame(Frame& frame, const Frame& last, double th) {
+    int matches = 0;
+    RotationHistogram hist;
+    const SE3& Tcw = frame.pose();
+    const auto& cam = frame.camera();
+    const auto& levels = frame.levels();
+    for (size_t i = 0; i < last.mapPoints.size(); ++i) {
+        const auto& mp = last.mapPoints[i];
+        if (!mp || mp->isBad() || last.outlier[i]) continue;
+        const Eigen::Vector3d pc = Tcw * mp->position();
+        if (pc.z() <= 0) continue;
+        const Eigen::Vector2d uv = cam.project(pc);
+        if (!cam.inImage(uv)) continue;
+        const int lastOct = last.keysUn()[i].octave;
+        const double r = th * static_cast<double>(levels.scale[static_cast<size_t>(lastOct)]);
+        auto cand = frame.grid().featuresInArea(static_cast<float>(uv.x()), static_cast<float>(uv.y()),
+                                                static_cast<float>(r), lastOct - 1, lastOct + 1);
+        int best = 256, bestIdx = -1;
+        for (size_t idx : cand) {
+            const auto& existing = frame.mapPoints[idx];
+            if (existing && existing->numObservations() > 0) continue;
+            const int d = descriptorDistance(mp->descriptorData(), frame.descriptor(static_cast<int>(idx)));
+            if (d < best) { best = d; bestIdx = static_cast<int>(idx); }
+        }
+        if (best > kThHigh) continue;
+        frame.mapPoints[static_cast<size_t>(bestIdx)] = mp;
+        ++matches;
+        hist.add(last.keysUn()[i].angle - frame.keysUn()[static_cast<size_t>(bestIdx)].angle, bestIdx);
+    }
+    for (int idx : hist.rejected()) {
+        frame.mapPoints[static_cast<size_t>(idx)].reset();
+        --matches;
+    }
+    return matches;
+}
+
+int searchFromKeyFrame(Frame& frame, const KeyFrame& kf, double th, int maxDistance) {
+    int matches = 0;
+    RotationHistogram hist;
+    const SE3& Tcw = frame.pose();
+    const auto& cam = frame.camera();
+    const auto& levels = frame.levels();
+    const Eigen::Vector3d Ow = Tcw.centre();
+    for (int i = 0; i < kf.numFeatures(); ++i) {
+        const auto& mp = kf.mapPoint(i);
+        if (!mp || mp->isBad()) continue;
+        bool already = false;
+        for (const auto& fm : frame.mapPoints) if (fm == mp) { already = true; break; }
+        if (already) continue;
+        const Eigen::Vector3d pc = Tcw * mp->position();
+        if (pc.z() <= 0) continue;
+        const Eigen::Vector2d uv = cam.project(pc);
+        if (!cam.inImage(uv)) continue;
+        const double dist = (mp->position() - Ow).norm();
+        if (dist < mp->minDistance() || dist > mp->maxDistance()) continue;
+        const int level = mp->predictLevel(dist, levels);
+        const double r = th * static_cast<double>(levels.scale[static_cast<size_t>(level)]);
+        auto cand = frame.grid().featuresInArea(static_cast<float>(uv.x()), static_cast<float>(uv.y()),
+                                                static_cast<float>(r), level - 1, level + 1);
+        int best = 256, bestIdx = -1;
+        for (size_t idx : cand) {
+            if (frame.mapPoints[idx]) continue;
+            const int d = descriptorDistance(mp->descriptorData(), frame.descriptor(static_cast<int>(idx)));
+            if (d < best) { best = d; bestIdx = static_cast<int>(idx); }
+        }
+        if (best > maxDistance) continue;
+        frame.mapPoints[static_cast<size_t>(bestIdx)] = mp;
+        ++matches;
+        hist.add(kf.keysUn()[static_cast<size_t>(i)].angle - frame.keysUn()[static_cast<size_t>(bestIdx)].angle, bestIdx);
+    }
+    for (int idx : hist.rejected()) {
+        frame.mapPoints[static_cast<size_t>(idx)].reset();
+        --matches;
+    }
+    return matches;
+}
+
+int fuse(const KeyFramePtr& kf, const std::vector<MapPointPtr>& points, double th) {
+    const SE3& Tcw = kf->pose();
+    const auto& cam = kf->camera();
+    const auto& levels = kf->levels();
+    const Eigen::Vector3d Ow = kf->centre();
+    int fused = 0;
+    for (const auto& mp : points) {
+        if (!mp || mp->isBad() || mp->isObservedBy(*kf)) continue;
+        const Eigen::Vector3d P = mp->position();
+        const Eigen::Vector3d pc = Tcw * P;
+        if (pc.z() < 0.0) continue;
+        const Eigen::Vector2d uv = cam.project(pc);
+        if (!kf->inImage(uv.x(), uv.y())) continue;
+        const Eigen::Vector3d PO = P - Ow;
+        const double dist = PO.norm();
+        if (dist < mp->minDistance() || dist > mp->maxDistance()) continue;
+        if (PO.dot(mp->normal()) < 0.5 * dist) continue;
+        const int level = mp->predictLevel(dist, levels);
+        const double r = th * static_cast<double>(levels.scale[static_cast<size_t>(level)]);
+        auto cand = kf->grid().featuresInArea(static_cast<float>(uv.x()), static_cast<float>(uv.y()), static_cast<float>(r));
+        int best = 256, bestIdx = -1;
+        for (size_t idx : cand) {
+            const auto& kp = kf->keysUn()[idx];
+            if (kp.octave < level - 1 || kp.octave > level) continue;
+            const double ex = uv.x() - static_cast<double>(kp.pt.x), ey = uv.y() - static_cast<double>(kp.pt.y);
+            if ((ex * ex + ey * ey) * static_cast<double>(levels.invSigma2[static_cast<size_t>(kp.octave)]) > 5.99) continue;
+            const int d = descriptorDistance(mp->descriptorData(), kf->descriptor(static_cast<int>(idx)));
+            if (d < best) { best = d; bestIdx = static_cast<int>(idx); }
+        }
+        if (best > kThLow) continue;
+        const MapPointPtr existing = kf->mapPoint(bestIdx);
+        if (existing && !existing->isBad()) {
+            if (existing->numObservations() > mp->numObservations()) mp->replaceWith(existing);
+            else existing->replaceWith(mp);
+        } else {
+            mp->addObservation(kf, bestIdx);
+            kf->setMapPoint(bestIdx, mp);
+        }
+        ++fused;
+    }
+    return fused;
+}
+
+std::vector<std::pair<int, int>> searchForTriangulation(const KeyFrame& kf1, const KeyFrame& kf2,
+                                                        const Eigen::Matrix3d& F12) {
+    // Epipole of camera 1 in image 2, to skip matches too close to it.
+    const Eigen::Vector3d C1 = kf1.centre();
+    const Eigen::Vector2d ep = kf2.camera().project(kf2.pose() * C1);
+    const auto& levels = kf1.levels();
+    std::vector<int> free2;
+    for (int j = 0; j < kf2.numFeatures(); ++j)
+        if (!kf2.mapPoint(j) || kf2.mapPoint(j)->isBad()) free2.push_back(j);
+    std::vector<int> matched2(static_cast<size_t>(kf2.numFeatures()), -1);
+    std::vector<int> dist2(static_cast<size_t>(kf2.numFeatures()), 256);
+    RotationHistogram hist;
+    std::vector<int> match12(static_cast<size_t>(kf1.numFeatures()), -1);
+    for (int i = 0; i < kf1.numFeatures(); ++i) {
+        if (kf1.mapPoint(i) && !kf1.mapPoint(i)->isBad()) continue;
+        const auto& kp1 = kf1.keysUn()[static_cast<size_t>(i)];
+        const Eigen::Vector3d x1(kp1.pt.x, kp1.pt.y, 1.0);
+        const Eigen::Vector3d l = F12 * x1;  // epipolar line in image 2
+        const double ln = l.x() * l.x() + l.y() * l.y();
+        if (ln < 1e-12) continue;
+        const uint8_t* d1 = kf1.descriptor(i);
+        int best = kThLow + 1, bestIdx = -1;
+        for (int j : free2) {
+            const auto& kp2 = kf2.keysUn()[static_cast<size_t>(j)];
+            const double num = l.x() * static_cast<double>(kp2.pt.x) + l.y() * static_cast<double>(kp2.pt.y) + l.z();
+            if (num * num / ln >= 3.84 * static_cast<double>(levels.sigma2[static_cast<size_t>(kp2.octave)])) continue;
+            const int d = descriptorDistance(d1, kf2.descriptor(j));
+            if (d >= best) continue;
+            const double dex = ep.x() - static_cast<double>(kp2.pt.x), dey = ep.y() - static_cast<double>(kp2.pt.y);
+            if (dex * dex + dey * dey < 100.0 * static_cast<double>(levels.scale[static_cast<size_t>(kp2.octave)])) continue;
+            best = d;
+            bestIdx = j;
+        }
+        if (bestIdx < 0) continue;
+        // One-to-one: keep the closer descriptor when two features claim the same one.
+        const size_t b = static_cast<size_t>(bestIdx);
+        if (matched2[b] >= 0) {
+            if (dist2[b] <= best) continue;
+            match12[static_cast<size_t>(matched2[b])] = -1;
+        }
+        matched2[b] = i;
+        dist2[b] = best;
+        match12[static_cast<size_t>(i)] = bestIdx;
+    }
+    for (int i = 0; i < kf1.numFeatures(); ++i) {
+        const int j = match12[static_cast<size_t>(i)];
+        if (j >= 0) hist.add(kf1.keysUn()[static_cast<size_t>(i)].angle - kf2.keysUn()[static_cast<size_t>(j)].angle, i);
+    }
+    for (int i : hist.rejected()) match12[static_cast<size_t>(i)] = -1;
+    std::vector<std::pair<int, int>> out;
+    for (int i = 0; i < kf1.numFeatures(); ++i)
+        if (match12[static_cast<size_t>(i)] >= 0) out.emplace_back(i, match12[static_cast<size_t>(i)]);
+    return out;
+}
+
+int matchFrameToKeyFrame(const Frame& frame, const KeyFrame& kf, float ratio, std::vector<MapPointPtr>& matches) {
+    matches.assign(static_cast<size_t>(frame.numFeatures()), nullptr);
+    std::vector<int> bestForFeature(static_cast<size_t>(frame.numFeatures()), 256);
+    int n = 0;
+    RotationHistogram hist;
+    for (int k = 0; k < kf.numFeatures(); ++k) {
+        const auto& mp = kf.mapPoint(k);
+        if (!mp || mp->isBad()) continue;
+        int best = 256, best2 = 256, bestIdx = -1;
+        for (int i = 0; i < frame.numFeatures(); ++i) {
+            const int d = descriptorDistance(kf.descriptor(k), frame.descriptor(i));
+            if (d < best) { best2 = best; best = d; bestIdx = i; }
+            else if (d < best2) best2 = d;
+        }
+        if (best > kThLow || static_cast<float>(best) > ratio * static_cast<float>(best2)) continue;
+        const size_t b = static_cast<size_t>(bestIdx);
+        if (matches[b] && bestForFeature[b] <= best) continue;
+        if (!matches[b]) ++n;
+        matches[b] = mp;
+        bestForFeature[b] = best;
+        hist.add(kf.keysUn()[static_cast<size_t>(k)].angle - frame.keysUn()[b].angle, bestIdx);
+    }
+    for (int idx : hist.rejected())
+        if (matches[static_cast<size_t>(idx)]) { matches[static_cast<size_t>(idx)].reset(); --n; }
+    return n;
+}
+
+}  // namespace slam::matching

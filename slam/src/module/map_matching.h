@@ -1,0 +1,58 @@
+#pragma once
+// Map-level matching: projection of map points into frames and keyframes,
+// fusion of duplicates, and the epipolar search for triangulation. Built on
+// the feature grid and descriptor distance of slam/match. Deterministic:
+// candidates are visited in index order and ties keep the lowest index.
+
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slam/data/frame.h"
+#include "slam/data/keyframe.h"
+
+namespace slam::matching {
+
+constexpr int kThHigh = 100;
+constexpr int kThLow = 50;
+
+// Local-map search: points already projected by Frame::isInFrustum.
+int searchLocalPoints(Frame& frame, const std::vector<MapPointPtr>& points, double th, float nnRatio);
+
+// Motion-model tracking: the last frame's points projected with the frame's
+// current pose estimate, searched in a window of th * scale.
+int searchFromLastFrame(Frame& frame, const Frame& last, double th);
+
+// Reference-keyframe or relocalisation search: the keyframe's points
+// projected with the frame's pose estimate.
+int searchFromKeyFrame(Frame& frame, const KeyFrame& kf, double th, int maxDistance);
+
+// Fuses `points` into `kf`: a point lands on an unassigned feature or replaces
+// the weaker of two duplicates. Returns the number fused.
+int fuse(const KeyFramePtr& kf, const std::vector<MapPointPtr>& points, double th);
+
+// Pairs (idx1, idx2) of features without map points satisfying the epipolar
+// constraint of F12 (x2^T F12 x1 = 0).
+std::vector<std::pair<int, int>> searchForTriangulation(const KeyFrame& kf1, const KeyFrame& kf2,
+                                                        const Eigen::Matrix3d& F12);
+
+// Brute-force matching of frame descriptors against the keyframe's map points
+// (relocalisation without a vocabulary); returns matches (frame idx -> point).
+int matchFrameToKeyFrame(const Frame& frame, const KeyFrame& kf, float ratio,
+                         std::vector<MapPointPtr>& matches);
+
+// Rotation consistency: keeps matches whose orientation change falls in the
+// three most populated bins of a 30-bin histogram.
+class RotationHistogram {
+public:
+    void add(float angleDiffDeg, int matchIndex);
+    // Indices to discard.
+    std::vector<int> rejected() const;
+
+private:
+    static constexpr int kBins = 30;
+    std::vector<int> bins_[kBins];
+};
+
+}  // namespace slam::matching

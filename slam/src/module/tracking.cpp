@@ -1,0 +1,466 @@
+#include "slam/module/tracking.h"
+
+#include <algorithm>
+#include <map>
+
+#include "kpn/log.h"
+#include "map_matching.h"
+#include "slam/camera/pinhole_camera.h"
+#include "slam/match/orb_matcher.h"
+#include "slam/optimize/bundle_adjustment.h"
+#include "slam/optimize/pose_optimizer.h"
+#include "slam/solve/pnp.h"
+#include "slam/solve/two_view.h"
+
+namespace slam {
+
+const char* toString(TrackingState s) {
+    switch (s) {
+        case TrackingState::NotInitialized: return "initializing";
+        case TrackingState::Ok: return "tracking";
+        case TrackingState::Lost: return "lost";
+    }
+    return "?";
+}
+
+namespace {
+constexpr const char* kLog = "tracking";
+
+uint64_t mixSeed(uint64_t seed, uint64_t id) { return seed ^ (0x9E3779B97F4A7C15ull * (id + 1)); }
+}  // namespace
+
+Tracking::Tracking(Map& map, const PinholeCamera& camera, const ScaleLevels& levels, TrackingParams params)
+    : map_(map), camera_(camera), levels_(levels), params_(params) {}
+
+Tracking::~Tracking() = default;
+
+TrackingResult Tracking::track(std::unique_ptr<Frame> frame) {
+    current_ = std::move(frame);
+    TrackingResult out;
+
+    if (state_ == TrackingState::NotInitialized) {
+        if (!initialise(out)) {
+            out.state = state_;
+            last_ = std::move(current_);
+            return out;
+        }
+    } else {
+        bool ok = false;
+        if (state_ == TrackingState::Ok) {
+            if (velocity_ && last_ && last_->hasPose() && current_->id() > lastRelocFrameId_ + 1) {
+                ok = trackWithMotionModel();
+                if (!ok) ok = trackReferenceKeyFrame();
+            } else {
+                ok = trackReferenceKeyFrame();
+            }
+        } else {
+            ok = relocalise();
+        }
+        current_->referenceKeyFrame = referenceKf_;
+        if (ok) ok = trackLocalMap();
+
+        if (!ok) {
+            if (map_.numKeyFrames() <= static_cast<size_t>(params_.resetKeyFrames)) {
+                KPN_LOG_WARN(kLog) << "frame " << current_->id() << ": lost with " << map_.numKeyFrames()
+                                   << " keyframes, resetting the map";
+                reset();
+                out.mapReset = true;
+                out.state = state_;
+                last_.reset();
+                return out;
+            }
+            if (state_ == TrackingState::Ok)
+                KPN_LOG_INFO(kLog) << "frame " << current_->id() << ": tracking lost";
+            state_ = TrackingState::Lost;
+            velocity_.reset();
+            out.state = state_;
+            last_ = std::move(current_);
+            return out;
+        }
+        if (state_ == TrackingState::Lost)
+            KPN_LOG_INFO(kLog) << "frame " << current_->id() << ": relocalised";
+        state_ = TrackingState::Ok;
+
+        if (last_ && last_->hasPose())
+            velocity_ = current_->pose() * last_->pose().inverse();
+        else
+            velocity_.reset();
+
+        // Outliers carry no information forward.
+        for (size_t i = 0; i < current_->mapPoints.size(); ++i) {
+            auto& mp = current_->mapPoints[i];
+            if (mp && mp->numObservations() < 1) mp.reset();
+        }
+        if (needNewKeyFrame()) out.newKeyFrames.push_back(createKeyFrame());
+        for (size_t i = 0; i < current_->mapPoints.size(); ++i)
+            if (current_->outlier[i]) current_->mapPoints[i].reset();
+    }
+
+    out.state = state_;
+    out.Tcw = current_->pose();
+    out.inliers = matchesInliers_;
+    if (!current_->referenceKeyFrame) current_->referenceKeyFrame = referenceKf_;
+    records_.push_back({current_->id(), current_->timestamp(), current_->referenceKeyFrame,
+                        current_->pose() * current_->referenceKeyFrame->pose().inverse()});
+    last_ = std::move(current_);
+    return out;
+}
+
+bool Tracking::initialise(TrackingResult& out) {
+    if (!initial_) {
+        if (current_->numFeatures() > params_.minInitFeatures) {
+            initial_ = std::make_unique<Frame>(*current_);
+            initPrevMatched_.clear();
+            for (const auto& kp : initial_->keysUn()) initPrevMatched_.push_back(kp.pt);
+        }
+        return false;
+    }
+    if (current_->numFeatures() <= params_.minInitFeatures) {
+        initial_.reset();
+        return false;
+    }
+    const int n = searchForInitialization(initial_->keysUn(), initial_->descriptors(), current_->keysUn(),
+                                          current_->descriptors(), current_->grid(), initPrevMatched_,
+                                          initMatches_, 0.9f, true, 100);
+    if (n < params_.minInitMatches) {
+        initial_.reset();
+        return false;
+    }
+    std::vector<cv::Point2f> p1, p2;
+    for (const auto& kp : initial_->keysUn()) p1.push_back(kp.pt);
+    for (const auto& kp : current_->keysUn()) p2.push_back(kp.pt);
+    TwoViewParams tv;
+    tv.seed = mixSeed(params_.seed, current_->id());
+    auto rec = reconstructTwoView(p1, p2, initMatches_, camera_.Keigen(), tv);
+    if (!rec) return false;
+    createInitialMap(rec->points, rec->triangulated, rec->T21, out);
+    return state_ == TrackingState::Ok;
+}
+
+void Tracking::createInitialMap(const std::vector<Eigen::Vector3d>& points, const std::vector<char>& triangulated,
+                                const SE3& T21, TrackingResult& out) {
+    initial_->setPose(SE3());
+    current_->setPose(T21);
+    auto kfIni = std::make_shared<KeyFrame>(map_.nextKeyFrameId(), *initial_);
+    auto kfCur = std::make_shared<KeyFrame>(map_.nextKeyFrameId(), *current_);
+    for (size_t i = 0; i < initMatches_.size(); ++i) {
+        const int j = initMatches_[i];
+        if (j < 0 || !triangulated[i]) continue;
+        auto mp = std::make_shared<MapPoint>(map_.nextMapPointId(), points[i], kfCur);
+        kfIni->setMapPoint(static_cast<int>(i), mp);
+        kfCur->setMapPoint(j, mp);
+        mp->addObservation(kfIni, static_cast<int>(i));
+        mp->addObservation(kfCur, j);
+        mp->computeDistinctiveDescriptor();
+        mp->updateNormalAndDepth(levels_);
+        current_->mapPoints[static_cast<size_t>(j)] = mp;
+        map_.addMapPoint(mp);
+    }
+    map_.addKeyFrame(kfIni);
+    map_.addKeyFrame(kfCur);
+    map_.setFirstKeyFrame(kfIni);
+    kfIni->updateConnections();
+    kfCur->updateConnections();
+
+    // Initial bundle adjustment over both keyframes, the first one fixed.
+    {
+        std::vector<BAPose> poses = {{kfIni->pose(), true}, {kfCur->pose(), false}};
+        std::vector<BAPoint> pts;
+        std::vector<BAObservation> obs;
+        std::vector<MapPointPtr> mps;
+        for (const auto& [id, mp] : map_.mapPoints()) {
+            const int pi = static_cast<int>(pts.size());
+            pts.push_back({mp->position(), false});
+            mps.push_back(mp);
+            int k = 0;
+            for (const auto& kf : {kfIni, kfCur}) {
+                const int idx = mp->indexIn(*kf);
+                const auto& kp = kf->keysUn()[static_cast<size_t>(idx)];
+                obs.push_back({k, pi, Eigen::Vector2d(kp.pt.x, kp.pt.y),
+                               static_cast<double>(levels_.invSigma2[static_cast<size_t>(kp.octave)])});
+                ++k;
+            }
+        }
+        BAOptions opt;
+        opt.iterations = 20;
+        opt.removeOutliers = false;
+        bundleAdjust(poses, pts, obs, camera_.Keigen(), opt);
+        kfCur->setPose(poses[1].Tcw);
+        for (size_t i = 0; i < mps.size(); ++i) mps[i]->setPosition(pts[i].Xw);
+    }
+
+    const double medianDepth = kfIni->sceneMedianDepth();
+    if (medianDepth <= 0 || kfCur->trackedMapPoints(1) < 100) {
+        KPN_LOG_INFO(kLog) << "frame " << current_->id() << ": initial map rejected (median depth " << medianDepth
+                           << ", " << kfCur->trackedMapPoints(1) << " points)";
+        reset();
+        return;
+    }
+    const double inv = 1.0 / medianDepth;
+    SE3 Tc = kfCur->pose();
+    Tc.translation() *= inv;
+    kfCur->setPose(Tc);
+    for (const auto& [id, mp] : map_.mapPoints()) {
+        mp->setPosition(mp->position() * inv);
+        mp->updateNormalAndDepth(levels_);
+    }
+    current_->setPose(Tc);
+    for (size_t j = 0; j < current_->mapPoints.size(); ++j) current_->mapPoints[j] = kfCur->mapPoint(static_cast<int>(j));
+
+    // The initial frame's record, then the current one's (pushed by track()).
+    records_.push_back({initial_->id(), initial_->timestamp(), kfIni, SE3()});
+    lastKf_ = kfCur;
+    referenceKf_ = kfCur;
+    current_->referenceKeyFrame = kfCur;
+    lastKfFrameId_ = current_->id();
+    localKeyFrames_ = {kfCur, kfIni};
+    localPoints_.clear();
+    for (const auto& [id, mp] : map_.mapPoints()) localPoints_.push_back(mp);
+    velocity_.reset();
+    state_ = TrackingState::Ok;
+    matchesInliers_ = kfCur->trackedMapPoints(1);
+    out.newKeyFrames = {kfIni, kfCur};
+    KPN_LOG_INFO(kLog) << "frame " << current_->id() << ": initialised with " << map_.numMapPoints() << " points";
+    initial_.reset();
+}
+
+int Tracking::optimizeCurrentPose() {
+    std::vector<PoseObservation> obs;
+    std::vector<size_t> idx;
+    for (size_t i = 0; i < current_->mapPoints.size(); ++i) {
+        const auto& mp = current_->mapPoints[i];
+        if (!mp) continue;
+        const auto& kp = current_->keysUn()[i];
+        obs.push_back({mp->position(), Eigen::Vector2d(kp.pt.x, kp.pt.y),
+                       static_cast<double>(levels_.invSigma2[static_cast<size_t>(kp.octave)])});
+        idx.push_back(i);
+    }
+    if (obs.size() < 3) return 0;
+    std::vector<char> outl(obs.size(), 0);
+    SE3 T = current_->pose();
+    const int inl = optimizePose(T, obs, camera_.Keigen(), outl);
+    current_->setPose(T);
+    std::fill(current_->outlier.begin(), current_->outlier.end(), 0);
+    for (size_t k = 0; k < idx.size(); ++k) current_->outlier[idx[k]] = outl[k];
+    return inl;
+}
+
+namespace {
+// Drops outliers from the frame; returns matches whose points are in the map.
+int discardOutliers(Frame& f) {
+    int n = 0;
+    for (size_t i = 0; i < f.mapPoints.size(); ++i) {
+        auto& mp = f.mapPoints[i];
+        if (!mp) continue;
+        if (f.outlier[i]) {
+            mp->track.inView = false;
+            mp->track.lastFrameSeen = f.id();
+            mp.reset();
+            f.outlier[i] = 0;
+        } else if (mp->numObservations() > 0) {
+            ++n;
+        }
+    }
+    return n;
+}
+}  // namespace
+
+bool Tracking::trackWithMotionModel() {
+    current_->setPose(*velocity_ * last_->pose());
+    std::fill(current_->mapPoints.begin(), current_->mapPoints.end(), nullptr);
+    int n = matching::searchFromLastFrame(*current_, *last_, 15.0);
+    if (n < 20) {
+        std::fill(current_->mapPoints.begin(), current_->mapPoints.end(), nullptr);
+        n = matching::searchFromLastFrame(*current_, *last_, 30.0);
+    }
+    if (n < 20) return false;
+    optimizeCurrentPose();
+    return discardOutliers(*current_) >= 10;
+}
+
+bool Tracking::trackReferenceKeyFrame() {
+    if (!referenceKf_ || !last_ || !last_->hasPose()) return false;
+    current_->setPose(last_->pose());
+    std::fill(current_->mapPoints.begin(), current_->mapPoints.end(), nullptr);
+    int n = matching::searchFromKeyFrame(*current_, *referenceKf_, 30.0, matching::kThHigh);
+    if (n < 15) return false;
+    optimizeCurrentPose();
+    return discardOutliers(*current_) >= 10;
+}
+
+void Tracking::updateLocalMap() {
+    // Keyframes that observe the frame's points, weighted by how many.
+    std::map<uint64_t, std::pair<KeyFramePtr, int>> counter;
+    for (auto& mp : current_->mapPoints) {
+        if (!mp) continue;
+        if (mp->isBad()) { mp.reset(); continue; }
+        for (const auto& [kid, o] : mp->observations()) {
+            auto& c = counter[kid];
+            c.first = o.keyframe;
+            ++c.second;
+        }
+    }
+    if (counter.empty()) return;
+    localKeyFrames_.clear();
+    const uint64_t fid = current_->id();
+    int maxCount = 0;
+    KeyFramePtr best;
+    for (auto& [kid, c] : counter) {
+        if (c.first->isBad()) continue;
+        if (c.second > maxCount) { maxCount = c.second; best = c.first; }
+        localKeyFrames_.push_back(c.first);
+        c.first->localForFrame = fid;
+    }
+    const size_t direct = localKeyFrames_.size();
+    for (size_t i = 0; i < direct && localKeyFrames_.size() < static_cast<size_t>(params_.localKeyFrameLimit); ++i) {
+        const KeyFramePtr kf = localKeyFrames_[i];
+        for (const auto& n : kf->bestCovisibles(10))
+            if (!n->isBad() && n->localForFrame != fid) {
+                n->localForFrame = fid;
+                localKeyFrames_.push_back(n);
+                break;
+            }
+        for (const auto& [cid, child] : kf->children())
+            if (!child->isBad() && child->localForFrame != fid) {
+                child->localForFrame = fid;
+                localKeyFrames_.push_back(child->shared_from_this());
+                break;
+            }
+        const auto& parent = kf->parent();
+        if (parent && !parent->isBad() && parent->localForFrame != fid) {
+            parent->localForFrame = fid;
+            localKeyFrames_.push_back(parent);
+        }
+    }
+    if (best) {
+        referenceKf_ = best;
+        current_->referenceKeyFrame = best;
+    }
+    localPoints_.clear();
+    for (const auto& kf : localKeyFrames_)
+        for (const auto& mp : kf->mapPoints()) {
+            if (!mp || mp->isBad() || mp->track.localForFrame == fid) continue;
+            mp->track.localForFrame = fid;
+            localPoints_.push_back(mp);
+        }
+}
+
+void Tracking::searchLocalPoints() {
+    const uint64_t fid = current_->id();
+    for (auto& mp : current_->mapPoints) {
+        if (!mp) continue;
+        if (mp->isBad()) { mp.reset(); continue; }
+        mp->increaseVisible();
+        mp->track.lastFrameSeen = fid;
+        mp->track.inView = false;
+    }
+    int toMatch = 0;
+    for (const auto& mp : localPoints_) {
+        if (mp->track.lastFrameSeen == fid || mp->isBad()) continue;
+        if (current_->isInFrustum(*mp, 0.5)) {
+            mp->increaseVisible();
+            ++toMatch;
+        }
+    }
+    if (toMatch == 0) return;
+    const double th = (current_->id() < lastRelocFrameId_ + 2) ? 5.0 : 1.0;
+    matching::searchLocalPoints(*current_, localPoints_, th, 0.8f);
+}
+
+bool Tracking::trackLocalMap() {
+    updateLocalMap();
+    searchLocalPoints();
+    optimizeCurrentPose();
+    matchesInliers_ = 0;
+    for (size_t i = 0; i < current_->mapPoints.size(); ++i) {
+        const auto& mp = current_->mapPoints[i];
+        if (!mp) continue;
+        if (!current_->outlier[i]) {
+            mp->increaseFound();
+            if (mp->numObservations() > 0) ++matchesInliers_;
+        }
+    }
+    if (current_->id() < lastRelocFrameId_ + static_cast<uint64_t>(params_.maxFramesBetweenKeyFrames) &&
+        matchesInliers_ < 50)
+        return false;
+    return matchesInliers_ >= params_.minTrackedInliers;
+}
+
+bool Tracking::relocalise() {
+    // Bounded search over the most recent keyframes (a vocabulary-based
+    // candidate search replaces this when place recognition is available).
+    std::vector<KeyFramePtr> candidates;
+    for (auto it = map_.keyframes().rbegin(); it != map_.keyframes().rend() && candidates.size() < 20; ++it)
+        if (!it->second->isBad()) candidates.push_back(it->second);
+    const Eigen::Matrix3d K = camera_.Keigen();
+    for (const auto& kf : candidates) {
+        std::vector<MapPointPtr> matches;
+        if (matching::matchFrameToKeyFrame(*current_, *kf, 0.75f, matches) < 15) continue;
+        std::vector<Eigen::Vector3d> world;
+        std::vector<Eigen::Vector2d> px;
+        std::vector<size_t> idx;
+        for (size_t i = 0; i < matches.size(); ++i) {
+            if (!matches[i]) continue;
+            world.push_back(matches[i]->position());
+            px.emplace_back(current_->keysUn()[i].pt.x, current_->keysUn()[i].pt.y);
+            idx.push_back(i);
+        }
+        auto pnp = solvePnpRansac(world, px, K, 2.0 * 2.4477, 300, 0.99, mixSeed(params_.seed, current_->id() * 131 + kf->id()));
+        if (!pnp || pnp->inliers.size() < 10) continue;
+        current_->setPose(pnp->Tcw);
+        std::fill(current_->mapPoints.begin(), current_->mapPoints.end(), nullptr);
+        for (int k : pnp->inliers) current_->mapPoints[idx[static_cast<size_t>(k)]] = matches[idx[static_cast<size_t>(k)]];
+        int good = optimizeCurrentPose();
+        if (good < 10) continue;
+        discardOutliers(*current_);
+        if (good < 50) {
+            matching::searchFromKeyFrame(*current_, *kf, 10.0, 100);
+            good = optimizeCurrentPose();
+            discardOutliers(*current_);
+        }
+        if (good >= 50) {
+            lastRelocFrameId_ = current_->id();
+            referenceKf_ = kf;
+            return true;
+        }
+    }
+    return false;
+}
+
+bool Tracking::needNewKeyFrame() const {
+    if (current_->id() < lastRelocFrameId_ + static_cast<uint64_t>(params_.maxFramesBetweenKeyFrames) &&
+        map_.numKeyFrames() > static_cast<size_t>(params_.maxFramesBetweenKeyFrames))
+        return false;
+    const int minObs = map_.numKeyFrames() <= 2 ? 2 : 3;
+    const int refMatches = referenceKf_->trackedMapPoints(minObs);
+    const bool c1a = current_->id() >= lastKfFrameId_ + static_cast<uint64_t>(params_.maxFramesBetweenKeyFrames);
+    // Local mapping is never "busy" here: the pipeline hands every keyframe
+    // to mapping in order, so the decision does not depend on timing.
+    const bool c1b = current_->id() >= lastKfFrameId_ + static_cast<uint64_t>(params_.minFramesBetweenKeyFrames);
+    const bool c2 = matchesInliers_ < static_cast<int>(static_cast<float>(refMatches) * params_.refRatio) &&
+                    matchesInliers_ > 15;
+    return (c1a || c1b) && c2;
+}
+
+KeyFramePtr Tracking::createKeyFrame() {
+    auto kf = std::make_shared<KeyFrame>(map_.nextKeyFrameId(), *current_);
+    referenceKf_ = kf;
+    current_->referenceKeyFrame = kf;
+    lastKf_ = kf;
+    lastKfFrameId_ = current_->id();
+    return kf;
+}
+
+void Tracking::reset() {
+    map_.clear();
+    state_ = TrackingState::NotInitialized;
+    initial_.reset();
+    velocity_.reset();
+    referenceKf_.reset();
+    lastKf_.reset();
+    localKeyFrames_.clear();
+    localPoints_.clear();
+    records_.clear();
+}
+
+}  // namespace slam

@@ -1,0 +1,77 @@
+#include "slam/pipeline/slam_system.h"
+
+namespace slam {
+
+namespace {
+OrbParams initParams(const SlamConfig& c) {
+    OrbParams p = c.orb;
+    p.nFeatures *= c.initFeatureFactor;
+    return p;
+}
+}  // namespace
+
+SlamSystem::SlamSystem(const PinholeCamera& camera, SlamConfig config)
+    : camera_(camera),
+      config_(config),
+      levels_(ScaleLevels::fromParams(config.orb)),
+      extractor_(config.orb),
+      initExtractor_(initParams(config)),
+      tracking_(map_, camera_, levels_, config.tracking),
+      mapping_(map_, levels_, config.mapping) {}
+
+SlamSystem::~SlamSystem() = default;
+
+FrameFeatures SlamSystem::features(const cv::Mat& gray, bool initialising) const {
+    FrameFeatures f;
+    (initialising ? initExtractor_ : extractor_).extract(gray, f.keys, f.descriptors);
+    std::vector<cv::Point2f> pts;
+    pts.reserve(f.keys.size());
+    for (const auto& kp : f.keys) pts.push_back(kp.pt);
+    const auto un = camera_.undistortPoints(pts);
+    f.keysUn = f.keys;
+    for (size_t i = 0; i < un.size(); ++i) f.keysUn[i].pt = un[i];
+    return f;
+}
+
+FrameOutcome SlamSystem::processFrame(uint64_t frameId, double timestamp, FrameFeatures features) {
+    auto frame = std::make_unique<Frame>(frameId, timestamp, camera_, levels_, std::move(features));
+    TrackingResult r = tracking_.track(std::move(frame));
+    FrameOutcome out;
+    out.frameId = frameId;
+    out.state = r.state;
+    out.Tcw = r.Tcw;
+    out.inliers = r.inliers;
+    out.mapReset = r.mapReset;
+    out.newKeyFrames = static_cast<int>(r.newKeyFrames.size());
+    for (const auto& kf : r.newKeyFrames) mapping_.process(kf);
+    return out;
+}
+
+SE3 keyFramePose(const KeyFrame& kf) {
+    // A culled keyframe keeps its pose relative to its parent at culling time.
+    SE3 Tcw_rel;  // accumulated T_c_parentchain
+    const KeyFrame* k = &kf;
+    while (k->isBad() && k->parent()) {
+        Tcw_rel = Tcw_rel * k->poseToParent();
+        k = k->parent().get();
+    }
+    return Tcw_rel * k->pose();
+}
+
+Trajectory SlamSystem::trajectory() const {
+    Trajectory out;
+    for (const auto& r : tracking_.records()) {
+        const SE3 Tcw = r.Tcr * keyFramePose(*r.reference);
+        out.push_back({r.timestamp, Tcw.inverse()});
+    }
+    return out;
+}
+
+Trajectory SlamSystem::keyFrameTrajectory() const {
+    Trajectory out;
+    for (const auto& [id, kf] : map_.keyframes())
+        if (!kf->isBad()) out.push_back({kf->timestamp(), kf->pose().inverse()});
+    return out;
+}
+
+}  // namespace slam
