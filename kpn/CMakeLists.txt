@@ -1,6 +1,16 @@
 # kpn: the Kahn Process Network runtime. Knows nothing of SLAM.
 add_library(kpn
+    src/channel_base.cpp
+    src/channel_status.cpp
+    src/futex.cpp
+    src/graph.cpp
+    src/graph_replicate.cpp
     src/log.cpp
+    src/mapping.cpp
+    src/port_base.cpp
+    src/process.cpp
+    src/report.cpp
+    src/wait_strategy.cpp
 )
 add_library(kpn::kpn ALIAS kpn)
 target_include_directories(kpn PUBLIC

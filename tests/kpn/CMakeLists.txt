@@ -1,1 +1,2 @@
 kpnslam_add_test(test_kpn_log SOURCES log_test.cpp LIBS kpn::kpn LABELS unit)
+kpnslam_add_test(test_kpn_channel SOURCES channel_test.cpp LIBS kpn::kpn LABELS unit)

@@ -1,0 +1,32 @@
+#pragma once
+// Plain snapshot of a running (or finished) graph's counters, as
+// Graph::snapshot() returns it. Value types: thread-compatible.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kpn/channel_stats.h"
+
+namespace kpn {
+
+enum class ProcessState { Idle, Running, Finished, Failed };
+
+const char* toString(ProcessState state);
+
+struct ProcessStats {
+    std::string name;
+    std::vector<int> cores;       // pinned cores; empty = unpinned
+    ProcessState state = ProcessState::Idle;
+    std::uint64_t elapsedNs = 0;  // since its thread started, until it ended
+    std::uint64_t blockedNs = 0;  // inside channel reads/writes that had to wait
+    std::uint64_t busyNs = 0;     // elapsed - blocked
+};
+
+struct GraphSnapshot {
+    std::uint64_t elapsedNs = 0;  // since start()
+    std::vector<ProcessStats> processes;
+    std::vector<ChannelStats> channels;
+};
+
+}  // namespace kpn

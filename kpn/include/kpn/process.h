@@ -1,0 +1,68 @@
+#pragma once
+// A KPN process: typed ports (port.h) and one run() loop.
+//
+// A Process is a passive object: its constructor starts nothing and it is
+// wired from outside. A Graph names it, runs run() on a thread of its own,
+// and when run() returns closes every output (end of stream downstream) and
+// abandons every input (writers upstream stop blocking). An exception leaving
+// run() cancels the whole graph; Graph::wait() reports it with the process's
+// name.
+//
+// run() should return when a read gives end of stream or cancellation, or a
+// write returns false.
+//
+// Thread-safety: construct and wire on one thread; run() then executes on
+// the graph's thread for this process only.
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace kpn {
+
+class Graph;
+class PortBase;
+class InPortBase;
+class OutPortBase;
+
+class Process {
+public:
+    Process();
+    virtual ~Process();
+    Process(const Process&) = delete;
+    Process& operator=(const Process&) = delete;
+
+    virtual void run() = 0;
+
+    // Set by the Graph when the process is added.
+    const std::string& name() const { return name_; }
+    // Position within a replicated group (0 and 1 when not replicated). A
+    // replica handles the tokens k with k mod replicas() == replica().
+    int replica() const { return replica_; }
+    int replicas() const { return replicas_; }
+
+    const std::vector<InPortBase*>& inputs() const { return inputs_; }
+    const std::vector<OutPortBase*>& outputs() const { return outputs_; }
+    InPortBase* input(std::string_view name) const;
+    OutPortBase* output(std::string_view name) const;
+
+    // Nanoseconds this process spent inside channel waits so far; any thread.
+    std::uint64_t blockedNs() const { return blockedNs_.load(std::memory_order_relaxed); }
+
+private:
+    friend class Graph;
+    friend class PortBase;
+    friend class InPortBase;
+    friend class OutPortBase;
+
+    std::string name_;
+    int replica_ = 0;
+    int replicas_ = 1;
+    std::vector<InPortBase*> inputs_;
+    std::vector<OutPortBase*> outputs_;
+    std::atomic<std::uint64_t> blockedNs_{0};
+};
+
+}  // namespace kpn

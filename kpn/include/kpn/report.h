@@ -1,0 +1,48 @@
+#pragma once
+// The monitoring report: shares of time per process and channel, and the
+// bottleneck named the way the paper found it. The bottleneck is the process
+// with the highest busy share; the report also says whether the FIFO evidence
+// agrees: the writers of its input channels are mostly blocked on full
+// (upstream waits for it) and the readers of its output channels mostly
+// blocked on empty (downstream waits for it).
+// Pure functions over plain structs; thread-compatible. report_json.h turns
+// a Report into JSON.
+
+#include <string>
+#include <vector>
+
+#include "kpn/graph_snapshot.h"
+
+namespace kpn {
+
+struct ProcessShare {
+    std::string name;
+    double busyShare = 0.0;     // busy / elapsed of that process, 0..1
+    double blockedShare = 0.0;  // blocked / elapsed
+};
+
+struct ChannelShare {
+    std::string name;
+    double writerBlockedShare = 0.0;  // writer blocked on full / graph elapsed
+    double readerBlockedShare = 0.0;  // reader blocked on empty / graph elapsed
+};
+
+struct Report {
+    GraphSnapshot snapshot;
+    std::vector<ProcessShare> processes;
+    std::vector<ChannelShare> channels;
+    std::string bottleneck;        // "" when the graph has no process
+    double bottleneckBusyShare = 0.0;
+    bool fifoEvidence = false;     // the FIFO criterion holds for the bottleneck
+    std::string reason;            // one sentence explaining the verdict
+};
+
+// A share at or above this counts as "mostly blocked" for the FIFO evidence.
+inline constexpr double kBlockedEvidenceShare = 0.5;
+
+Report makeReport(const GraphSnapshot& snapshot);
+
+// Human-readable table plus the verdict, for logs and kpn-demo.
+std::string formatReport(const Report& report);
+
+}  // namespace kpn

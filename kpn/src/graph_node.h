@@ -1,0 +1,44 @@
+#pragma once
+// Graph's private bookkeeping, shared by graph.cpp and graph_replicate.cpp.
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "kpn/graph.h"
+
+namespace kpn {
+
+struct Graph::Node {
+    std::unique_ptr<Process> process;
+    std::thread thread;
+    // The replicated group this node belongs to ("" = none) and whether it is
+    // the group's distributor/collector rather than a replica.
+    std::string group;
+    bool helper = false;
+
+    // alive: the thread exists and has not finished run(); while it holds,
+    // thread.native_handle() is valid for pthread_setaffinity_np.
+    mutable std::mutex pinMutex;
+    bool alive = false;
+    std::vector<int> cores;
+
+    std::atomic<ProcessState> state{ProcessState::Idle};
+    std::atomic<std::uint64_t> startNs{0};
+    std::atomic<std::uint64_t> endNs{0};
+};
+
+struct Graph::Group {
+    std::vector<Node*> members;  // replicas, distributors and collectors
+    std::map<std::string, Process*, std::less<>> splits;  // input port -> distributor
+    std::map<std::string, Process*, std::less<>> merges;  // output port -> collector
+};
+
+std::uint64_t monotonicNs();
+
+}  // namespace kpn

@@ -1,0 +1,105 @@
+#include "kpn/report.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+namespace kpn {
+namespace {
+
+double share(std::uint64_t part, std::uint64_t whole) {
+    return whole == 0 ? 0.0 : static_cast<double>(part) / static_cast<double>(whole);
+}
+
+std::string percent(double s) {
+    char buf[16];
+    std::snprintf(buf, sizeof(buf), "%.0f%%", 100.0 * s);
+    return buf;
+}
+
+}  // namespace
+
+Report makeReport(const GraphSnapshot& snapshot) {
+    Report r;
+    r.snapshot = snapshot;
+    for (const ProcessStats& p : snapshot.processes) {
+        r.processes.push_back({p.name, share(p.busyNs, p.elapsedNs), share(p.blockedNs, p.elapsedNs)});
+    }
+    for (const ChannelStats& c : snapshot.channels) {
+        r.channels.push_back({c.name, share(c.writerBlockedNs, snapshot.elapsedNs),
+                              share(c.readerBlockedNs, snapshot.elapsedNs)});
+    }
+    if (r.processes.empty()) {
+        r.reason = "the graph has no process";
+        return r;
+    }
+    auto top = std::max_element(r.processes.begin(), r.processes.end(),
+                                [](const ProcessShare& a, const ProcessShare& b) {
+                                    return a.busyShare < b.busyShare;
+                                });
+    r.bottleneck = top->name;
+    r.bottleneckBusyShare = top->busyShare;
+
+    // The paper's FIFO criterion: upstream waits on full to feed it and
+    // downstream waits on empty for its output.
+    std::ostringstream why;
+    why << top->name << " has the highest busy share (" << percent(top->busyShare) << ")";
+    bool evidence = true;
+    int sides = 0;
+    for (std::size_t i = 0; i < snapshot.channels.size(); ++i) {
+        const ChannelStats& c = snapshot.channels[i];
+        const ChannelShare& cs = r.channels[i];
+        if (c.readerProcess == top->name) {
+            ++sides;
+            why << "; writer of " << c.name << " blocked on full " << percent(cs.writerBlockedShare);
+            evidence = evidence && cs.writerBlockedShare >= kBlockedEvidenceShare;
+        }
+        if (c.writerProcess == top->name) {
+            ++sides;
+            why << "; reader of " << c.name << " blocked on empty " << percent(cs.readerBlockedShare);
+            evidence = evidence && cs.readerBlockedShare >= kBlockedEvidenceShare;
+        }
+    }
+    r.fifoEvidence = evidence && sides > 0;
+    why << (r.fifoEvidence ? " (FIFO evidence agrees)" : " (FIFO evidence does not confirm)");
+    r.reason = why.str();
+    return r;
+}
+
+std::string formatReport(const Report& r) {
+    std::ostringstream os;
+    char line[256];
+    os << "KPN report after " << r.snapshot.elapsedNs / 1000000 << " ms\n";
+    std::snprintf(line, sizeof(line), "%-24s %-10s %-9s %7s %8s\n", "process", "cores", "state",
+                  "busy", "blocked");
+    os << line;
+    for (std::size_t i = 0; i < r.processes.size(); ++i) {
+        const ProcessStats& p = r.snapshot.processes[i];
+        std::string cores;
+        for (int c : p.cores) {
+            if (!cores.empty()) cores += ',';
+            cores += std::to_string(c);
+        }
+        std::snprintf(line, sizeof(line), "%-24s %-10s %-9s %7s %8s\n", p.name.c_str(),
+                      cores.empty() ? "any" : cores.c_str(), toString(p.state),
+                      percent(r.processes[i].busyShare).c_str(),
+                      percent(r.processes[i].blockedShare).c_str());
+        os << line;
+    }
+    std::snprintf(line, sizeof(line), "%-36s %8s %9s %10s %11s %11s\n", "channel", "tokens", "fill",
+                  "high-water", "full-wait", "empty-wait");
+    os << line;
+    for (std::size_t i = 0; i < r.channels.size(); ++i) {
+        const ChannelStats& c = r.snapshot.channels[i];
+        std::snprintf(line, sizeof(line), "%-36s %8llu %4zu/%-4zu %10zu %11s %11s\n", c.name.c_str(),
+                      static_cast<unsigned long long>(c.tokens), c.fill, c.capacity, c.highWater,
+                      percent(r.channels[i].writerBlockedShare).c_str(),
+                      percent(r.channels[i].readerBlockedShare).c_str());
+        os << line;
+    }
+    os << "bottleneck: " << (r.bottleneck.empty() ? "none" : r.bottleneck) << " - " << r.reason
+       << "\n";
+    return os.str();
+}
+
+}  // namespace kpn
