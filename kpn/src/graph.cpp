@@ -290,7 +290,9 @@ void Graph::runNode(Node& node) {
         fail("process '" + p.name() + "' threw a non-standard exception");
     }
     for (OutPortBase* out : p.outputs()) out->close();
-    for (InPortBase* in : p.inputs()) in->abandon();
+    for (InPortBase* in : p.inputs()) {
+        if (in->name() != node.ringIn) in->abandon();
+    }
     node.endNs.store(monotonicNs());
     node.state.store(failed ? ProcessState::Failed : ProcessState::Finished);
     std::lock_guard pin(node.pinMutex);

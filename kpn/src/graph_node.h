@@ -21,6 +21,10 @@ struct Graph::Node {
     // the group's distributor/collector rather than a replica.
     std::string group;
     bool helper = false;
+    // A replica's ring input is not abandoned when it ends: its predecessor
+    // still writes the ring token for the stream's last token, which nobody
+    // reads and which always fits (the channel is empty by then).
+    std::string ringIn;
 
     // alive: the thread exists and has not finished run(); while it holds,
     // thread.native_handle() is valid for pthread_setaffinity_np.

@@ -56,6 +56,7 @@ Status Graph::addReplicated(std::string name, int replicas, const Factory& facto
 
     if (replicas == 1) {
         Node* node = addNode(name, std::move(made[0]));
+        node->ringIn = options.ringIn;
         Process& p = *node->process;
         if (!options.ringIn.empty()) return connect(*p.output(options.ringOut), *p.input(options.ringIn), ring);
         return Status::success();
@@ -66,6 +67,7 @@ Status Graph::addReplicated(std::string name, int replicas, const Factory& facto
     for (int i = 0; i < replicas; ++i) {
         Node* node = addNode(name + "#" + std::to_string(i), std::move(made[static_cast<std::size_t>(i)]));
         node->group = name;
+        node->ringIn = options.ringIn;
         group->members.push_back(node);
         replicasIn.push_back(node->process.get());
     }

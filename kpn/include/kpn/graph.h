@@ -50,8 +50,8 @@ struct ReplicationOptions {
     // token order: the replica handling token k reads the ring token its
     // predecessor wrote after token k-1 (token 0 has no predecessor; see
     // docs/kpn.md for the pattern).
-    std::string ringOut;
-    std::string ringIn;
+    std::string ringOut{};
+    std::string ringIn{};
     std::size_t ringCapacity = 1;
     // Channels between distributor/collector and the replicas.
     ChannelOptions fan{.capacity = 2, .strategy = WaitStrategy::Blocking};
