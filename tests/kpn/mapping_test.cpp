@@ -1,0 +1,212 @@
+// Mapping: core checks (strict), the fold policy, pinning of real threads
+// and re-pinning a running graph.
+#include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
+
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "kpn/graph.h"
+#include "test_processes.h"
+
+namespace kpn {
+namespace {
+
+using namespace std::chrono_literals;
+using test::Sink;
+using test::Source;
+
+std::vector<int> threadCores() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    sched_getaffinity(0, sizeof(set), &set);
+    std::vector<int> out;
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+        if (CPU_ISSET(c, &set)) out.push_back(c);
+    }
+    return out;
+}
+
+TEST(MappingErrors, StrictRejectsMissingAndDisallowedCores) {
+    const CpuInfo xu4Subset{.configured = 8, .allowed = {0, 1, 4, 5}};
+    Result<std::vector<int>> missing = resolveCores("T#1", {9}, xu4Subset, CorePolicy::Strict);
+    ASSERT_FALSE(missing);
+    EXPECT_EQ(missing.error().message,
+              "process 'T#1': core 9 does not exist (this machine has cores 0-7); the fold "
+              "policy maps it onto the allowed cores");
+    Result<std::vector<int>> disallowed = resolveCores("LI", {2}, xu4Subset, CorePolicy::Strict);
+    ASSERT_FALSE(disallowed);
+    EXPECT_EQ(disallowed.error().message,
+              "process 'LI': core 2 is not in this process's allowed CPU set {0-1,4-5} "
+              "(sched_getaffinity)");
+    EXPECT_FALSE(resolveCores("LI", {-1}, xu4Subset, CorePolicy::Fold));
+    EXPECT_FALSE(resolveCores("LI", {}, xu4Subset, CorePolicy::Strict));
+    EXPECT_EQ(*resolveCores("LI", {5, 4, 5}, xu4Subset, CorePolicy::Strict), (std::vector<int>{4, 5}));
+}
+
+TEST(MappingFold, CoreModAllowedCount) {
+    const CpuInfo twoCores{.configured = 2, .allowed = {0, 1}};
+    EXPECT_EQ(*resolveCores("T#0", {5}, twoCores, CorePolicy::Fold), std::vector<int>{1});
+    EXPECT_EQ(*resolveCores("T#1", {0}, twoCores, CorePolicy::Fold), std::vector<int>{0});
+    EXPECT_EQ(*resolveCores("T#2", {2}, twoCores, CorePolicy::Fold), std::vector<int>{0});
+    EXPECT_EQ(*resolveCores("LM", {4, 5, 6, 7}, twoCores, CorePolicy::Fold), (std::vector<int>{0, 1}));
+    const CpuInfo sparse{.configured = 16, .allowed = {3, 9, 12}};
+    EXPECT_EQ(*resolveCores("x", {4}, sparse, CorePolicy::Fold), std::vector<int>{9});
+}
+
+// Records the CPU set its thread runs with, on every token.
+class AffinityProbe : public Process {
+public:
+    InPort<std::int64_t> in{*this, "in"};
+    void run() override {
+        record();
+        while (in.read()) record();
+    }
+    std::vector<int> first() const {
+        std::lock_guard lock(mutex_);
+        return seen_.front();
+    }
+    std::vector<int> last() const {
+        std::lock_guard lock(mutex_);
+        return seen_.back();
+    }
+
+private:
+    void record() {
+        std::lock_guard lock(mutex_);
+        seen_.push_back(threadCores());
+    }
+    mutable std::mutex mutex_;
+    std::vector<std::vector<int>> seen_;
+};
+
+// Writes a token every millisecond until told to stop.
+class Ticker : public Process {
+public:
+    OutPort<std::int64_t> out{*this, "out"};
+    std::atomic<bool> stop{false};
+    void run() override {
+        for (std::int64_t i = 0; !stop.load(); ++i) {
+            if (!out.write(i)) return;
+            std::this_thread::sleep_for(1ms);
+        }
+    }
+};
+
+TEST(MappingErrors, GraphStartNamesProcessAndCore) {
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(1)));
+    ASSERT_TRUE(g.add("sink", std::make_unique<Sink>()));
+    ASSERT_TRUE(g.connect("src.out", "sink.in"));
+    Status s = g.start({{"sink", {CPU_SETSIZE + 5}}});
+    ASSERT_FALSE(s);
+    EXPECT_NE(s.error().message.find("process 'sink': core " + std::to_string(CPU_SETSIZE + 5) +
+                                     " does not exist"),
+              std::string::npos)
+        << s.error().message;
+    Status unknown = g.start({{"nobody", {0}}});
+    ASSERT_FALSE(unknown);
+    EXPECT_EQ(unknown.error().message, "mapping names 'nobody', which is not a process of this graph");
+    // Nothing ran: the graph can still start with a valid mapping.
+    ASSERT_TRUE(g.start({{"sink", {threadCores().front()}}}));
+    EXPECT_TRUE(g.wait());
+}
+
+TEST(MappingErrors, DisallowedCoreOfThisProcess) {
+    const std::vector<int> allowed = threadCores();
+    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs to restrict one away";
+    // Start the graph from a thread restricted to the first allowed core:
+    // the second is then outside the starting thread's sched_getaffinity set.
+    Status s;
+    std::thread starter([&] {
+        cpu_set_t one;
+        CPU_ZERO(&one);
+        CPU_SET(allowed[0], &one);
+        ASSERT_EQ(sched_setaffinity(0, sizeof(one), &one), 0);
+        Graph g;
+        ASSERT_TRUE(g.add("src", std::make_unique<Source>(1)));
+        ASSERT_TRUE(g.add("sink", std::make_unique<Sink>()));
+        ASSERT_TRUE(g.connect("src.out", "sink.in"));
+        s = g.start({{"sink", {allowed[1]}}});
+        if (!s) {
+            // Fold is the explicit way to run such a mapping anyway.
+            ASSERT_TRUE(g.start({{"sink", {allowed[1]}}}, CorePolicy::Fold));
+            EXPECT_TRUE(g.wait());
+        }
+    });
+    starter.join();
+    ASSERT_FALSE(s);
+    EXPECT_EQ(s.error().message, "process 'sink': core " + std::to_string(allowed[1]) +
+                                     " is not in this process's allowed CPU set {" +
+                                     std::to_string(allowed[0]) + "} (sched_getaffinity)");
+}
+
+TEST(Mapping, ThreadsArePinnedAndRepinnedLive) {
+    const std::vector<int> allowed = threadCores();
+    Graph g;
+    Ticker* ticker = g.add("ticker", std::make_unique<Ticker>()).value();
+    AffinityProbe* probe = g.add("probe", std::make_unique<AffinityProbe>()).value();
+    ASSERT_TRUE(g.connect("ticker.out", "probe.in"));
+    ASSERT_TRUE(g.start({{"probe", {allowed.front()}}}));
+    std::this_thread::sleep_for(20ms);
+    EXPECT_EQ(probe->first(), std::vector<int>{allowed.front()});
+    EXPECT_EQ(g.snapshot().processes[1].cores, std::vector<int>{allowed.front()});
+    // Re-pin the running probe (a power profile switch).
+    ASSERT_TRUE(g.setMapping({{"probe", {allowed.back()}}, {"ticker", {allowed.back()}}}));
+    for (int i = 0; i < 200 && probe->last() != std::vector<int>{allowed.back()}; ++i) {
+        std::this_thread::sleep_for(2ms);
+    }
+    EXPECT_EQ(probe->last(), std::vector<int>{allowed.back()});
+    Status bad = g.setMapping({{"probe", {CPU_SETSIZE}}});
+    EXPECT_FALSE(bad);
+    ticker->stop.store(true);
+    EXPECT_TRUE(g.wait());
+}
+
+TEST(Mapping, GroupNameMapsEveryThreadOfTheGroup) {
+    const std::vector<int> allowed = threadCores();
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(10)));
+    ASSERT_TRUE(g.addReplicated("sink", 2, [](int) { return std::make_unique<AffinityProbe>(); }));
+    ASSERT_TRUE(g.connect("src.out", "sink.in"));
+    ASSERT_TRUE(g.start({{"sink", {allowed.back()}}, {"sink#0", {allowed.front()}}}));
+    ASSERT_TRUE(g.wait());
+    for (const ProcessStats& p : g.snapshot().processes) {
+        if (p.name == "src") {
+            EXPECT_TRUE(p.cores.empty());
+        } else if (p.name == "sink#0") {
+            EXPECT_EQ(p.cores, std::vector<int>{allowed.front()});
+        } else {
+            EXPECT_EQ(p.cores, std::vector<int>{allowed.back()}) << p.name;
+        }
+    }
+}
+
+TEST(Mapping, ReplicaEntriesAndHelperUnion) {
+    const std::vector<int> allowed = threadCores();
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(10)));
+    ASSERT_TRUE(g.addReplicated("sink", 2, [](int) { return std::make_unique<AffinityProbe>(); }));
+    ASSERT_TRUE(g.connect("src.out", "sink.in"));
+    // Replica entries win over the group entry; the helpers nobody placed
+    // run on the union of the replicas' cores.
+    ASSERT_TRUE(g.start({{"sink#1", {allowed.back()}}, {"sink#0", {allowed.front()}}}));
+    ASSERT_TRUE(g.wait());
+    auto* r0 = dynamic_cast<AffinityProbe*>(g.find("sink#0"));
+    auto* r1 = dynamic_cast<AffinityProbe*>(g.find("sink#1"));
+    ASSERT_TRUE(r0 && r1);
+    EXPECT_EQ(r0->first(), std::vector<int>{allowed.front()});
+    EXPECT_EQ(r1->first(), std::vector<int>{allowed.back()});
+    for (const ProcessStats& p : g.snapshot().processes) {
+        if (p.name == "sink#split.in") {
+            std::vector<int> both{allowed.front(), allowed.back()};
+            both.erase(std::unique(both.begin(), both.end()), both.end());
+            EXPECT_EQ(p.cores, both);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace kpn
