@@ -9,7 +9,9 @@ add_library(kpn
     src/mapping.cpp
     src/port_base.cpp
     src/process.cpp
+    src/process_registry.cpp
     src/report.cpp
+    src/topology.cpp
     src/wait_strategy.cpp
 )
 add_library(kpn::kpn ALIAS kpn)

@@ -3,3 +3,4 @@ kpnslam_add_test(test_kpn_channel SOURCES channel_test.cpp LIBS kpn::kpn LABELS 
 kpnslam_add_test(test_kpn_graph SOURCES graph_test.cpp LIBS kpn::kpn LABELS unit)
 kpnslam_add_test(test_kpn_replication SOURCES replication_test.cpp LIBS kpn::kpn LABELS unit)
 kpnslam_add_test(test_kpn_mapping SOURCES mapping_test.cpp LIBS kpn::kpn LABELS unit)
+kpnslam_add_test(test_kpn_topology SOURCES topology_test.cpp LIBS kpn::kpn LABELS unit)
