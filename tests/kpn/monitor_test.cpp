@@ -1,0 +1,132 @@
+// Monitoring: channel and process counters, snapshots while running, and the
+// bottleneck report.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "kpn/graph.h"
+#include "kpn/report.h"
+#include "kpn/report_json.h"
+#include "test_processes.h"
+
+namespace kpn {
+namespace {
+
+using namespace std::chrono_literals;
+using test::Sink;
+using test::Source;
+
+// Takes 3 ms per token (sleeping, so the test is robust on a loaded machine:
+// the time counts as busy, i.e. not inside a channel wait).
+class Slow : public Process {
+public:
+    InPort<std::int64_t> in{*this, "in"};
+    OutPort<std::int64_t> out{*this, "out"};
+    void run() override {
+        while (auto x = in.read()) {
+            std::this_thread::sleep_for(3ms);
+            if (!out.write(*x)) return;
+        }
+    }
+};
+
+const ChannelStats& channel(const GraphSnapshot& s, const std::string& name) {
+    for (const ChannelStats& c : s.channels) {
+        if (c.name == name) return c;
+    }
+    throw std::runtime_error("no channel " + name);
+}
+
+const ProcessStats& process(const GraphSnapshot& s, const std::string& name) {
+    for (const ProcessStats& p : s.processes) {
+        if (p.name == name) return p;
+    }
+    throw std::runtime_error("no process " + name);
+}
+
+TEST(Monitoring, CountersAndBottleneck) {
+    constexpr int kTokens = 60;
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(kTokens)));
+    ASSERT_TRUE(g.add("slow", std::make_unique<Slow>()));
+    ASSERT_TRUE(g.add("sink", std::make_unique<Sink>()));
+    ASSERT_TRUE(g.connect("src.out", "slow.in", {.capacity = 4}));
+    ASSERT_TRUE(g.connect("slow.out", "sink.in", {.capacity = 4}));
+    ASSERT_TRUE(g.start());
+
+    // Snapshots while it runs: counters only grow.
+    std::uint64_t lastTokens = 0;
+    for (int i = 0; i < 20; ++i) {
+        const GraphSnapshot s = g.snapshot();
+        const ChannelStats& in = channel(s, "src.out->slow.in");
+        EXPECT_GE(in.tokens, lastTokens);
+        EXPECT_LE(in.fill, in.capacity);
+        lastTokens = in.tokens;
+        std::this_thread::sleep_for(2ms);
+    }
+    ASSERT_TRUE(g.wait());
+
+    const GraphSnapshot s = g.snapshot();
+    const ChannelStats& in = channel(s, "src.out->slow.in");
+    const ChannelStats& out = channel(s, "slow.out->sink.in");
+    EXPECT_EQ(in.tokens, static_cast<std::uint64_t>(kTokens));
+    EXPECT_EQ(in.written, static_cast<std::uint64_t>(kTokens));
+    EXPECT_EQ(out.tokens, static_cast<std::uint64_t>(kTokens));
+    EXPECT_EQ(in.fill, 0u);
+    EXPECT_EQ(in.highWater, 4u);   // the source always runs ahead
+    EXPECT_LE(out.highWater, 2u);  // the sink keeps up
+    EXPECT_EQ(in.writerProcess, "src");
+    EXPECT_EQ(in.readerProcess, "slow");
+    EXPECT_TRUE(in.closed);
+
+    // The run takes >= 60 * 3 ms; the source waits on full and the sink on
+    // empty for most of it.
+    EXPECT_GE(s.elapsedNs, 180'000'000u);
+    EXPECT_GT(in.writerBlockedNs, s.elapsedNs / 2);
+    EXPECT_GT(out.readerBlockedNs, s.elapsedNs / 2);
+    EXPECT_LT(in.readerBlockedNs, s.elapsedNs / 4);
+    const ProcessStats& slow = process(s, "slow");
+    EXPECT_EQ(slow.state, ProcessState::Finished);
+    EXPECT_EQ(slow.busyNs + slow.blockedNs, slow.elapsedNs);
+    EXPECT_GT(slow.busyNs, slow.elapsedNs / 2);
+    const ProcessStats& sink = process(s, "sink");
+    EXPECT_GT(sink.blockedNs, sink.elapsedNs / 2);
+
+    const Report r = makeReport(s);
+    EXPECT_EQ(r.bottleneck, "slow");
+    EXPECT_TRUE(r.fifoEvidence) << r.reason;
+    EXPECT_GT(r.bottleneckBusyShare, 0.5);
+    const std::string text = formatReport(r);
+    EXPECT_NE(text.find("bottleneck: slow"), std::string::npos) << text;
+    EXPECT_NE(text.find("src.out->slow.in"), std::string::npos) << text;
+
+    const nlohmann::json j = r;
+    EXPECT_EQ(j["bottleneck"], "slow");
+    EXPECT_EQ(j["fifo_evidence"], true);
+    EXPECT_EQ(j["snapshot"]["channels"][0]["tokens"], kTokens);
+    EXPECT_EQ(j["snapshot"]["channels"][0]["high_water"], 4);
+    EXPECT_EQ(j["snapshot"]["processes"][1]["name"], "slow");
+}
+
+TEST(Monitoring, ReportWithoutEvidence) {
+    GraphSnapshot s;
+    s.elapsedNs = 1000;
+    s.processes.push_back({"a", {}, ProcessState::Finished, 1000, 900, 100});
+    s.processes.push_back({"b", {}, ProcessState::Finished, 1000, 200, 800});
+    ChannelStats c;
+    c.name = "a.out->b.in";
+    c.writerProcess = "a";
+    c.readerProcess = "b";
+    c.writerBlockedNs = 100;  // upstream hardly waits for b
+    s.channels.push_back(c);
+    const Report r = makeReport(s);
+    EXPECT_EQ(r.bottleneck, "b");
+    EXPECT_DOUBLE_EQ(r.bottleneckBusyShare, 0.8);
+    EXPECT_FALSE(r.fifoEvidence);
+    EXPECT_EQ(makeReport(GraphSnapshot{}).bottleneck, "");
+}
+
+}  // namespace
+}  // namespace kpn
