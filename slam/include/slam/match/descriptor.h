@@ -1,0 +1,37 @@
+#pragma once
+// Hamming distance between 256-bit ORB descriptors. Inline: it is the
+// innermost operation of every matcher.
+
+#include <bit>
+#include <cassert>
+#include <cstdint>
+#include <cstring>
+
+#include <opencv2/core.hpp>
+
+namespace slam {
+
+inline constexpr int kDescriptorBytes = 32;
+inline constexpr int kMaxDescriptorDistance = 256;
+
+// a, b: 32 bytes each. memcpy keeps unaligned rows legal and compiles to
+// plain 64-bit loads.
+inline int descriptorDistance(const uint8_t* a, const uint8_t* b) {
+    int distance = 0;
+    for (int w = 0; w < kDescriptorBytes / 8; ++w) {
+        uint64_t x, y;
+        std::memcpy(&x, a + 8 * w, 8);
+        std::memcpy(&y, b + 8 * w, 8);
+        distance += std::popcount(x ^ y);
+    }
+    return distance;
+}
+
+// a, b: one row each of a CV_8U descriptor matrix (1 x 32).
+inline int descriptorDistance(const cv::Mat& a, const cv::Mat& b) {
+    assert(a.type() == CV_8U && b.type() == CV_8U && a.total() == static_cast<size_t>(kDescriptorBytes) &&
+           b.total() == static_cast<size_t>(kDescriptorBytes));
+    return descriptorDistance(a.ptr<uint8_t>(), b.ptr<uint8_t>());
+}
+
+}  // namespace slam

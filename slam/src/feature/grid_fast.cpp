@@ -1,0 +1,69 @@
+#include "feature/grid_fast.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/features2d.hpp>
+
+namespace slam {
+namespace {
+
+// cv::FAST leaves 3 px at the border of the image it is given (its Bresenham
+// circle); one more pixel lets non-maximum suppression compare the outermost
+// corners with their scored neighbours.
+constexpr int kFastBorder = 3;
+constexpr int kNmsBorder = 1;
+
+void fastInRect(const cv::Mat& image, const cv::Rect& area, int threshold,
+                std::vector<cv::KeyPoint>& out) {
+    const int grow = kFastBorder + kNmsBorder;
+    cv::Rect roi(area.x - grow, area.y - grow, area.width + 2 * grow, area.height + 2 * grow);
+    roi &= cv::Rect(0, 0, image.cols, image.rows);
+    std::vector<cv::KeyPoint> found;
+    cv::FAST(image(roi), found, threshold, true);
+    for (cv::KeyPoint& kp : found) {
+        kp.pt.x += static_cast<float>(roi.x);
+        kp.pt.y += static_cast<float>(roi.y);
+        if (area.contains(cv::Point(static_cast<int>(kp.pt.x), static_cast<int>(kp.pt.y))))
+            out.push_back(kp);
+    }
+}
+
+}  // namespace
+
+std::vector<cv::KeyPoint> detectGridFast(const cv::Mat& image, const GridFastParams& p) {
+    std::vector<cv::KeyPoint> corners;
+    const cv::Rect area(p.edge, p.edge, image.cols - 2 * p.edge, image.rows - 2 * p.edge);
+    if (area.width <= 0 || area.height <= 0) return corners;
+
+    // One pass with the initial threshold over the whole area: the same
+    // corners as per-cell passes, without duplicates where cells overlap.
+    fastInRect(image, area, p.iniThreshold, corners);
+
+    const int cols = std::max(1, static_cast<int>(std::lround(static_cast<double>(area.width) / p.cellSize)));
+    const int rows = std::max(1, static_cast<int>(std::lround(static_cast<double>(area.height) / p.cellSize)));
+    const int cellW = (area.width + cols - 1) / cols;
+    const int cellH = (area.height + rows - 1) / rows;
+    std::vector<char> occupied(static_cast<size_t>(cols * rows), 0);
+    for (const cv::KeyPoint& kp : corners) {
+        const int c = (static_cast<int>(kp.pt.x) - area.x) / cellW;
+        const int r = (static_cast<int>(kp.pt.y) - area.y) / cellH;
+        occupied[static_cast<size_t>(r * cols + c)] = 1;
+    }
+    for (int r = 0; r < rows; ++r) {
+        for (int c = 0; c < cols; ++c) {
+            if (occupied[static_cast<size_t>(r * cols + c)]) continue;
+            cv::Rect cell(area.x + c * cellW, area.y + r * cellH, cellW, cellH);
+            cell &= area;
+            if (cell.empty()) continue;
+            fastInRect(image, cell, p.minThreshold, corners);
+        }
+    }
+    // Raster order makes the output independent of how cells were visited.
+    std::sort(corners.begin(), corners.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+        return a.pt.y < b.pt.y || (a.pt.y == b.pt.y && a.pt.x < b.pt.x);
+    });
+    return corners;
+}
+
+}  // namespace slam
