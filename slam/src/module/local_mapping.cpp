@@ -15,21 +15,67 @@ namespace slam {
 LocalMapping::LocalMapping(Map& map, const ScaleLevels& levels, LocalMappingParams params)
     : map_(map), levels_(levels), params_(params) {}
 
-LocalMappingStats LocalMapping::process(const KeyFramePtr& kf) {
+std::optional<BaJob> LocalMapping::process(const KeyFramePtr& kf, uint64_t applyAtFrame) {
     LocalMappingStats s;
     processNewKeyFrame(kf);
     s.culledPoints = cullRecentPoints(kf);
     s.newPoints = createNewPoints(kf);
     s.fusedPoints = searchInNeighbours(kf);
-    if (params_.localBundleAdjustment && map_.numKeyFrames() > 2) s.baOutliers = localBundleAdjustment(kf);
     if (params_.cullKeyFrames) s.culledKeyFrames = cullKeyFrames(kf);
     map_.purgeBad();
     totals_.newPoints += s.newPoints;
     totals_.culledPoints += s.culledPoints;
     totals_.fusedPoints += s.fusedPoints;
     totals_.culledKeyFrames += s.culledKeyFrames;
-    totals_.baOutliers += s.baOutliers;
-    return s;
+    if (!params_.localBundleAdjustment || map_.numKeyFrames() <= 2) return std::nullopt;
+    BaJob job = makeBaJob(kf);
+    job.applyAtFrame = applyAtFrame;
+    return job;
+}
+
+BaSolution solveBaJob(const BaJob& job) {
+    BaSolution sol;
+    sol.keyFrameId = job.keyFrameId;
+    sol.poses = job.poses;
+    sol.points = job.points;
+    const BAResult r = bundleAdjust(sol.poses, sol.points, job.observations, job.K, job.options);
+    sol.outlierObservation = r.outlierObservation;
+    return sol;
+}
+
+int LocalMapping::apply(const BaJob& job, const BaSolution& sol) {
+    const auto& kfs = map_.keyframes();
+    const auto& mps = map_.mapPoints();
+    int outliers = 0;
+    for (size_t k = 0; k < job.observations.size() && k < sol.outlierObservation.size(); ++k) {
+        if (!sol.outlierObservation[k]) continue;
+        const auto& o = job.observations[k];
+        auto kit = kfs.find(job.poseIds[static_cast<size_t>(o.pose)]);
+        auto mit = mps.find(job.pointIds[static_cast<size_t>(o.point)]);
+        if (kit == kfs.end() || mit == mps.end()) continue;
+        const KeyFramePtr& kf = kit->second;
+        const MapPointPtr mp = mit->second;
+        if (kf->isBad() || mp->isBad()) continue;
+        const int idx = mp->indexIn(*kf);
+        if (idx < 0) continue;
+        kf->eraseMapPoint(idx);
+        mp->eraseObservation(*kf);
+        ++outliers;
+    }
+    for (size_t i = 0; i < job.poses.size(); ++i) {
+        if (job.poses[i].fixed) continue;
+        auto kit = kfs.find(job.poseIds[i]);
+        if (kit != kfs.end() && !kit->second->isBad()) kit->second->setPose(sol.poses[i].Tcw);
+    }
+    for (size_t i = 0; i < job.points.size(); ++i) {
+        auto mit = mps.find(job.pointIds[i]);
+        if (mit == mps.end() || mit->second->isBad()) continue;
+        mit->second->setPosition(sol.points[i].Xw);
+        mit->second->updateNormalAndDepth(levels_);
+    }
+    totals_.baOutliers += outliers;
+    map_.purgeBad();
+    return outliers;
 }
 
 void LocalMapping::processNewKeyFrame(const KeyFramePtr& kf) {
@@ -168,7 +214,7 @@ int LocalMapping::searchInNeighbours(const KeyFramePtr& kf) {
     return fused;
 }
 
-int LocalMapping::localBundleAdjustment(const KeyFramePtr& kf) {
+BaJob LocalMapping::makeBaJob(const KeyFramePtr& kf) const {
     const uint64_t id = kf->id();
     std::vector<KeyFramePtr> local = {kf};
     kf->localBaForKf = id;
@@ -193,54 +239,32 @@ int LocalMapping::localBundleAdjustment(const KeyFramePtr& kf) {
             }
     std::sort(fixed.begin(), fixed.end(), [](const auto& a, const auto& b) { return a->id() < b->id(); });
 
-    std::vector<BAPose> poses;
+    BaJob job;
+    job.keyFrameId = id;
+    job.K = kf->camera().Keigen();
+    job.options.iterations = params_.baIterations;
+    job.options.refineIterations = params_.baRefineIterations;
     std::map<uint64_t, int> poseIndex;
-    for (const auto& k : local) {
-        poseIndex[k->id()] = static_cast<int>(poses.size());
-        poses.push_back({k->pose(), k->id() == 0});
-    }
-    for (const auto& k : fixed) {
-        poseIndex[k->id()] = static_cast<int>(poses.size());
-        poses.push_back({k->pose(), true});
-    }
-    std::vector<BAPoint> pts;
-    std::vector<BAObservation> obs;
-    struct ObsRef { MapPointPtr mp; KeyFramePtr kf; };
-    std::vector<ObsRef> refs;
+    auto addPose = [&](const KeyFramePtr& k, bool fixedPose) {
+        poseIndex[k->id()] = static_cast<int>(job.poses.size());
+        job.poses.push_back({k->pose(), fixedPose});
+        job.poseIds.push_back(k->id());
+    };
+    for (const auto& k : local) addPose(k, k->id() == 0);
+    for (const auto& k : fixed) addPose(k, true);
     for (const auto& mp : points) {
-        const int pi = static_cast<int>(pts.size());
-        pts.push_back({mp->position(), false});
+        const int pi = static_cast<int>(job.points.size());
+        job.points.push_back({mp->position(), false});
+        job.pointIds.push_back(mp->id());
         for (const auto& [kid, o] : mp->observations()) {
             auto it = poseIndex.find(kid);
             if (it == poseIndex.end()) continue;
             const auto& kp = o.keyframe->keysUn()[static_cast<size_t>(o.index)];
-            obs.push_back({it->second, pi, Eigen::Vector2d(kp.pt.x, kp.pt.y),
-                           static_cast<double>(levels_.invSigma2[static_cast<size_t>(kp.octave)])});
-            refs.push_back({mp, o.keyframe});
+            job.observations.push_back({it->second, pi, Eigen::Vector2d(kp.pt.x, kp.pt.y),
+                                        static_cast<double>(levels_.invSigma2[static_cast<size_t>(kp.octave)])});
         }
     }
-    BAOptions opt;
-    opt.iterations = params_.baIterations;
-    opt.refineIterations = params_.baRefineIterations;
-    const BAResult r = bundleAdjust(poses, pts, obs, kf->camera().Keigen(), opt);
-
-    int outliers = 0;
-    for (size_t k = 0; k < refs.size(); ++k) {
-        if (k >= r.outlierObservation.size() || !r.outlierObservation[k]) continue;
-        const auto& ref = refs[k];
-        if (ref.mp->isBad()) continue;
-        const int idx = ref.mp->indexIn(*ref.kf);
-        if (idx >= 0) ref.kf->eraseMapPoint(idx);
-        ref.mp->eraseObservation(*ref.kf);
-        ++outliers;
-    }
-    for (const auto& k : local) k->setPose(poses[static_cast<size_t>(poseIndex[k->id()])].Tcw);
-    for (size_t i = 0; i < points.size(); ++i) {
-        if (points[i]->isBad()) continue;
-        points[i]->setPosition(pts[i].Xw);
-        points[i]->updateNormalAndDepth(levels_);
-    }
-    return outliers;
+    return job;
 }
 
 int LocalMapping::cullKeyFrames(const KeyFramePtr& kf) {

@@ -21,9 +21,12 @@ SlamSystem::SlamSystem(const PinholeCamera& camera, SlamConfig config)
 
 SlamSystem::~SlamSystem() = default;
 
-FrameFeatures SlamSystem::features(const cv::Mat& gray, bool initialising) const {
+FrameFeatures SlamSystem::features(const cv::Mat& gray) const { return extract(gray, extractor_); }
+
+FrameFeatures SlamSystem::extract(const cv::Mat& gray, const OrbExtractor& extractor) const {
     FrameFeatures f;
-    (initialising ? initExtractor_ : extractor_).extract(gray, f.keys, f.descriptors);
+    f.image = gray;
+    extractor.extract(gray, f.keys, f.descriptors);
     std::vector<cv::Point2f> pts;
     pts.reserve(f.keys.size());
     for (const auto& kp : f.keys) pts.push_back(kp.pt);
@@ -33,7 +36,22 @@ FrameFeatures SlamSystem::features(const cv::Mat& gray, bool initialising) const
     return f;
 }
 
-FrameOutcome SlamSystem::processFrame(uint64_t frameId, double timestamp, FrameFeatures features) {
+kpn::Status SlamSystem::applyDue(uint64_t frameId, BaResultSource& results) {
+    while (!pending_.empty() && pending_.front()->applyAtFrame <= frameId) {
+        auto job = pending_.front();
+        auto sol = results.await(*job);
+        if (!sol) return sol.error();
+        mapping_.apply(*job, *sol);
+        pending_.pop_front();
+    }
+    return {};
+}
+
+kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double timestamp, FrameFeatures features,
+                                                   BaResultSource& results) {
+    if (auto s = applyDue(frameId, results); !s) return s.error();
+    if (tracking_.state() == TrackingState::NotInitialized && config_.initFeatureFactor > 1 && !features.image.empty())
+        features = extract(features.image, initExtractor_);
     auto frame = std::make_unique<Frame>(frameId, timestamp, camera_, levels_, std::move(features));
     TrackingResult r = tracking_.track(std::move(frame));
     FrameOutcome out;
@@ -43,9 +61,28 @@ FrameOutcome SlamSystem::processFrame(uint64_t frameId, double timestamp, FrameF
     out.inliers = r.inliers;
     out.mapReset = r.mapReset;
     out.newKeyFrames = static_cast<int>(r.newKeyFrames.size());
-    for (const auto& kf : r.newKeyFrames) mapping_.process(kf);
+    for (const auto& kf : r.newKeyFrames) {
+        auto job = mapping_.process(kf, frameId + static_cast<uint64_t>(std::max(0, config_.baLagFrames)));
+        if (!job) continue;
+        auto shared = std::make_shared<const BaJob>(std::move(*job));
+        pending_.push_back(shared);
+        out.baJobs.push_back(shared);
+    }
+    if (config_.baLagFrames == 0)
+        if (auto s = applyDue(frameId, results); !s) return s.error();
     return out;
 }
+
+FrameOutcome SlamSystem::processFrame(uint64_t frameId, double timestamp, FrameFeatures features) {
+    auto r = processFrame(frameId, timestamp, std::move(features), inline_);
+    return r ? std::move(*r) : FrameOutcome{};
+}
+
+kpn::Status SlamSystem::finish(BaResultSource& results) {
+    return applyDue(UINT64_MAX, results);
+}
+
+kpn::Status SlamSystem::finish() { return finish(inline_); }
 
 SE3 keyFramePose(const KeyFrame& kf) {
     // A culled keyframe keeps its pose relative to its parent at culling time.

@@ -26,6 +26,7 @@ struct FrameFeatures {
     std::vector<cv::KeyPoint> keys;    // as detected (distorted image)
     std::vector<cv::KeyPoint> keysUn;  // undistorted pixel coordinates
     cv::Mat descriptors;               // N x 32 CV_8U
+    cv::Mat image;                     // the gray image (shared, not copied)
 };
 
 class Frame {

@@ -9,9 +9,11 @@
 
 #include <cstdint>
 #include <list>
+#include <optional>
 #include <vector>
 
 #include "slam/data/map.h"
+#include "slam/optimize/bundle_adjustment.h"
 
 namespace slam {
 
@@ -28,6 +30,32 @@ struct LocalMappingParams {
     bool cullKeyFrames = true;
 };
 
+// A local bundle adjustment, copied out of the map at a defined point so it
+// can be solved on any thread (a LocalMapping replica) and applied back at a
+// defined later frame: the result is a pure function of the copy, which keeps
+// the whole run independent of where and when the solve happens.
+struct BaJob {
+    uint64_t keyFrameId = 0;
+    uint64_t applyAtFrame = 0;  // applied before tracking this frame
+    Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+    BAOptions options;
+    std::vector<BAPose> poses;
+    std::vector<BAPoint> points;
+    std::vector<BAObservation> observations;
+    std::vector<uint64_t> poseIds;   // keyframe id per pose
+    std::vector<uint64_t> pointIds;  // map point id per point
+};
+
+struct BaSolution {
+    uint64_t keyFrameId = 0;
+    std::vector<BAPose> poses;
+    std::vector<BAPoint> points;
+    std::vector<char> outlierObservation;
+};
+
+// Solves a job (thread-safe: touches nothing but its arguments).
+BaSolution solveBaJob(const BaJob& job);
+
 struct LocalMappingStats {
     int newPoints = 0;
     int culledPoints = 0;
@@ -40,7 +68,13 @@ class LocalMapping {
 public:
     LocalMapping(Map& map, const ScaleLevels& levels, LocalMappingParams params);
 
-    LocalMappingStats process(const KeyFramePtr& kf);
+    // The structural work for a new keyframe (association, covisibility,
+    // point culling, triangulation, fusion, keyframe culling); returns the
+    // local bundle adjustment to solve, if any.
+    std::optional<BaJob> process(const KeyFramePtr& kf, uint64_t applyAtFrame);
+    // Writes a solved adjustment back: poses and positions of what is still
+    // in the map, and removal of the outlier observations still present.
+    int apply(const BaJob& job, const BaSolution& solution);
 
     const LocalMappingStats& totals() const { return totals_; }
 
@@ -49,7 +83,7 @@ private:
     int cullRecentPoints(const KeyFramePtr& kf);
     int createNewPoints(const KeyFramePtr& kf);
     int searchInNeighbours(const KeyFramePtr& kf);
-    int localBundleAdjustment(const KeyFramePtr& kf);
+    BaJob makeBaJob(const KeyFramePtr& kf) const;
     int cullKeyFrames(const KeyFramePtr& kf);
 
     Map& map_;

@@ -8,6 +8,7 @@
 // sequential run bit for bit.
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -27,10 +28,29 @@ namespace slam {
 
 struct SlamConfig {
     OrbParams orb;
+    // Frames between building a local bundle adjustment and applying its
+    // result: the window in which mapping replicas solve it while tracking
+    // goes on. Part of the result's definition (same lag, same output).
+    int baLagFrames = 2;
     // Features for the two initialisation frames (ORB-SLAM2 doubles them).
     int initFeatureFactor = 2;
     TrackingParams tracking;
     LocalMappingParams mapping;
+};
+
+// Where the results of local bundle adjustments come from: solved inline by
+// the sequential baseline, or by LocalMapping replicas in the KPN network.
+class BaResultSource {
+public:
+    virtual ~BaResultSource() = default;
+    // Blocks until the job's solution exists; an error ends the run.
+    virtual kpn::Result<BaSolution> await(const BaJob& job) = 0;
+};
+
+// Solves each job on the calling thread when it is due.
+class InlineBaSolver final : public BaResultSource {
+public:
+    kpn::Result<BaSolution> await(const BaJob& job) override { return solveBaJob(job); }
 };
 
 struct FrameOutcome {
@@ -40,6 +60,8 @@ struct FrameOutcome {
     int newKeyFrames = 0;
     int inliers = 0;
     bool mapReset = false;
+    // Adjustments created by this frame's keyframes, to hand to a solver.
+    std::vector<std::shared_ptr<const BaJob>> baJobs;
 };
 
 class SlamSystem {
@@ -50,12 +72,19 @@ public:
     SlamSystem& operator=(const SlamSystem&) = delete;
 
     // Order-independent part: ORB extraction and undistortion. Thread-safe.
-    FrameFeatures features(const cv::Mat& gray, bool initialising) const;
-    // Whether the next frame would be used for initialisation (more features).
-    bool initialising() const { return tracking_.state() == TrackingState::NotInitialized; }
+    // (While initialising, the sequential part re-extracts the frame with
+    // more features itself, so this part never depends on tracking state.)
+    FrameFeatures features(const cv::Mat& gray) const;
 
-    // Sequential part, in frame order.
+    // Sequential part, in frame order: applies the adjustments due by this
+    // frame (awaiting them from `results`), tracks, maps new keyframes.
+    kpn::Result<FrameOutcome> processFrame(uint64_t frameId, double timestamp, FrameFeatures features,
+                                           BaResultSource& results);
+    // Convenience for single-threaded use: solves adjustments inline.
     FrameOutcome processFrame(uint64_t frameId, double timestamp, FrameFeatures features);
+    // Applies every adjustment still pending (end of the sequence).
+    kpn::Status finish(BaResultSource& results);
+    kpn::Status finish();
 
     // Every tracked frame's pose through its reference keyframe, so later map
     // corrections (bundle adjustment, loop closing) are reflected.
@@ -71,10 +100,16 @@ private:
     PinholeCamera camera_;
     SlamConfig config_;
     ScaleLevels levels_;
+    FrameFeatures extract(const cv::Mat& gray, const OrbExtractor& extractor) const;
+
     OrbExtractor extractor_, initExtractor_;
     Map map_;
     Tracking tracking_;
     LocalMapping mapping_;
+    std::deque<std::shared_ptr<const BaJob>> pending_;
+    InlineBaSolver inline_;
+
+    kpn::Status applyDue(uint64_t frameId, BaResultSource& results);
 };
 
 // The pose of a keyframe, following the spanning tree for culled ones.

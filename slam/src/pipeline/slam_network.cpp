@@ -1,0 +1,192 @@
+#include "slam/pipeline/slam_network.h"
+
+#include <stdexcept>
+
+#include "ba_mailbox.h"
+#include "kpn/port.h"
+#include "kpn/process.h"
+#include "kpn/process_registry.h"
+
+namespace slam {
+
+using FrameToken = std::unique_ptr<SourceFrame>;
+using TrackedToken = std::unique_ptr<FrameOutcome>;
+
+struct SlamNetwork::Shared {
+    BaMailbox mailbox;
+    FrameCallback onFrame;
+};
+
+namespace {
+
+class LoadImages final : public kpn::Process {
+public:
+    explicit LoadImages(FrameSource& source) : source_(source) {}
+    kpn::OutPort<FrameToken> out{*this, "out"};
+
+    void run() override {
+        while (auto next = source_.next()) {
+            if (!*next) throw std::runtime_error(next->error().message);
+            if (!out.write(std::make_unique<SourceFrame>(std::move(next->value())))) return;
+        }
+    }
+
+private:
+    FrameSource& source_;
+};
+
+class TrackingReplica final : public kpn::Process {
+public:
+    TrackingReplica(SlamSystem& system, BaResultSource& results) : system_(system), results_(results) {}
+    kpn::InPort<FrameToken> in{*this, "in"};
+    kpn::OutPort<TrackedToken> out{*this, "out"};
+    kpn::InPort<int64_t> ringIn{*this, "ring_in"};
+    kpn::OutPort<int64_t> ringOut{*this, "ring_out"};
+
+    void run() override {
+        for (int64_t k = replica();; k += replicas()) {
+            auto frame = in.read();
+            if (!frame) return;
+            // Order-independent part, overlapped across replicas.
+            FrameFeatures features = system_.features((*frame)->gray);
+            // Sequential part: wait for the predecessor's baton.
+            if (k > 0 && !ringIn.read()) return;
+            auto outcome = system_.processFrame((*frame)->index, (*frame)->timestamp, std::move(features), results_);
+            if (!outcome) throw std::runtime_error(outcome.error().message);
+            if (!ringOut.write(k)) return;
+            if (!out.write(std::make_unique<FrameOutcome>(std::move(*outcome)))) return;
+        }
+    }
+
+private:
+    SlamSystem& system_;
+    BaResultSource& results_;
+};
+
+class LocalMappingReplica final : public kpn::Process {
+public:
+    explicit LocalMappingReplica(BaMailbox& mailbox) : mailbox_(mailbox) {}
+    kpn::InPort<TrackedToken> in{*this, "in"};
+    kpn::OutPort<TrackedToken> out{*this, "out"};
+
+    void run() override {
+        // Whatever ends this loop, nobody may keep waiting for a solution.
+        struct CloseOnExit {
+            BaMailbox& m;
+            ~CloseOnExit() { m.close(); }
+        } guard{mailbox_};
+        while (auto t = in.read()) {
+            for (const auto& job : (*t)->baJobs) mailbox_.put(solveBaJob(*job));
+            if (!out.write(std::move(*t))) return;
+        }
+    }
+
+private:
+    BaMailbox& mailbox_;
+};
+
+class LoopClosing final : public kpn::Process {
+public:
+    explicit LoopClosing(const SlamNetwork::FrameCallback& onFrame) : onFrame_(onFrame) {}
+    kpn::InPort<TrackedToken> in{*this, "in"};
+
+    void run() override {
+        while (auto t = in.read())
+            if (onFrame_) onFrame_(**t);
+    }
+
+private:
+    const SlamNetwork::FrameCallback& onFrame_;
+};
+
+}  // namespace
+
+kpn::Status checkSlamTopology(const kpn::Topology& t) {
+    std::map<std::string, int> count;
+    for (const auto& p : t.processes) {
+        ++count[p.type];
+        if ((p.type == "load_images" || p.type == "loop_closing") && p.replicas != 1)
+            return p.mark.error("a " + p.type + " process cannot be replicated");
+    }
+    for (const char* type : {"load_images", "tracking", "local_mapping", "loop_closing"})
+        if (count[type] != 1)
+            return kpn::Error(t.file + ": the SLAM network needs exactly one process of type '" + type + "', found " +
+                              std::to_string(count[type]));
+    for (const auto& [type, n] : count)
+        if (type != "load_images" && type != "tracking" && type != "local_mapping" && type != "loop_closing")
+            return kpn::Error(t.file + ": unknown process type '" + type +
+                              "' (expected load_images, tracking, local_mapping, loop_closing)");
+    return {};
+}
+
+kpn::Result<kpn::Topology> loadSlamTopology(const std::string& path) {
+    auto t = kpn::loadTopology(path);
+    if (!t) return t.error();
+    if (auto s = checkSlamTopology(*t); !s) return s.error();
+    return t;
+}
+
+SlamNetwork::SlamNetwork(SlamSystem& system, kpn::Topology topology)
+    : system_(system), topology_(std::move(topology)), shared_(std::make_unique<Shared>()) {}
+
+SlamNetwork::~SlamNetwork() = default;
+
+kpn::Status SlamNetwork::run(FrameSource& source, FrameCallback onFrame) {
+    if (auto s = checkSlamTopology(topology_); !s) return s;
+    shared_ = std::make_unique<Shared>();
+    shared_->onFrame = std::move(onFrame);
+    Shared& sh = *shared_;
+    using Made = kpn::Result<std::unique_ptr<kpn::Process>>;
+    kpn::ProcessRegistry registry;
+    (void)registry.add("load_images", [&](const kpn::ProcessSpec&, int) -> Made {
+        return std::unique_ptr<kpn::Process>(std::make_unique<LoadImages>(source));
+    });
+    (void)registry.add(
+        "tracking",
+        [&](const kpn::ProcessSpec&, int) -> Made {
+            return std::unique_ptr<kpn::Process>(std::make_unique<TrackingReplica>(system_, sh.mailbox));
+        },
+        {.ringOut = "ring_out", .ringIn = "ring_in", .capacity = 1});
+    (void)registry.add("local_mapping", [&](const kpn::ProcessSpec&, int) -> Made {
+        return std::unique_ptr<kpn::Process>(std::make_unique<LocalMappingReplica>(sh.mailbox));
+    });
+    (void)registry.add("loop_closing", [&](const kpn::ProcessSpec&, int) -> Made {
+        return std::unique_ptr<kpn::Process>(std::make_unique<LoopClosing>(sh.onFrame));
+    });
+
+    kpn::Graph graph;
+    if (auto s = kpn::buildGraph(topology_, registry, graph); !s) return s;
+    if (auto s = graph.start(topology_.mapping(), topology_.policy); !s) return s;
+    {
+        std::lock_guard lock(graphMutex_);
+        graph_ = &graph;
+    }
+    kpn::Status result = graph.wait();
+    {
+        std::lock_guard lock(graphMutex_);
+        lastSnapshot_ = graph.snapshot();
+        graph_ = nullptr;
+    }
+    if (!result) return result;
+    // Adjustments due after the last frame: every replica has finished, so
+    // they are all in the mailbox.
+    return system_.finish(sh.mailbox);
+}
+
+kpn::GraphSnapshot SlamNetwork::snapshot() const {
+    std::lock_guard lock(graphMutex_);
+    return graph_ ? graph_->snapshot() : lastSnapshot_;
+}
+
+kpn::Status SlamNetwork::setMapping(const kpn::Mapping& mapping, kpn::CorePolicy policy) {
+    std::lock_guard lock(graphMutex_);
+    if (!graph_) return kpn::Error("the SLAM network is not running");
+    return graph_->setMapping(mapping, policy);
+}
+
+void SlamNetwork::cancel() {
+    std::lock_guard lock(graphMutex_);
+    if (graph_) graph_->cancel();
+}
+
+}  // namespace slam

@@ -1,0 +1,313 @@
+// slam-bench: one sequence through several execution modes back to back, in
+// one process, so the figures compare on the same machine state:
+//   sequential  every stage one after another on one core (the baseline)
+//   map1..3     the paper's KPN mappings (config/kpn/), folded onto the
+//               cores this machine has when it has fewer than 8
+//   FILE        any other network configuration given with --config
+// For each: frames/s, CPU ms per frame by stage, busy/blocked shares,
+// channel statistics, ATE, frames tracked, and whether the trajectory and
+// keyframes are identical to the baseline's.
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "kpn/log.h"
+#include "kpn/report.h"
+#include "slam/io/ate.h"
+#include "slam/io/sequence.h"
+#include "slam/pipeline/slam_network.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double cpuSeconds() {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+struct Options {
+    std::string sequence = "synthetic:room_loop";
+    std::vector<std::string> configs;
+    std::string configDir;
+    int features = 0;
+    bool paced = false;
+    bool fold = true;
+    size_t maxFrames = 0;
+};
+
+struct ModeResult {
+    std::string name;
+    double wall = 0, cpu = 0;
+    size_t frames = 0, trajectory = 0, keyframes = 0;
+    double ate = -1, coverage = 0;
+    bool identical = false, keyframesIdentical = false;
+    std::string error;
+    std::vector<std::pair<std::string, double>> stageMs;  // CPU ms per frame
+    kpn::Report report;
+    bool hasReport = false;
+};
+
+slam::Trajectory baselineTraj, baselineKfs;
+
+bool sameTrajectory(const slam::Trajectory& a, const slam::Trajectory& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+        if (a[i].timestamp != b[i].timestamp || a[i].Twc.matrix() != b[i].Twc.matrix()) return false;
+    return true;
+}
+
+void finishResult(ModeResult& r, const slam::SlamSystem& sys, const slam::Sequence& seq, size_t frames) {
+    r.frames = frames;
+    const auto traj = sys.trajectory();
+    const auto kfs = sys.keyFrameTrajectory();
+    r.trajectory = traj.size();
+    r.keyframes = kfs.size();
+    if (seq.groundTruth() && traj.size() >= 3) {
+        std::vector<double> times;
+        for (size_t i = 0; i < frames; ++i) times.push_back(seq.timestamp(i));
+        if (auto a = slam::computeAte(traj, *seq.groundTruth(), slam::AteOptions{}, times)) {
+            r.ate = a->rmse;
+            r.coverage = a->coverage;
+        }
+    }
+    if (r.name == "sequential") {
+        baselineTraj = traj;
+        baselineKfs = kfs;
+        r.identical = r.keyframesIdentical = true;
+    } else {
+        r.identical = sameTrajectory(traj, baselineTraj);
+        r.keyframesIdentical = sameTrajectory(kfs, baselineKfs);
+    }
+}
+
+// Times the inline solves so the baseline can report mapping's share.
+class TimedInlineSolver final : public slam::BaResultSource {
+public:
+    kpn::Result<slam::BaSolution> await(const slam::BaJob& job) override {
+        const auto t0 = Clock::now();
+        auto s = slam::solveBaJob(job);
+        seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+        return s;
+    }
+    double seconds = 0;
+};
+
+ModeResult runSequential(const slam::Sequence& seq, const slam::PinholeCamera& cam, const slam::SlamConfig& cfg,
+                         const Options& opt) {
+    ModeResult r;
+    r.name = "sequential";
+    // One core: the first this process may use.
+    cpu_set_t old;
+    CPU_ZERO(&old);
+    pthread_getaffinity_np(pthread_self(), sizeof(old), &old);
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &old)) {
+            cpu_set_t one;
+            CPU_ZERO(&one);
+            CPU_SET(c, &one);
+            pthread_setaffinity_np(pthread_self(), sizeof(one), &one);
+            break;
+        }
+    slam::SlamSystem sys(cam, cfg);
+    TimedInlineSolver solver;
+    auto source = slam::makeSequenceSource(seq, opt.paced, opt.maxFrames);
+    double featSec = 0, seqSec = 0, loadSec = 0;
+    size_t frames = 0;
+    const double cpu0 = cpuSeconds();
+    const auto t0 = Clock::now();
+    for (;;) {
+        const auto a = Clock::now();
+        auto next = source->next();
+        const auto b = Clock::now();
+        loadSec += std::chrono::duration<double>(b - a).count();
+        if (!next) break;
+        if (!*next) {
+            r.error = next->error().message;
+            break;
+        }
+        auto f = sys.features((*next)->gray);
+        const auto c = Clock::now();
+        featSec += std::chrono::duration<double>(c - b).count();
+        auto out = sys.processFrame((*next)->index, (*next)->timestamp, std::move(f), solver);
+        seqSec += std::chrono::duration<double>(Clock::now() - c).count();
+        if (!out) {
+            r.error = out.error().message;
+            break;
+        }
+        ++frames;
+    }
+    {
+        const auto c = Clock::now();
+        if (auto s = sys.finish(solver); !s) r.error = s.error().message;
+        seqSec += std::chrono::duration<double>(Clock::now() - c).count();
+    }
+    r.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    r.cpu = cpuSeconds() - cpu0;
+    pthread_setaffinity_np(pthread_self(), sizeof(old), &old);
+    const double n = frames ? static_cast<double>(frames) : 1.0;
+    r.stageMs = {{"LI", 1e3 * loadSec / n},
+                 {"T-extract", 1e3 * featSec / n},
+                 {"T-track+LM-structure", 1e3 * (seqSec - solver.seconds) / n},
+                 {"LM-BA", 1e3 * solver.seconds / n}};
+    finishResult(r, sys, seq, frames);
+    return r;
+}
+
+ModeResult runNetwork(const std::string& path, const slam::Sequence& seq, const slam::PinholeCamera& cam,
+                      const slam::SlamConfig& cfg, const Options& opt) {
+    ModeResult r;
+    auto topo = slam::loadSlamTopology(path);
+    r.name = std::filesystem::path(path).stem().string();
+    if (!topo) {
+        r.error = topo.error().message;
+        return r;
+    }
+    if (opt.fold) topo->policy = kpn::CorePolicy::Fold;
+    slam::SlamSystem sys(cam, cfg);
+    slam::SlamNetwork net(sys, *topo);
+    auto source = slam::makeSequenceSource(seq, opt.paced, opt.maxFrames);
+    size_t frames = 0;
+    const double cpu0 = cpuSeconds();
+    const auto t0 = Clock::now();
+    kpn::Status s = net.run(*source, [&](const slam::FrameOutcome&) { ++frames; });
+    r.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    r.cpu = cpuSeconds() - cpu0;
+    if (!s) r.error = s.error().message;
+    r.report = kpn::makeReport(net.snapshot());
+    r.hasReport = true;
+    const double n = frames ? static_cast<double>(frames) : 1.0;
+    std::map<std::string, double> byStage;
+    for (const auto& p : r.report.snapshot.processes) {
+        std::string stage = p.name.substr(0, p.name.find('#'));
+        byStage[stage] += 1e-6 * static_cast<double>(p.busyNs) / n;
+    }
+    for (const auto& [k, v] : byStage) r.stageMs.emplace_back(k, v);
+    finishResult(r, sys, seq, frames);
+    return r;
+}
+
+void print(const ModeResult& r, double baseFps) {
+    const double fps = r.wall > 0 ? static_cast<double>(r.frames) / r.wall : 0;
+    std::printf("\n== %s\n", r.name.c_str());
+    if (!r.error.empty()) std::printf("   ERROR: %s\n", r.error.c_str());
+    std::printf("   %zu frames in %.2f s: %.1f fps (x%.2f vs sequential), CPU %.1f ms/frame\n", r.frames, r.wall, fps,
+                baseFps > 0 ? fps / baseFps : 1.0, r.frames ? 1e3 * r.cpu / static_cast<double>(r.frames) : 0.0);
+    std::printf("   tracked %zu/%zu, keyframes %zu, ATE %s, identical to sequential: trajectory %s, keyframes %s\n",
+                r.trajectory, r.frames, r.keyframes,
+                r.ate >= 0 ? (std::to_string(r.ate).substr(0, 6) + " m").c_str() : "n/a", r.identical ? "yes" : "NO",
+                r.keyframesIdentical ? "yes" : "NO");
+    std::printf("   CPU ms per frame by stage:");
+    for (const auto& [k, v] : r.stageMs) std::printf("  %s %.2f", k.c_str(), v);
+    std::printf("\n");
+    if (!r.hasReport) return;
+    std::printf("   %-16s %8s %8s\n", "process", "busy", "blocked");
+    for (const auto& p : r.report.processes)
+        std::printf("   %-16s %7.1f%% %7.1f%%\n", p.name.c_str(), 100 * p.busyShare, 100 * p.blockedShare);
+    std::printf("   %-34s %4s %7s %5s %9s %9s\n", "channel", "cap", "tokens", "high", "w-blocked", "r-blocked");
+    for (size_t i = 0; i < r.report.channels.size(); ++i) {
+        const auto& c = r.report.snapshot.channels[i];
+        const auto& sh = r.report.channels[i];
+        std::printf("   %-34s %4zu %7llu %5zu %8.1f%% %8.1f%%\n", c.name.c_str(), c.capacity,
+                    static_cast<unsigned long long>(c.tokens), c.highWater, 100 * sh.writerBlockedShare,
+                    100 * sh.readerBlockedShare);
+    }
+    std::printf("   bottleneck: %s (%s)\n", r.report.bottleneck.c_str(), r.report.reason.c_str());
+}
+
+int usage(const char* msg) {
+    if (msg) std::fprintf(stderr, "slam-bench: %s\n", msg);
+    std::fprintf(stderr,
+                 "usage: slam-bench [SEQUENCE] [--config FILE]... [--config-dir DIR] [--features N]\n"
+                 "                  [--paced] [--strict] [--max-frames N]\n"
+                 "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n");
+    return msg ? 2 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options opt;
+    const char* envDir = std::getenv("KPNSLAM_CONFIG_DIR");
+    opt.configDir = envDir ? envDir : KPNSLAM_CONFIG_DIR_DEFAULT;
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        auto val = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+        if (a == "-h" || a == "--help") return usage(nullptr);
+        if (a == "--config") {
+            const char* v = val();
+            if (!v) return usage("--config needs a file");
+            opt.configs.push_back(v);
+        } else if (a == "--config-dir") {
+            const char* v = val();
+            if (!v) return usage("--config-dir needs a folder");
+            opt.configDir = v;
+        } else if (a == "--features") {
+            const char* v = val();
+            if (!v || std::atoi(v) < 100) return usage("--features needs a number >= 100");
+            opt.features = std::atoi(v);
+        } else if (a == "--max-frames") {
+            const char* v = val();
+            if (!v || std::atol(v) <= 0) return usage("--max-frames needs a positive number");
+            opt.maxFrames = static_cast<size_t>(std::atol(v));
+        } else if (a == "--paced") {
+            opt.paced = true;
+        } else if (a == "--strict") {
+            opt.fold = false;
+        } else if (!a.empty() && a[0] == '-') {
+            return usage(("unknown option " + a).c_str());
+        } else {
+            opt.sequence = a;
+        }
+    }
+    kpn::log::setLevel(kpn::log::Level::Warning);
+    auto seq = slam::openSequence(opt.sequence);
+    if (!seq) {
+        std::fprintf(stderr, "slam-bench: %s\n", seq.error().message.c_str());
+        return 2;
+    }
+    auto cam = slam::PinholeCamera::create((*seq)->camera());
+    if (!cam) {
+        std::fprintf(stderr, "slam-bench: %s: %s\n", opt.sequence.c_str(), cam.error().message.c_str());
+        return 2;
+    }
+    slam::SlamConfig cfg;
+    if (opt.features) cfg.orb.nFeatures = opt.features;
+    cfg.tracking.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround((*seq)->camera().fps)));
+
+    auto cpus = kpn::CpuInfo::current();
+    std::printf("slam-bench: %s, %zu frames, %s, %d features; %zu cores allowed here%s\n", (*seq)->name().c_str(),
+                opt.maxFrames ? std::min(opt.maxFrames, (*seq)->size()) : (*seq)->size(),
+                opt.paced ? "paced at camera rate" : "unpaced", cfg.orb.nFeatures, cpus ? cpus->allowed.size() : 0,
+                opt.fold ? " (8-core mappings folded: core c -> allowed[c mod n])" : "");
+    std::vector<ModeResult> results;
+    results.push_back(runSequential(**seq, *cam, cfg, opt));
+    std::vector<std::string> configs;
+    for (const char* m : {"map1", "map2", "map3"}) configs.push_back(opt.configDir + "/kpn/" + m + ".yaml");
+    for (const auto& c : opt.configs) configs.push_back(c);
+    for (const auto& c : configs) results.push_back(runNetwork(c, **seq, *cam, cfg, opt));
+    const double baseFps = results[0].wall > 0 ? static_cast<double>(results[0].frames) / results[0].wall : 0;
+    bool allIdentical = true;
+    for (const auto& r : results) {
+        print(r, baseFps);
+        allIdentical = allIdentical && r.identical && r.keyframesIdentical && r.error.empty();
+    }
+    std::printf("\n%-12s %8s %7s %9s %8s %9s %10s\n", "mode", "fps", "ratio", "CPU ms/f", "ATE m", "tracked", "identical");
+    for (const auto& r : results) {
+        const double fps = r.wall > 0 ? static_cast<double>(r.frames) / r.wall : 0;
+        std::printf("%-12s %8.1f %7.2f %9.1f %8.4f %5zu/%-4zu %10s\n", r.name.c_str(), fps, baseFps > 0 ? fps / baseFps : 0,
+                    r.frames ? 1e3 * r.cpu / static_cast<double>(r.frames) : 0.0, r.ate, r.trajectory, r.frames,
+                    r.identical && r.keyframesIdentical ? "yes" : "NO");
+    }
+    return allIdentical ? 0 : 1;
+}

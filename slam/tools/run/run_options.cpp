@@ -1,0 +1,83 @@
+#include "run_options.h"
+
+#include <cstdlib>
+#include <string_view>
+
+namespace slam::run {
+
+const char* runUsage() {
+    return "usage: slam-run [SEQUENCE] [options]\n"
+           "  SEQUENCE            EuRoC/ASL or KITTI folder, or synthetic:<scene>[?seed=N]\n"
+           "                      (default synthetic:room_loop, rendered on the fly)\n"
+           "  --settings FILE     ORB-SLAM2 YAML settings (camera and ORBextractor.*)\n"
+           "  --features N        ORB features per frame (overrides the settings)\n"
+           "  --paced             feed frames at the camera rate (default: as fast as possible)\n"
+           "  --out DIR           output folder (default out/<sequence>)\n"
+           "  --max-frames N      stop after N frames\n"
+           "  --seed N            RANSAC seed (default 0)\n"
+           "  --no-plot           do not draw the trajectory image\n"
+           "  --quiet             no progress bar\n";
+}
+
+kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
+    RunOptions o;
+    bool positional = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string_view a = argv[i];
+        auto value = [&](const char* name) -> kpn::Result<std::string> {
+            if (i + 1 >= argc) return kpn::Error(std::string("option ") + name + " needs a value");
+            return std::string(argv[++i]);
+        };
+        auto number = [&](const char* name) -> kpn::Result<long long> {
+            auto v = value(name);
+            if (!v) return v.error();
+            char* end = nullptr;
+            const long long n = std::strtoll(v->c_str(), &end, 10);
+            if (end == v->c_str() || *end != '\0' || n < 0)
+                return kpn::Error(std::string("option ") + name + ": expected a non-negative integer, got '" + *v + "'");
+            return n;
+        };
+        if (a == "-h" || a == "--help") {
+            o.help = true;
+        } else if (a == "--settings") {
+            auto v = value("--settings");
+            if (!v) return v.error();
+            o.settings = *v;
+        } else if (a == "--features") {
+            auto n = number("--features");
+            if (!n) return n.error();
+            if (*n < 100) return kpn::Error("option --features: expected at least 100");
+            o.features = static_cast<int>(*n);
+        } else if (a == "--paced") {
+            o.paced = true;
+        } else if (a == "--unpaced") {
+            o.paced = false;
+        } else if (a == "--out") {
+            auto v = value("--out");
+            if (!v) return v.error();
+            o.outDir = *v;
+        } else if (a == "--max-frames") {
+            auto n = number("--max-frames");
+            if (!n) return n.error();
+            o.maxFrames = static_cast<long>(*n);
+        } else if (a == "--seed") {
+            auto n = number("--seed");
+            if (!n) return n.error();
+            o.seed = static_cast<unsigned long long>(*n);
+        } else if (a == "--no-plot") {
+            o.plot = false;
+        } else if (a == "--quiet") {
+            o.progress = false;
+        } else if (!a.empty() && a[0] == '-') {
+            return kpn::Error("unknown option '" + std::string(a) + "'");
+        } else if (!positional) {
+            o.sequence = std::string(a);
+            positional = true;
+        } else {
+            return kpn::Error("unexpected argument '" + std::string(a) + "'");
+        }
+    }
+    return o;
+}
+
+}  // namespace slam::run

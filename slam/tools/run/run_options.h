@@ -1,0 +1,27 @@
+#pragma once
+// Command line of slam-run, parsed once into a plain struct.
+
+#include <optional>
+#include <string>
+
+#include "kpn/result.h"
+
+namespace slam::run {
+
+struct RunOptions {
+    std::string sequence = "synthetic:room_loop";
+    std::optional<std::string> settings;  // ORB-SLAM2 YAML settings file
+    std::optional<int> features;          // overrides ORBextractor.nFeatures
+    bool paced = false;                   // feed frames at the camera rate
+    std::string outDir;                   // default: out/<sequence name>
+    bool plot = true;
+    bool progress = true;
+    long maxFrames = -1;
+    unsigned long long seed = 0;
+    bool help = false;
+};
+
+kpn::Result<RunOptions> parseRunOptions(int argc, char** argv);
+const char* runUsage();
+
+}  // namespace slam::run
