@@ -20,6 +20,9 @@ target_include_directories(kpn PUBLIC
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kpn PUBLIC Threads::Threads PRIVATE yaml-cpp kpnslam::warnings)
 
+find_package(nlohmann_json 3 REQUIRED)
+add_subdirectory(demo)
+
 if(KPNSLAM_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
     add_subdirectory(bench)
 endif()

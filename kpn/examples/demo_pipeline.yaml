@@ -9,8 +9,8 @@ processes:
     type: checksum
     replicas: 3
     fan: {capacity: 2, wait: blocking}
-    params: {rounds: 4}
-  - {name: sink, type: verify}
+    params: {rounds: 16}
+  - {name: sink, type: collect}
 channels:
   - {from: source.out, to: work.in, capacity: 8}
   - {from: work.out, to: sink.in, capacity: 8}

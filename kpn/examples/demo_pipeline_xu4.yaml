@@ -11,8 +11,8 @@ processes:
     type: checksum
     replicas: 3
     cores: [[5], [6], [7]]
-    params: {rounds: 4}
-  - {name: sink, type: verify, cores: [0]}
+    params: {rounds: 16}
+  - {name: sink, type: collect, cores: [0]}
 channels:
   - {from: source.out, to: work.in, capacity: 8, wait: spin}
   - {from: work.out, to: sink.in, capacity: 8}

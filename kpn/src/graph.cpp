@@ -353,6 +353,8 @@ GraphSnapshot Graph::snapshot() const {
     for (const auto& n : nodes_) {
         ProcessStats p;
         p.name = n->process->name();
+        p.group = n->group;
+        p.helper = n->helper;
         {
             std::lock_guard lock(n->pinMutex);
             p.cores = n->cores;

@@ -33,28 +33,52 @@ Report makeReport(const GraphSnapshot& snapshot) {
         r.reason = "the graph has no process";
         return r;
     }
-    auto top = std::max_element(r.processes.begin(), r.processes.end(),
-                                [](const ProcessShare& a, const ProcessShare& b) {
-                                    return a.busyShare < b.busyShare;
-                                });
+    // Candidates: plain processes and replicated groups.
+    struct Unit {
+        std::string name;
+        double busySum = 0.0;
+        int replicas = 0;
+        double busy() const { return replicas ? busySum / replicas : 0.0; }
+    };
+    std::vector<Unit> units;
+    auto unitOf = [&](const ProcessStats& p) { return p.group.empty() ? p.name : p.group; };
+    for (std::size_t i = 0; i < snapshot.processes.size(); ++i) {
+        const ProcessStats& p = snapshot.processes[i];
+        const std::string name = unitOf(p);
+        auto u = std::find_if(units.begin(), units.end(), [&](const Unit& x) { return x.name == name; });
+        if (u == units.end()) u = units.insert(units.end(), Unit{name});
+        if (p.helper) continue;
+        u->busySum += r.processes[i].busyShare;
+        ++u->replicas;
+    }
+    auto top = std::max_element(units.begin(), units.end(),
+                                [](const Unit& a, const Unit& b) { return a.busy() < b.busy(); });
     r.bottleneck = top->name;
-    r.bottleneckBusyShare = top->busyShare;
+    r.bottleneckBusyShare = top->busy();
 
+    auto inUnit = [&](const std::string& process) {
+        for (const ProcessStats& p : snapshot.processes) {
+            if (p.name == process) return unitOf(p) == top->name;
+        }
+        return false;
+    };
     // The paper's FIFO criterion: upstream waits on full to feed it and
     // downstream waits on empty for its output.
     std::ostringstream why;
-    why << top->name << " has the highest busy share (" << percent(top->busyShare) << ")";
+    why << top->name << " has the highest busy share (" << percent(top->busy()) << ")";
     bool evidence = true;
     int sides = 0;
     for (std::size_t i = 0; i < snapshot.channels.size(); ++i) {
         const ChannelStats& c = snapshot.channels[i];
         const ChannelShare& cs = r.channels[i];
-        if (c.readerProcess == top->name) {
+        const bool readerIn = inUnit(c.readerProcess);
+        const bool writerIn = inUnit(c.writerProcess);
+        if (readerIn && !writerIn) {
             ++sides;
             why << "; writer of " << c.name << " blocked on full " << percent(cs.writerBlockedShare);
             evidence = evidence && cs.writerBlockedShare >= kBlockedEvidenceShare;
         }
-        if (c.writerProcess == top->name) {
+        if (writerIn && !readerIn) {
             ++sides;
             why << "; reader of " << c.name << " blocked on empty " << percent(cs.readerBlockedShare);
             evidence = evidence && cs.readerBlockedShare >= kBlockedEvidenceShare;

@@ -110,11 +110,31 @@ TEST(Monitoring, CountersAndBottleneck) {
     EXPECT_EQ(j["snapshot"]["processes"][1]["name"], "slow");
 }
 
+TEST(Monitoring, ReplicatedGroupIsOneCandidate) {
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(60)));
+    ASSERT_TRUE(g.addReplicated("slow", 2, [](int) { return std::make_unique<Slow>(); }));
+    ASSERT_TRUE(g.add("sink", std::make_unique<Sink>()));
+    ASSERT_TRUE(g.connect("src.out", "slow.in", {.capacity = 4}));
+    ASSERT_TRUE(g.connect("slow.out", "sink.in", {.capacity = 4}));
+    ASSERT_TRUE(g.start());
+    ASSERT_TRUE(g.wait());
+    const Report r = makeReport(g.snapshot());
+    EXPECT_EQ(r.bottleneck, "slow");
+    EXPECT_TRUE(r.fifoEvidence) << r.reason;
+    // Only the channels crossing the group boundary are evidence.
+    EXPECT_NE(r.reason.find("writer of src.out->slow#split.in.in blocked on full"), std::string::npos)
+        << r.reason;
+    EXPECT_EQ(r.reason.find("slow#0.in"), std::string::npos) << r.reason;
+    EXPECT_EQ(process(r.snapshot, "slow#1").group, "slow");
+    EXPECT_TRUE(process(r.snapshot, "slow#merge.out").helper);
+}
+
 TEST(Monitoring, ReportWithoutEvidence) {
     GraphSnapshot s;
     s.elapsedNs = 1000;
-    s.processes.push_back({"a", {}, ProcessState::Finished, 1000, 900, 100});
-    s.processes.push_back({"b", {}, ProcessState::Finished, 1000, 200, 800});
+    s.processes.push_back({"a", "", false, {}, ProcessState::Finished, 1000, 900, 100});
+    s.processes.push_back({"b", "", false, {}, ProcessState::Finished, 1000, 200, 800});
     ChannelStats c;
     c.name = "a.out->b.in";
     c.writerProcess = "a";

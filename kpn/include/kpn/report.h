@@ -1,10 +1,13 @@
 #pragma once
 // The monitoring report: shares of time per process and channel, and the
-// bottleneck named the way the paper found it. The bottleneck is the process
-// with the highest busy share; the report also says whether the FIFO evidence
-// agrees: the writers of its input channels are mostly blocked on full
-// (upstream waits for it) and the readers of its output channels mostly
-// blocked on empty (downstream waits for it).
+// bottleneck named the way the paper found it. Candidates are the plain
+// processes and the replicated groups (a group's busy share is the mean of
+// its replicas'); the bottleneck is the candidate with the highest busy
+// share, and the report says whether the FIFO evidence agrees: the writers
+// of the channels into it are mostly blocked on full (upstream waits for it)
+// and the readers of the channels out of it mostly blocked on empty
+// (downstream waits for it). Channels inside a group (fan-out, ring) are not
+// evidence.
 // Pure functions over plain structs; thread-compatible. report_json.h turns
 // a Report into JSON.
 
@@ -31,7 +34,7 @@ struct Report {
     GraphSnapshot snapshot;
     std::vector<ProcessShare> processes;
     std::vector<ChannelShare> channels;
-    std::string bottleneck;        // "" when the graph has no process
+    std::string bottleneck;        // a process or group name; "" when the graph has no process
     double bottleneckBusyShare = 0.0;
     bool fifoEvidence = false;     // the FIFO criterion holds for the bottleneck
     std::string reason;            // one sentence explaining the verdict

@@ -29,8 +29,10 @@ inline void to_json(nlohmann::json& j, const ChannelStats& c) {
 }
 
 inline void to_json(nlohmann::json& j, const ProcessStats& p) {
-    j = nlohmann::json{{"name", p.name},       {"cores", p.cores},         {"state", toString(p.state)},
-                       {"elapsed_ns", p.elapsedNs}, {"blocked_ns", p.blockedNs}, {"busy_ns", p.busyNs}};
+    j = nlohmann::json{{"name", p.name},           {"group", p.group},
+                       {"helper", p.helper},       {"cores", p.cores},
+                       {"state", toString(p.state)}, {"elapsed_ns", p.elapsedNs},
+                       {"blocked_ns", p.blockedNs}, {"busy_ns", p.busyNs}};
 }
 
 inline void to_json(nlohmann::json& j, const GraphSnapshot& s) {
