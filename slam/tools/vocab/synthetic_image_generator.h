@@ -1,0 +1,30 @@
+#pragma once
+// Procedural training images for the shipped vocabulary: gradients, filled
+// rectangles, polygons, ellipses, blurred blobs, lines, checkerboards and
+// glyphs over noise, then a random perspective warp. Owning every pixel
+// means the shipped vocabulary carries no third-party image licence.
+// Deterministic for a seed (own PRNG, OpenCV's deterministic drawing).
+// Reentrant; instances are immutable.
+
+#include <cstdint>
+
+#include <opencv2/core.hpp>
+
+namespace slam::tools {
+
+class SyntheticImageGenerator {
+public:
+    SyntheticImageGenerator(int width, int height);
+
+    // One 8-bit grey image; different seeds give unrelated images.
+    cv::Mat generate(std::uint64_t seed) const;
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+
+private:
+    int width_;
+    int height_;
+};
+
+}  // namespace slam::tools
