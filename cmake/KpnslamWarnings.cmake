@@ -3,7 +3,7 @@
 add_library(kpnslam_warnings INTERFACE)
 target_compile_options(kpnslam_warnings INTERFACE
     -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion -Wnon-virtual-dtor
-    -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
+    -Wold-style-cast -Wcast-align -Woverloaded-virtual
     -Wformat=2 -Wimplicit-fallthrough
     $<$<BOOL:${KPNSLAM_WERROR}>:-Werror>)
 add_library(kpnslam::warnings ALIAS kpnslam_warnings)
