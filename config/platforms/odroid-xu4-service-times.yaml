@@ -1,0 +1,24 @@
+# Per-process service times of the SLAM pipeline on the ODROID-XU4, the input
+# `slam-bench` (issue #5) will measure (format version 1, docs/dse.md).
+#
+# DERIVED FROM THE PAPER'S FIGURES, NOT MEASURED: slam-bench does not exist yet.
+#  - T: map1 runs every process on its own A15 core at 2.0 GHz and reaches
+#    7.1 fps, so its bottleneck, tracking, costs 1000 / 7.1 = 140.8 ms.
+#  - LI: stock ORB-SLAM2 extracts features in the tracking thread and reaches
+#    4.9 fps, so LI + T = 1000 / 4.9 = 204.1 ms and LI = 63.3 ms.
+#  - LM, LC, keyframe_ratio: the paper gives no per-stage figure; these are
+#    plausible starting values (ORB-SLAM2 inserts a keyframe every few frames
+#    on EuRoC) and LM is a calibration parameter in odroid-xu4-dse.yaml.
+# Replace this file with slam-bench's output once it exists.
+version: 1
+source: derived-from-paper
+reference:
+  machine: "odroid-xu4 Cortex-A15 @ 2.0 GHz (derived from the paper's map1 and stock figures)"
+  capacity: 1024
+  freq_mhz: 2000
+keyframe_ratio: 0.2
+processes:
+  LI: {ms_per_frame: 63.3}
+  T:  {ms_per_frame: 140.8}
+  LM: {ms_per_keyframe: 400.0}
+  LC: {ms_per_keyframe: 60.0}

@@ -1,0 +1,21 @@
+// slam-dse: design-space exploration of the SLAM's mappings and frequencies
+// (docs/dse.md). Tables go to stdout; diagnostics to stderr through kpn::log.
+
+#include <cstdio>
+
+#include "dse/cli_options.h"
+#include "dse/measure_command.h"
+#include "dse/predict_command.h"
+#include "kpn/log.h"
+
+int main(int argc, char** argv) {
+    auto options = dse::parseCli(argc, argv);
+    if (!options) {
+        KPN_LOG_ERROR("slam-dse") << options.error().message;
+        std::fprintf(stderr, "%s", dse::cliUsage());
+        return 2;
+    }
+    if (options->command == "predict") return dse::runPredict(*options);
+    if (options->command == "analyze") return dse::runAnalyze(*options);
+    return dse::runMeasure(*options);
+}

@@ -1,0 +1,44 @@
+#pragma once
+// Profile format v1 (config/profiles/xu4.yaml, docs/profiles.md): the
+// operating points slamd's governor chooses among. slam-dse writes files of
+// exactly this shape and reads them back. The reader here is slam-dse's own
+// parser of v1; slamd has its loader in daemon/src/. Plain value types.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "dse/platform_model.h"
+#include "kpn/result.h"
+
+namespace dse {
+
+struct Profile {
+    std::string name;
+    std::string mapping;
+    std::map<std::string, long long> freqKhz;  // cluster -> kHz
+    double expectedFps = 0.0;
+    double expectedPowerW = 0.0;
+};
+
+struct ProfileClusterInfo {
+    std::vector<int> cpus;
+    std::string cpufreqPolicy;
+};
+
+struct ProfileSet {
+    std::string platform;
+    std::map<std::string, ProfileClusterInfo> clusters;
+    std::vector<Profile> profiles;
+};
+
+// The text of a v1 file; `comment` lines go on top, each prefixed "# ".
+std::string formatProfiles(const ProfileSet& set, const std::string& comment);
+kpn::Status writeProfiles(const std::string& path, const ProfileSet& set,
+                          const std::string& comment);
+kpn::Result<ProfileSet> loadProfiles(const std::string& path);
+
+// The platform section of a profile file from a platform model.
+ProfileSet profileSetFor(const PlatformModel& platform);
+
+}  // namespace dse
