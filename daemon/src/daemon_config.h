@@ -1,0 +1,71 @@
+#pragma once
+// slamd's configuration, parsed once into plain structs with defaults
+// (config/slamd.conf lists every default as a commented line). Each module
+// gets only its own section. Unknown keys and out-of-range values are errors
+// naming the file, line and key.
+
+#include <string>
+#include <vector>
+
+#include "battery_model.h"
+#include "governor.h"
+#include "ini_file.h"
+#include "kpn/result.h"
+#include "libcamera_source.h"
+#include "policy_applier.h"
+#include "replay_source.h"
+#include "v4l2_source.h"
+
+namespace slamd {
+
+struct DaemonSection {
+    std::string backend = "null";  // "null": PassthroughBackend (no SLAM)
+    double passthroughWorkMs = 0.0;
+    std::string stateDir = "/var/lib/slam";
+    std::string mapFile = "map.json";
+    std::string trajectoryFile = "trajectory.txt";
+    int tickMs = 1000;
+    std::string logLevel = "info";
+    bool exitAtEnd = true;  // a replay that ends stops the daemon (as SIGTERM)
+};
+
+struct ProfilesSection {
+    std::string file = "/etc/kpnslam/profiles/xu4.yaml";
+    std::string kpnDir = "/etc/kpnslam/kpn";
+    std::string initial;  // empty: the fastest
+    bool foldCpus = false;
+};
+
+struct BatterySection {
+    std::string source = "model";  // "model" or "sysfs"
+    std::string sysfsRoot = "/sys";
+    std::string supply = "BAT0";
+    BatteryModelConfig model;
+};
+
+struct ControlSection {
+    std::string socket = "/run/slam/slamd.sock";
+    std::string group = "slam";
+    int maxClients = 128;
+    int socketMode = 0666;
+};
+
+struct DaemonConfig {
+    std::string source = "v4l2";  // "v4l2", "libcamera", "replay"
+    DaemonSection daemon;
+    V4l2Config v4l2;
+    LibcameraConfig libcamera;
+    ReplayConfig replay;
+    std::string replayPath;
+    ProfilesSection profiles;
+    GovernorConfig governor;
+    bool governorManual = false;
+    BatterySection battery;
+    PolicyConfig policy;
+    ControlSection control;
+};
+
+// Reads every section of `ini` (overrides already applied) into a config.
+kpn::Result<DaemonConfig> parseDaemonConfig(IniFile& ini);
+
+}  // namespace slamd

@@ -1,0 +1,182 @@
+#include "manager.h"
+
+#include <sched.h>
+
+#include <filesystem>
+
+#include "kpn/log.h"
+
+namespace slamd {
+
+namespace {
+
+std::vector<int> allowedCpus() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    std::vector<int> cpus;
+    if (sched_getaffinity(0, sizeof set, &set) == 0)
+        for (int c = 0; c < CPU_SETSIZE; ++c)
+            if (CPU_ISSET(c, &set)) cpus.push_back(c);
+    return cpus;
+}
+
+}  // namespace
+
+Manager::Manager(DaemonConfig config, ProfileSet profiles, std::unique_ptr<SlamBackend> backend,
+                 std::unique_ptr<FrameSource> source, std::unique_ptr<BatterySource> battery, Clock clock)
+    : config_(std::move(config)),
+      profiles_(std::move(profiles)),
+      backend_(std::move(backend)),
+      source_(std::move(source)),
+      battery_(std::move(battery)),
+      clock_(std::move(clock)) {}
+
+Manager::~Manager() {
+    if (!stopped_) (void)shutdown();
+}
+
+kpn::Status Manager::start() {
+    startS_ = clock_();
+    const std::vector<int> allowed = allowedCpus();
+    for (const auto& p : profiles_.profiles) {
+        if (mappings_.count(p.mapping)) continue;
+        auto m = loadMapping(config_.profiles.kpnDir, p.mapping);
+        if (!m) return kpn::Error(m.error()).context("profile " + p.name);
+        mappings_[p.mapping] = config_.profiles.foldCpus ? foldMapping(*m, allowed) : *m;
+    }
+    int initial = profiles_.bySpeed().front();
+    if (!config_.profiles.initial.empty()) {
+        initial = profiles_.find(config_.profiles.initial);
+        if (initial < 0)
+            return kpn::Error("profiles.initial: no profile named '" + config_.profiles.initial + "' in " +
+                              profiles_.source);
+    }
+    applier_ = std::make_unique<PolicyApplier>(config_.policy, profiles_.clusters);
+    const Profile& p = profiles_.profiles[static_cast<std::size_t>(initial)];
+    if (auto st = backend_->start(mappings_.at(p.mapping)); !st) return kpn::Error(st.error()).context("backend");
+    // The threads exist now; pin them and set the clocks.
+    if (auto st = applier_->apply(p, mappings_.at(p.mapping),
+                                  [this](const Mapping& m) { return backend_->setAffinity(m); });
+        !st)
+        return st;
+    applied_ = initial;
+    battery_->setLoadPower(p.expectedPowerW, startS_);
+    governor_ = std::make_unique<Governor>(profiles_, config_.governor, initial, startS_);
+    if (config_.governorManual) (void)governor_->setManual(p.name, "configuration", startS_);
+    pump_ = std::make_unique<FramePump>(*source_, *backend_);
+    if (auto st = pump_->start(); !st) return kpn::Error(st.error()).context("capture");
+    KPN_LOG_INFO("manager") << "running: " << source_->describe() << " -> " << backend_->name() << ", profile "
+                            << p.name << ", battery " << battery_->describe();
+    return {};
+}
+
+kpn::Status Manager::applyProfile(int index) {
+    const Profile& p = profiles_.profiles[static_cast<std::size_t>(index)];
+    const Mapping& target = mappings_.at(p.mapping);
+    const Mapping& current = mappings_.at(profiles_.profiles[static_cast<std::size_t>(applied_)].mapping);
+    const bool repin = target.sameTopology(current);
+    auto pin = [this, repin](const Mapping& m) { return repin ? backend_->setAffinity(m) : backend_->reconfigure(m); };
+    auto st = applier_->apply(p, target, pin);
+    if (st) {
+        applied_ = index;
+        lastPolicyError_.clear();
+        battery_->setLoadPower(p.expectedPowerW, clock_());
+        return st;
+    }
+    lastPolicyError_ = st.error().message;
+    // Put the last good profile back, so a half-applied one does not linger.
+    const Profile& good = profiles_.profiles[static_cast<std::size_t>(applied_)];
+    if (auto back = applier_->apply(good, current, [this, repin](const Mapping& m) {
+            return repin ? backend_->setAffinity(m) : backend_->reconfigure(m);
+        });
+        !back)
+        KPN_LOG_ERROR("manager") << "restoring profile " << good.name << " failed too: " << back.error().message;
+    return st;
+}
+
+void Manager::applyDecision(const GovernorDecision& d) {
+    if (!d.changed) return;
+    KPN_LOG_INFO("governor") << d.reason;
+    if (auto st = applyProfile(d.profile); !st) governor_->revert(applied_, st.error().message, clock_());
+}
+
+void Manager::tick() {
+    if (!governor_ || stopped_) return;
+    const double now = clock_();
+    lastBattery_ = battery_->sample(now);
+    applyDecision(governor_->update(lastBattery_, now));
+}
+
+bool Manager::progressing() {
+    const BackendStats s = backend_->stats();
+    const bool advanced = s.framesProcessed != lastProcessed_;
+    lastProcessed_ = s.framesProcessed;
+    return advanced || s.framesSubmitted == s.framesProcessed;
+}
+
+std::string Manager::summary() const {
+    if (!governor_) return "starting";
+    const BackendStats s = backend_->stats();
+    const PumpStats ps = pump_->stats();
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s, %.1f fps, %llu frames, %llu dropped, profile %s (%s), capture %s",
+                  s.trackingState.c_str(), s.fps, static_cast<unsigned long long>(s.framesProcessed),
+                  static_cast<unsigned long long>(ps.dropped),
+                  profiles_.profiles[static_cast<std::size_t>(applied_)].name.c_str(),
+                  governor_->manual() ? "manual" : "auto", ps.state.c_str());
+    return buf;
+}
+
+kpn::Status Manager::shutdown() {
+    if (stopped_) return {};
+    stopped_ = true;
+    if (pump_) pump_->stop();
+    kpn::Status first;
+    if (auto st = backend_->drainAndStop(); !st) first = st;
+    if (!pump_) return first;  // never started: nothing to write
+    for (const auto& [name, write] :
+         {std::pair<std::string, std::function<kpn::Status(const std::string&)>>{
+              config_.daemon.trajectoryFile, [this](const std::string& f) { return backend_->writeTrajectory(f); }},
+          {config_.daemon.mapFile, [this](const std::string& f) { return backend_->saveMap(f); }}}) {
+        auto path = statePath(name);
+        kpn::Status st = path ? write(*path) : kpn::Status(path.error());
+        if (!st) {
+            KPN_LOG_ERROR("manager") << st.error().message;
+            if (first) first = st;
+        } else {
+            KPN_LOG_INFO("manager") << "wrote " << *path;
+        }
+    }
+    return first;
+}
+
+void Manager::reload(const DaemonConfig& fresh) {
+    if (!governor_) return;
+    const double now = clock_();
+    const bool manual = governor_->manual();
+    const int current = governor_->current();
+    governor_ = std::make_unique<Governor>(profiles_, fresh.governor, current, now);
+    if (manual) (void)governor_->setManual(profiles_.profiles[static_cast<std::size_t>(current)].name, "reload", now);
+    config_.governor = fresh.governor;
+    if (fresh.source != config_.source || fresh.control.socket != config_.control.socket ||
+        fresh.daemon.backend != config_.daemon.backend || fresh.profiles.file != config_.profiles.file)
+        KPN_LOG_WARN("manager") << "reload: capture, backend, socket and profile file changes need a restart";
+    KPN_LOG_INFO("manager") << "configuration reloaded; required flight time "
+                            << fresh.governor.requiredFlightTimeS << " s";
+}
+
+kpn::Result<std::string> Manager::statePath(const std::string& path) const {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(config_.daemon.stateDir).lexically_normal();
+    fs::path p(path);
+    for (const auto& part : p)
+        if (part == "..") return kpn::Error("path '" + path + "': '..' is not allowed");
+    if (p.is_relative()) p = dir / p;
+    p = p.lexically_normal();
+    const auto rel = p.lexically_relative(dir);
+    if (rel.empty() || *rel.begin() == "..")
+        return kpn::Error("path '" + path + "': must lie under the state directory " + dir.string());
+    return p.string();
+}
+
+}  // namespace slamd

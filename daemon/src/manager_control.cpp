@@ -1,0 +1,140 @@
+// Manager's answers to the control socket (ControlApi).
+#include <cmath>
+
+#include "kpn/log.h"
+#include "manager.h"
+
+namespace slamd {
+
+using nlohmann::json;
+
+namespace {
+
+json optNum(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json profileJson(const Profile& p) {
+    return {{"name", p.name},
+            {"mapping", p.mapping},
+            {"freq_khz", p.freqKhz},
+            {"expected_fps", p.expectedFps},
+            {"expected_power_w", p.expectedPowerW}};
+}
+
+}  // namespace
+
+json Manager::batteryJson() const {
+    return {{"source", battery_->describe()},
+            {"valid", lastBattery_.valid},
+            {"remaining_wh", lastBattery_.valid ? json(lastBattery_.remainingWh) : json(nullptr)},
+            {"percent", optNum(lastBattery_.capacityPercent)},
+            {"voltage_v", optNum(lastBattery_.voltageV)},
+            {"current_a", optNum(lastBattery_.currentA)},
+            {"status", lastBattery_.status},
+            {"problem", lastBattery_.problem}};
+}
+
+json Manager::status() {
+    const BackendStats s = backend_->stats();
+    const PumpStats ps = pump_ ? pump_->stats() : PumpStats{};
+    json pose = nullptr;
+    if (s.poseTwc) {
+        const auto& q = s.poseTwc->rotation();
+        const auto& t = s.poseTwc->translation();
+        pose = {{"frame", "Twc"}, {"t", {t.x(), t.y(), t.z()}}, {"q_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+    }
+    json channels = json::array(), processes = json::array();
+    for (const auto& c : s.channels)
+        channels.push_back({{"name", c.name}, {"tokens", c.tokens}, {"fill", c.fill}, {"high_water", c.highWater},
+                            {"capacity", c.capacity}, {"writer_blocked_s", c.writerBlockedS},
+                            {"reader_blocked_s", c.readerBlockedS}});
+    for (const auto& p : s.processes)
+        processes.push_back({{"name", p.name}, {"replica", p.replica}, {"cpus", p.cpus}, {"busy_s", p.busyS},
+                             {"blocked_s", p.blockedS}});
+    json clusters = json::array();
+    if (applier_)
+        for (const auto& c : applier_->readClusters())
+            clusters.push_back({{"cluster", c.cluster}, {"method", c.method},
+                                {"cur_khz", c.curKhz >= 0 ? json(c.curKhz) : json(nullptr)}});
+    const GovernorDecision& d = governor_ ? governor_->last() : GovernorDecision{};
+    return {{"state", stopped_ ? "stopped" : (governor_ ? "running" : "starting")},
+            {"uptime_s", clock_() - startS_},
+            {"backend", backend_->name()},
+            {"tracking", s.trackingState},
+            {"fps", s.fps},
+            {"latency_ms", s.latencyS * 1e3},
+            {"frames", {{"captured", ps.captured}, {"submitted", ps.submitted}, {"processed", s.framesProcessed},
+                        {"dropped", ps.dropped}}},
+            {"capture", {{"source", source_->describe()}, {"state", ps.state}, {"disconnects", ps.disconnects},
+                         {"last_timestamp", ps.lastTimestamp}}},
+            {"pose", pose},
+            {"profile", profile()},
+            {"governor", {{"mode", governor_ && governor_->manual() ? "manual" : "auto"},
+                          {"reason", d.reason},
+                          {"endurance_s", optNum(d.enduranceS)},
+                          {"required_flight_time_s", governor_ ? governor_->requiredFlightTime() : 0.0}}},
+            {"battery", batteryJson()},
+            {"policy", {{"dry_run", applier_ && applier_->dryRun()},
+                        {"clusters", clusters},
+                        {"cpuset", applier_ ? json{{"version", applier_->cpuset().version()},
+                                                   {"file", applier_->cpuset().file()}}
+                                            : json(nullptr)},
+                        {"last_error", lastPolicyError_}}},
+            {"mapping", s.mapping},
+            {"channels", channels},
+            {"processes", processes}};
+}
+
+json Manager::profile() {
+    json all = json::array();
+    for (const auto& p : profiles_.profiles) all.push_back(profileJson(p));
+    json r = {{"mode", governor_ && governor_->manual() ? "manual" : "auto"}, {"profiles", all}};
+    r["active"] = applied_ >= 0 ? json(profiles_.profiles[static_cast<std::size_t>(applied_)].name) : json(nullptr);
+    return r;
+}
+
+kpn::Result<json> Manager::setProfile(const std::string& name, const std::string& who) {
+    if (!governor_) return kpn::Error("not running");
+    const double now = clock_();
+    auto d = governor_->setManual(name, who, now);
+    if (!d) return d.error();
+    KPN_LOG_INFO("control") << d->reason;
+    if (d->changed) {
+        if (auto st = applyProfile(d->profile); !st) {
+            governor_->revert(applied_, st.error().message, now);
+            return kpn::Error(st.error().message + "; still on profile " +
+                              profiles_.profiles[static_cast<std::size_t>(applied_)].name);
+        }
+    }
+    return profile();
+}
+
+kpn::Result<json> Manager::setAutomatic(const std::string& who) {
+    if (!governor_) return kpn::Error("not running");
+    governor_->setAutomatic(clock_());
+    KPN_LOG_INFO("control") << "automatic profile selection resumed by " << who;
+    tick();  // decide now rather than at the next timer tick
+    return profile();
+}
+
+json Manager::flightTime() {
+    return {{"required_flight_time_s", governor_ ? governor_->requiredFlightTime() : config_.governor.requiredFlightTimeS}};
+}
+
+kpn::Result<json> Manager::setFlightTime(double seconds, const std::string& who) {
+    if (!governor_) return kpn::Error("not running");
+    if (auto st = governor_->setRequiredFlightTime(seconds); !st) return st.error();
+    config_.governor.requiredFlightTimeS = seconds;
+    KPN_LOG_INFO("control") << "required flight time set to " << seconds << " s by " << who;
+    tick();
+    return flightTime();
+}
+
+kpn::Result<json> Manager::saveMap(const std::string& path, const std::string& who) {
+    auto full = statePath(path);
+    if (!full) return full.error();
+    if (auto st = backend_->saveMap(*full); !st) return st.error();
+    KPN_LOG_INFO("control") << "map saved to " << *full << " for " << who;
+    return json{{"path", *full}};
+}
+
+}  // namespace slamd

@@ -1,0 +1,61 @@
+#pragma once
+// Applies a profile to the machine, in an order the kernel accepts: the
+// cgroup cpuset first (threads cannot be pinned outside it), then every KPN
+// thread through the backend's pinning callback, then one frequency per
+// cluster. Stops at the first error and returns it; the caller restores the
+// last good profile. Roots are settings, so tests run on a fake tree.
+// Thread-compatible: owned by the event loop.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cpufreq_control.h"
+#include "cpuset_control.h"
+#include "kpn/result.h"
+#include "mapping.h"
+#include "profile_set.h"
+#include "sysfs_writer.h"
+
+namespace slamd {
+
+struct PolicyConfig {
+    std::string sysfsRoot = "/sys";
+    std::string cgroupRoot = "/sys/fs/cgroup";
+    std::string cgroupPath = "auto";
+    std::string procSelfCgroup = "/proc/self/cgroup";
+    bool dryRun = false;
+    bool cpufreq = true;
+    bool cpuset = true;
+};
+
+struct ClusterReading {
+    std::string cluster;
+    std::string policyDir;
+    std::string method;
+    long curKhz = -1;  // -1: unreadable
+};
+
+class PolicyApplier {
+public:
+    using PinFn = std::function<kpn::Status(const Mapping&)>;
+
+    PolicyApplier(const PolicyConfig& config, std::vector<Cluster> clusters);
+
+    kpn::Status apply(const Profile& profile, const Mapping& mapping, const PinFn& pin);
+
+    std::vector<ClusterReading> readClusters() const;
+    const CpusetControl& cpuset() const { return cpuset_; }
+    const SysfsWriter& writer() const { return writer_; }
+    bool dryRun() const { return writer_.dryRun(); }
+
+private:
+    PolicyConfig config_;
+    std::vector<Cluster> clusters_;
+    std::vector<CpufreqControl> cpufreq_;
+    CpusetControl cpuset_;
+    SysfsWriter writer_;
+};
+
+}  // namespace slamd

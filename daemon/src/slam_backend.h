@@ -1,0 +1,84 @@
+#pragma once
+// The interface slamd drives. The real implementation runs the KPN SLAM
+// pipeline (slam/ + kpn/); PassthroughBackend stands in for it in tests and
+// for `slamd --backend=null`. Kept small on purpose: everything the daemon
+// needs, nothing about how SLAM works inside.
+//
+// Thread-safety: implementations must be thread-safe. trySubmit() is called
+// from the capture thread, everything else from the daemon's event loop.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "frame.h"
+#include "kpn/result.h"
+#include "mapping.h"
+#include "slam/geometry/se3.h"
+
+namespace slamd {
+
+struct ChannelStats {
+    std::string name;
+    uint64_t tokens = 0;
+    uint64_t fill = 0;
+    uint64_t highWater = 0;
+    uint64_t capacity = 0;
+    double writerBlockedS = 0.0;
+    double readerBlockedS = 0.0;
+};
+
+struct ProcessStats {
+    std::string name;
+    int replica = 0;
+    std::vector<int> cpus;  // affinity as read back from the kernel
+    double busyS = 0.0;
+    double blockedS = 0.0;
+};
+
+struct BackendStats {
+    uint64_t framesSubmitted = 0;  // accepted by trySubmit
+    uint64_t framesProcessed = 0;  // left the pipeline
+    std::string trackingState;     // e.g. "ok", "lost", "not-initialized"; "no-slam" for passthrough
+    double fps = 0.0;              // processed frames per second, recent window
+    double latencyS = 0.0;         // submit -> result, recent mean
+    std::optional<slam::SE3> poseTwc;  // camera -> world of the last tracked frame
+    std::string mapping;               // mapping currently running
+    std::vector<ChannelStats> channels;
+    std::vector<ProcessStats> processes;
+};
+
+class SlamBackend {
+public:
+    virtual ~SlamBackend() = default;
+
+    // Short identifier, reported in status ("passthrough", "kpn-slam").
+    virtual std::string name() const = 0;
+
+    // Builds and starts the network for this mapping. Called once.
+    virtual kpn::Status start(const Mapping& mapping) = 0;
+
+    // Non-blocking: true when the frame was taken, false when the pipeline's
+    // input is full. The daemon decides what to do with a refused frame
+    // (live cameras keep only the newest, replay retries).
+    virtual bool trySubmit(const Frame& frame) = 0;
+
+    virtual BackendStats stats() const = 0;
+
+    // Re-pins the live threads of a mapping with the same topology and
+    // replication counts. No frame is lost.
+    virtual kpn::Status setAffinity(const Mapping& mapping) = 0;
+
+    // Switches to a mapping with different replication counts, keeping the
+    // map and every frame already accepted.
+    virtual kpn::Status reconfigure(const Mapping& mapping) = 0;
+
+    virtual kpn::Status saveMap(const std::string& path) = 0;
+    virtual kpn::Status writeTrajectory(const std::string& path) = 0;
+
+    // Processes every accepted frame, then stops all threads. Idempotent.
+    virtual kpn::Status drainAndStop() = 0;
+};
+
+}  // namespace slamd

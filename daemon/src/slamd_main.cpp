@@ -1,0 +1,20 @@
+// slamd: the SLAM daemon. Everything but argument parsing lives in
+// daemon_runner.cpp and the modules it assembles.
+#include <cstdio>
+
+#include "daemon_runner.h"
+#include "kpn/log.h"
+#include "slamd_options.h"
+
+int main(int argc, char** argv) {
+    auto options = slamd::parseSlamdOptions(argc, argv);
+    if (!options) {
+        KPN_LOG_ERROR("slamd") << options.error().message;
+        return 2;
+    }
+    if (options->help) {
+        std::fputs(slamd::slamdUsage(), stdout);
+        return 0;
+    }
+    return slamd::runDaemon(*options);
+}
