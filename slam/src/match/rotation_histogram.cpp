@@ -40,7 +40,10 @@ std::vector<bool> RotationHistogram::keptBins() const {
     }
     std::vector<bool> kept(bins_.size(), false);
     if (best[0] < 0) return kept;
+    const int n = bins();
     kept[static_cast<size_t>(best[0])] = true;
+    kept[static_cast<size_t>((best[0] + 1) % n)] = true;
+    kept[static_cast<size_t>((best[0] + n - 1) % n)] = true;
     // ORB-SLAM2 drops the third bin with the second when the second is weak.
     const float minVotes = 0.1f * static_cast<float>(count(best[0]));
     if (best[1] >= 0 && static_cast<float>(count(best[1])) >= minVotes) {

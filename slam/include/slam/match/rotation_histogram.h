@@ -1,8 +1,8 @@
 #pragma once
 // Rotation consistency check of ORB-SLAM2: between two views every correct
 // match turns its keypoint by about the same in-plane angle, so the matches
-// whose orientation change falls outside the three most voted bins of a
-// histogram (and any bin under a tenth of the most voted) are outliers.
+// whose orientation change falls outside the main modes of a histogram of
+// those changes are outliers.
 // Thread-compatible value type.
 
 #include <vector>
@@ -20,9 +20,12 @@ public:
     // angle(view 1) - angle(view 2). matchIndex: the caller's id of the match.
     void add(float angleDiffDeg, int matchIndex);
 
-    // Match ids in the up to three most voted bins, ascending. A second or
-    // third bin is kept only with at least 10 % of the votes of the first;
-    // ties between bins go to the lower bin.
+    // Match ids to keep, ascending: those in the up to three most voted
+    // bins (ORB-SLAM2's rule: a second or third bin only with at least 10 %
+    // of the votes of the first; ties between bins go to the lower bin), and
+    // those in the two bins next to the most voted one: one rotation's votes
+    // straddle a bin edge whenever it lies near one, and with 12 deg bins the
+    // smaller side is often under 10 %.
     std::vector<int> keepTopThree() const;
     // The complement: ids to discard, ascending.
     std::vector<int> rejected() const;
