@@ -50,7 +50,7 @@ timeout "${KPNSLAM_SYSTEST_TIMEOUT:-900}" "${qemu[@]}" \
     -device virtio-blk-device,drive=root \
     -drive if=none,id=data,format=raw,readonly=on,file="$out/payload.img" \
     -device virtio-blk-device,drive=data \
-    -display none -monitor none -serial stdio -no-reboot </dev/null \
+    -nic none -display none -monitor none -serial stdio -no-reboot </dev/null \
     | while IFS= read -r line; do
         t=$(( ($(date +%s%N) - start) / 100000000 ))
         printf '[%5d.%d] %s\n' $((t / 10)) $((t % 10)) "${line%$'\r'}"
@@ -64,7 +64,8 @@ fail=0
 echo "run-systest.sh[$arch]: summary (host seconds since qemu start)"
 for s in "${required[@]}"; do
     line=$(grep -m1 "KPNSLAM-STEP $s " "$out/console.log" || true)
-    result=$(awk '{print $4}' <<<"$line")
+    # The console interleaves other output (getty's prompt) before the marker.
+    result=$(sed -nE "s/.*KPNSLAM-STEP $s ([A-Z]+).*/\1/p" <<<"$line")
     case "$result" in
         PASS) ;;
         SKIP) [ "${KPNSLAM_SYSTEST_ALLOW_SKIP:-0}" = 1 ] || fail=1 ;;

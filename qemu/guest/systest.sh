@@ -19,9 +19,18 @@ step() {  # step <name> PASS|FAIL|SKIP <detail...>
 ms_since() { echo $(( ($(date +%s%N) - $1) / 1000000 )); }
 
 # --- boot -----------------------------------------------------------------
-# systemd-analyze: kernel and userspace time up to multi-user.target.
-boot=$(systemd-analyze time 2>&1 | head -1)
-step boot PASS "uptime=$(cut -d' ' -f1 /proc/uptime)s $boot"
+# Kernel + initramfs until systemd starts, and until multi-user.target is
+# reached (systemd-analyze time would wait for this very unit, which is part
+# of the boot transaction).
+usec() { systemctl show "$@" --value; }
+userspace=$(usec -p UserspaceTimestampMonotonic)
+multiuser=$(usec -p ActiveEnterTimestampMonotonic multi-user.target)
+if [ "${multiuser:-0}" -gt 0 ]; then
+    step boot PASS "$(awk -v u="$userspace" -v m="$multiuser" 'BEGIN {
+        printf "systemd started at %.1f s, multi-user.target at %.1f s", u / 1e6, m / 1e6 }')"
+else
+    step boot FAIL "multi-user.target not reached: $(systemctl is-system-running 2>&1)"
+fi
 say "KPNSLAM-INFO kernel $(uname -r) $(uname -m), $(nproc) cpus"
 
 # --- a trivial Type=notify unit --------------------------------------------
