@@ -15,6 +15,12 @@ namespace {
 // Short busy-poll before sleeping or yielding: a hand-off that completes
 // within a couple of microseconds never pays for a syscall.
 constexpr unsigned kSpinIterations = 128;
+// Blocking strategy: then a few sched_yield()s before the futex sleep. On a
+// loaded machine the other side is often just descheduled; a thread that
+// yields stays runnable and resumes in its next slot, whereas a sleeper pays
+// a full wake-up latency on top. Bounded, so a blocked endpoint still costs
+// next to no CPU.
+constexpr unsigned kYieldIterations = 16;
 
 std::uint64_t nowNs() {
     return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -81,7 +87,7 @@ ChannelStatus ChannelBase::waitWritable(std::uint64_t tail, std::atomic<std::uin
             detail::cpuRelax();
             continue;
         }
-        if (strategy_ == WaitStrategy::SpinYield) {
+        if (strategy_ == WaitStrategy::SpinYield || spins < kSpinIterations + kYieldIterations) {
             sched_yield();
             continue;
         }
@@ -118,7 +124,7 @@ ChannelStatus ChannelBase::waitReadable(std::uint64_t head, std::atomic<std::uin
             detail::cpuRelax();
             continue;
         }
-        if (strategy_ == WaitStrategy::SpinYield) {
+        if (strategy_ == WaitStrategy::SpinYield || spins < kSpinIterations + kYieldIterations) {
             sched_yield();
             continue;
         }

@@ -9,10 +9,11 @@
 // Thread-safety: as ChannelBase.
 
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <optional>
 #include <type_traits>
 #include <utility>
-#include <vector>
 
 #include "kpn/channel_base.h"
 
@@ -29,7 +30,12 @@ class Channel final : public ChannelBase {
 
 public:
     Channel(std::string name, std::size_t capacity, WaitStrategy strategy)
-        : ChannelBase(std::move(name), capacity, strategy), slots_(slotCount()) {}
+        : ChannelBase(std::move(name), capacity, strategy), slots_(new Slot[slotCount()]) {}
+
+    // Tokens still queued (never read) are destroyed with the channel.
+    ~Channel() override {
+        for (std::uint64_t s = queuedBegin(); s != queuedEnd(); ++s) slot(s)->~T();
+    }
 
 private:
     friend class Writer<T>;
@@ -39,7 +45,7 @@ private:
         std::uint64_t slot = 0;
         const ChannelStatus s = beginWrite(&slot, blockedNs);
         if (s != ChannelStatus::Ok) return s;
-        slots_[slotIndex(slot)].emplace(std::move(token));
+        ::new (static_cast<void*>(this->slot(slot))) T(std::move(token));
         endWrite(slot);
         return ChannelStatus::Ok;
     }
@@ -48,14 +54,21 @@ private:
         std::uint64_t slot = 0;
         const ChannelStatus s = beginRead(&slot, blockedNs);
         if (s != ChannelStatus::Ok) return s;
-        std::optional<T>& cell = slots_[slotIndex(slot)];
+        // Raw storage rather than std::optional: taking an int or pointer out
+        // then writes nothing back into the slot's cache line.
+        T* cell = this->slot(slot);
         out->emplace(std::move(*cell));
-        cell.reset();
+        cell->~T();
         endRead(slot);
         return ChannelStatus::Ok;
     }
 
-    std::vector<std::optional<T>> slots_;
+    struct Slot {
+        alignas(T) unsigned char bytes[sizeof(T)];
+    };
+    T* slot(std::uint64_t s) { return std::launder(reinterpret_cast<T*>(slots_[slotIndex(s)].bytes)); }
+
+    std::unique_ptr<Slot[]> slots_;
 };
 
 }  // namespace kpn

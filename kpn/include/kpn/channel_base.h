@@ -79,7 +79,12 @@ protected:
             // "announce waiting, then re-check" (Dekker): either we see the
             // reader waiting, or the reader sees this token.
             tail_.store(t, std::memory_order_seq_cst);
-            if (readerWaiting_.load(std::memory_order_seq_cst) != 0) wakeReader();
+            // Clearing the flag here means one wake-up per sleep, not one per
+            // token until the woken reader gets scheduled.
+            if (readerWaiting_.load(std::memory_order_seq_cst) != 0 &&
+                readerWaiting_.exchange(0, std::memory_order_seq_cst) != 0) {
+                wakeReader();
+            }
         } else {
             tail_.store(t, std::memory_order_release);
         }
@@ -105,13 +110,20 @@ protected:
         const std::uint64_t h = slot + 1;
         if (strategy_ == WaitStrategy::Blocking) {
             head_.store(h, std::memory_order_seq_cst);
-            if (writerWaiting_.load(std::memory_order_seq_cst) != 0) wakeWriter();
+            if (writerWaiting_.load(std::memory_order_seq_cst) != 0 &&
+                writerWaiting_.exchange(0, std::memory_order_seq_cst) != 0) {
+                wakeWriter();
+            }
         } else {
             head_.store(h, std::memory_order_release);
         }
     }
 
     std::size_t slotIndex(std::uint64_t slot) const { return static_cast<std::size_t>(slot & mask_); }
+    // Positions of the tokens still queued; only meaningful once neither
+    // endpoint is in use (the channel's destructor).
+    std::uint64_t queuedBegin() const { return head_.load(std::memory_order_acquire); }
+    std::uint64_t queuedEnd() const { return tail_.load(std::memory_order_acquire); }
     std::size_t slotCount() const { return mask_ + 1; }
 
 private:
