@@ -42,7 +42,7 @@ EXTRA_OECMAKE = "\
 # for /dev/video* and /dev/slam-camera.
 USERADD_PACKAGES = "${PN}"
 USERADD_PARAM:${PN} = "--system --user-group --groups video \
-    --home-dir ${localstatedir}/lib/kpnslam --no-create-home \
+    --home-dir ${localstatedir}/lib/slam --no-create-home \
     --shell ${base_sbindir}/nologin slam"
 
 SYSTEMD_SERVICE:${PN} = "slam.service slam.socket"
