@@ -24,9 +24,18 @@ stage() {  # stage <name> <command...>: runs it and prints how long it took
     return $rc
 }
 
+# A second run on the same machine recompiles only what changed: ccache keeps
+# the objects outside the clone (each CI run is a fresh clone).
+launcher=()
+if command -v ccache >/dev/null; then
+    export CCACHE_DIR=${CCACHE_DIR:-${KPNSLAM_CACHE:-/var/cache/kpnslam}/ccache}
+    export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-4G}
+    launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+
 for arch in $arches; do
     stage "$arch sysroot" scripts/sysroot.sh "$arch" >/dev/null
-    stage "$arch configure" cmake --preset "$arch" >/dev/null
+    stage "$arch configure" cmake --preset "$arch" "${launcher[@]}" >/dev/null
     stage "$arch build" cmake --build --preset "$arch" -j "$jobs"
     stage "$arch ctest under qemu-user" ctest --preset "$arch" -j "$jobs"
     if [ "${KPNSLAM_CROSS_PACKAGE:-0}" = 1 ]; then
