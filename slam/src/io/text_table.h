@@ -1,0 +1,49 @@
+#pragma once
+// Numeric text tables (CSV files, TUM and KITTI text files) read once into
+// fields with their line numbers, so every parse error can name file:line.
+// Lines that are blank or start with '#' are skipped. Thread-compatible.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kpn/result.h"
+
+namespace slam::detail {
+
+class TextTable {
+public:
+    enum class Separator {
+        Comma,       // fields split at ',' (spaces around them trimmed)
+        Whitespace,  // fields split at runs of blanks; ',' counts as a blank
+    };
+
+    static kpn::Result<TextTable> read(const std::string& path, Separator separator);
+
+    const std::string& path() const { return path_; }
+    size_t rows() const { return rows_.size(); }
+    size_t fieldCount(size_t row) const { return rows_[row].fields.size(); }
+    const std::string& field(size_t row, size_t column) const { return rows_[row].fields[column]; }
+    int lineNumber(size_t row) const { return rows_[row].line; }
+
+    // "path:line" of a row, the prefix of every error about it.
+    std::string where(size_t row) const;
+    kpn::Error error(size_t row, const std::string& what) const;
+
+    // Succeeds if the row has exactly `count` fields (or at least, if atLeast).
+    kpn::Status expectFields(size_t row, size_t count, bool atLeast = false) const;
+
+    // A finite decimal number / an integer; the error names the column.
+    kpn::Result<double> number(size_t row, size_t column) const;
+    kpn::Result<int64_t> integer(size_t row, size_t column) const;
+
+private:
+    struct Row {
+        int line = 0;
+        std::vector<std::string> fields;
+    };
+    std::string path_;
+    std::vector<Row> rows_;
+};
+
+}  // namespace slam::detail
