@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -53,15 +54,22 @@ class RatioReporter : public benchmark::ConsoleReporter {
 public:
     void ReportRuns(const std::vector<Run>& runs) override {
         ConsoleReporter::ReportRuns(runs);
+        // With --benchmark_repetitions the median aggregate wins over the
+        // single runs.
         for (const Run& r : runs) {
-            if (r.run_type != Run::RT_Iteration) continue;
-            auto items = r.counters.find("items_per_second");
-            if (items != r.counters.end()) figures[r.benchmark_name()] = items->second.value;
-            auto median = r.counters.find("median_ns");
-            if (median != r.counters.end()) figures[r.benchmark_name()] = median->second.value;
+            const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+            if (r.run_type != Run::RT_Iteration && !median) continue;
+            const std::string name = r.run_name.str();
+            if (!median && medians.count(name)) continue;
+            for (const char* counter : {"items_per_second", "median_ns"}) {
+                auto c = r.counters.find(counter);
+                if (c != r.counters.end()) figures[name] = c->second.value;
+            }
+            if (median) medians.insert(name);
         }
     }
     std::map<std::string, double> figures;
+    std::set<std::string> medians;
 };
 
 double find(const std::map<std::string, double>& f, const std::string& prefix) {

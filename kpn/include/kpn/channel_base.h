@@ -16,6 +16,7 @@
 // full/empty.
 
 #include <atomic>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -59,9 +60,9 @@ protected:
     // position to fill. blockedNs (may be null) accumulates the time waited.
     ChannelStatus beginWrite(std::uint64_t* slot, std::atomic<std::uint64_t>* blockedNs) {
         const std::uint64_t t = tail_.load(std::memory_order_relaxed);
-        if (flags_.load(std::memory_order_relaxed) & (kCancelled | kAbandoned)) {
-            return writeFailure();
-        }
+        const std::uint32_t f = flags_.load(std::memory_order_relaxed);
+        assert(!(f & kClosed) && "kpn channel: write after close()");
+        if (f & (kCancelled | kAbandoned)) return writeFailure();
         if (t - cachedHead_ >= capacity_) {
             cachedHead_ = head_.load(std::memory_order_acquire);
             if (t - cachedHead_ >= capacity_) {
