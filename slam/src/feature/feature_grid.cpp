@@ -59,7 +59,9 @@ int FeatureGrid::rowOf(float y) const {
     return static_cast<int>(f);
 }
 
-std::array<int, 2> FeatureGrid::cellOf(float x, float y) const { return {colOf(x), rowOf(y)}; }
+std::array<int, 2> FeatureGrid::cellOf(float x, float y) const {
+    return {colOf(x), rowOf(y)};
+}
 
 std::vector<size_t> FeatureGrid::cell(int col, int row) const {
     if (points_.empty() || col < 0 || col >= cols_ || row < 0 || row >= rows_) return {};
@@ -80,7 +82,8 @@ std::vector<size_t> FeatureGrid::featuresInArea(float x, float y, float r, int m
             for (size_t k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
                 const Point& p = points_[cellIndex_[k]];
                 if (!levelOk(p.octave, minLevel, maxLevel)) continue;
-                if (std::fabs(p.x - x) < r && std::fabs(p.y - y) < r) found.push_back(cellIndex_[k]);
+                if (std::fabs(p.x - x) < r && std::fabs(p.y - y) < r)
+                    found.push_back(cellIndex_[k]);
             }
         }
     }
@@ -115,14 +118,16 @@ std::vector<size_t> FeatureGrid::featuresNearLine(const Eigen::Vector3f& line, f
     for (int s = 0; s < strips; ++s) {
         if (mostlyHorizontal) {
             const float xa = s == 0 ? spanMinX_ : minX_ + cellW_ * static_cast<float>(s);
-            const float xb = s == cols_ - 1 ? spanMaxX_ : minX_ + cellW_ * static_cast<float>(s + 1);
+            const float xb =
+                s == cols_ - 1 ? spanMaxX_ : minX_ + cellW_ * static_cast<float>(s + 1);
             const float ya = -(a * xa + c) / b, yb = -(a * xb + c) / b;
             const float pad = maxDistance * norm / std::fabs(b) + kRoundingSlack;
             const int r0 = rowOf(std::min(ya, yb) - pad), r1 = rowOf(std::max(ya, yb) + pad);
             for (int row = r0; row <= r1; ++row) visit(s, row);
         } else {
             const float ya = s == 0 ? spanMinY_ : minY_ + cellH_ * static_cast<float>(s);
-            const float yb = s == rows_ - 1 ? spanMaxY_ : minY_ + cellH_ * static_cast<float>(s + 1);
+            const float yb =
+                s == rows_ - 1 ? spanMaxY_ : minY_ + cellH_ * static_cast<float>(s + 1);
             const float xa = -(b * ya + c) / a, xb = -(b * yb + c) / a;
             const float pad = maxDistance * norm / std::fabs(a) + kRoundingSlack;
             const int c0 = colOf(std::min(xa, xb) - pad), c1 = colOf(std::max(xa, xb) + pad);

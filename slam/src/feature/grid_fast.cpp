@@ -14,6 +14,10 @@ namespace {
 constexpr int kFastBorder = 3;
 constexpr int kNmsBorder = 1;
 
+bool rasterLess(const cv::KeyPoint& a, const cv::KeyPoint& b) {
+    return a.pt.y < b.pt.y || (a.pt.y == b.pt.y && a.pt.x < b.pt.x);
+}
+
 void fastInRect(const cv::Mat& image, const cv::Rect& area, int threshold,
                 std::vector<cv::KeyPoint>& out) {
     const int grow = kFastBorder + kNmsBorder;
@@ -40,8 +44,10 @@ std::vector<cv::KeyPoint> detectGridFast(const cv::Mat& image, const GridFastPar
     // corners as per-cell passes, without duplicates where cells overlap.
     fastInRect(image, area, p.iniThreshold, corners);
 
-    const int cols = std::max(1, static_cast<int>(std::lround(static_cast<double>(area.width) / p.cellSize)));
-    const int rows = std::max(1, static_cast<int>(std::lround(static_cast<double>(area.height) / p.cellSize)));
+    const int cols =
+        std::max(1, static_cast<int>(std::lround(static_cast<double>(area.width) / p.cellSize)));
+    const int rows =
+        std::max(1, static_cast<int>(std::lround(static_cast<double>(area.height) / p.cellSize)));
     const int cellW = (area.width + cols - 1) / cols;
     const int cellH = (area.height + rows - 1) / rows;
     std::vector<char> occupied(static_cast<size_t>(cols * rows), 0);
@@ -50,19 +56,30 @@ std::vector<cv::KeyPoint> detectGridFast(const cv::Mat& image, const GridFastPar
         const int r = (static_cast<int>(kp.pt.y) - area.y) / cellH;
         occupied[static_cast<size_t>(r * cols + c)] = 1;
     }
+    // Fallback per run of empty cells along a row: one FAST call per run
+    // instead of per cell (the call overhead dominated on dark images), and
+    // non-maximum suppression is not cut at the cell edges inside a run.
+    const size_t strong = corners.size();
+    if (!std::is_sorted(corners.begin(), corners.end(), rasterLess))
+        std::sort(corners.begin(), corners.end(), rasterLess);
     for (int r = 0; r < rows; ++r) {
-        for (int c = 0; c < cols; ++c) {
-            if (occupied[static_cast<size_t>(r * cols + c)]) continue;
-            cv::Rect cell(area.x + c * cellW, area.y + r * cellH, cellW, cellH);
-            cell &= area;
-            if (cell.empty()) continue;
-            fastInRect(image, cell, p.minThreshold, corners);
+        for (int c = 0; c < cols;) {
+            if (occupied[static_cast<size_t>(r * cols + c)]) {
+                ++c;
+                continue;
+            }
+            int end = c;
+            while (end < cols && !occupied[static_cast<size_t>(r * cols + end)]) ++end;
+            cv::Rect run(area.x + c * cellW, area.y + r * cellH, (end - c) * cellW, cellH);
+            run &= area;
+            if (!run.empty()) fastInRect(image, run, p.minThreshold, corners);
+            c = end;
         }
     }
     // Raster order makes the output independent of how cells were visited.
-    std::sort(corners.begin(), corners.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
-        return a.pt.y < b.pt.y || (a.pt.y == b.pt.y && a.pt.x < b.pt.x);
-    });
+    std::sort(corners.begin() + static_cast<std::ptrdiff_t>(strong), corners.end(), rasterLess);
+    std::inplace_merge(corners.begin(), corners.begin() + static_cast<std::ptrdiff_t>(strong),
+                       corners.end(), rasterLess);
     return corners;
 }
 

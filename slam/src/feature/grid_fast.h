@@ -12,7 +12,7 @@
 namespace slam {
 
 struct GridFastParams {
-    int edge = 16;        // corners lie in [edge, size - edge) on both axes
+    int edge = 16;  // corners lie in [edge, size - edge) on both axes
     int cellSize = 30;
     int iniThreshold = 20;
     int minThreshold = 7;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <opencv2/core/hal/intrin.hpp>
+
 namespace slam {
 
 OrbDescriptor::OrbDescriptor() : pattern_(orbSamplingPattern()) {
@@ -10,6 +12,12 @@ OrbDescriptor::OrbDescriptor() : pattern_(orbSamplingPattern()) {
         int u = 0;
         while ((u + 1) * (u + 1) + v * v <= kHalfPatch * kHalfPatch) ++u;
         umax_[static_cast<size_t>(v)] = u;
+    }
+    for (size_t i = 0; i < pattern_.size(); ++i) {
+        px_[2 * i] = pattern_[i].x1;
+        py_[2 * i] = pattern_[i].y1;
+        px_[2 * i + 1] = pattern_[i].x2;
+        py_[2 * i + 1] = pattern_[i].y2;
     }
 }
 
@@ -42,17 +50,33 @@ void OrbDescriptor::describe(const cv::Mat& blurred, int x, int y, float angleDe
     const float c = std::cos(rad), s = std::sin(rad);
     const uint8_t* center = blurred.ptr<uint8_t>(y) + x;
     const int step = static_cast<int>(blurred.step1());
-    auto sample = [&](int px, int py) {
-        const float fx = static_cast<float>(px), fy = static_cast<float>(py);
-        const int rx = cvRound(fx * c - fy * s);
-        const int ry = cvRound(fx * s + fy * c);
-        return center[ry * step + rx];
-    };
-    for (int byte = 0; byte < kOrbTests / 8; ++byte) {
+
+    // Pixel offsets of the rotated points, rounded to nearest (ties to even,
+    // as cvRound), without fused multiply-adds so that the vector and scalar
+    // paths agree bit for bit.
+    alignas(16) std::array<int, 2 * kOrbTests> offset;
+    size_t i = 0;
+#if CV_SIMD128
+    const cv::v_float32x4 vc = cv::v_setall_f32(c), vs = cv::v_setall_f32(s);
+    const cv::v_int32x4 vstep = cv::v_setall_s32(step);
+    for (; i + 4 <= offset.size(); i += 4) {
+        const cv::v_float32x4 px = cv::v_load_aligned(px_.data() + i);
+        const cv::v_float32x4 py = cv::v_load_aligned(py_.data() + i);
+        const cv::v_int32x4 rx = cv::v_round(px * vc - py * vs);
+        const cv::v_int32x4 ry = cv::v_round(px * vs + py * vc);
+        cv::v_store_aligned(offset.data() + i, ry * vstep + rx);
+    }
+#endif
+    for (; i < offset.size(); ++i) {
+        const float rx = px_[i] * c - py_[i] * s, ry = px_[i] * s + py_[i] * c;
+        offset[i] = cvRound(ry) * step + cvRound(rx);
+    }
+
+    for (size_t byte = 0; byte < kOrbTests / 8; ++byte) {
         uint8_t value = 0;
-        for (int bit = 0; bit < 8; ++bit) {
-            const BinaryTest& t = pattern_[static_cast<size_t>(byte * 8 + bit)];
-            if (sample(t.x1, t.y1) < sample(t.x2, t.y2)) value |= static_cast<uint8_t>(1u << bit);
+        for (size_t bit = 0; bit < 8; ++bit) {
+            const size_t t = 2 * (byte * 8 + bit);
+            value |= static_cast<uint8_t>((center[offset[t]] < center[offset[t + 1]]) << bit);
         }
         out[byte] = value;
     }

@@ -34,6 +34,9 @@ public:
 private:
     std::array<int, kHalfPatch + 1> umax_{};  // half-width of the disc per row offset
     std::array<BinaryTest, kOrbTests> pattern_;
+    // The pattern's points as floats, test i at 2 i (first) and 2 i + 1
+    // (second), so that rotating them is one vectorised pass.
+    alignas(16) std::array<float, 2 * kOrbTests> px_{}, py_{};
 };
 
 }  // namespace slam

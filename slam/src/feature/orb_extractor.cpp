@@ -22,9 +22,8 @@ OrbParams sanitize(const OrbParams& in) {
     if (!(p.scaleFactor > 1.0f)) p.scaleFactor = p.nLevels == 1 ? 1.0f : 1.2f;
     p.iniThFAST = std::clamp(p.iniThFAST, 1, 254);
     p.minThFAST = std::clamp(p.minThFAST, 1, p.iniThFAST);
-    if (p.nFeatures != in.nFeatures || p.nLevels != in.nLevels ||
-        p.scaleFactor != in.scaleFactor || p.iniThFAST != in.iniThFAST ||
-        p.minThFAST != in.minThFAST) {
+    if (p.nFeatures != in.nFeatures || p.nLevels != in.nLevels || p.scaleFactor != in.scaleFactor ||
+        p.iniThFAST != in.iniThFAST || p.minThFAST != in.minThFAST) {
         KPN_LOG_WARN("orb") << "invalid ORB parameters (nFeatures " << in.nFeatures
                             << ", scaleFactor " << in.scaleFactor << ", nLevels " << in.nLevels
                             << ", iniThFAST " << in.iniThFAST << ", minThFAST " << in.minThFAST

@@ -107,7 +107,8 @@ std::vector<int> distributeQuadtree(const std::vector<cv::KeyPoint>& corners,
     for (const Node& n : nodes) {
         int best = n.members.front();
         for (int i : n.members)
-            if (corners[static_cast<size_t>(i)].response > corners[static_cast<size_t>(best)].response)
+            if (corners[static_cast<size_t>(i)].response >
+                corners[static_cast<size_t>(best)].response)
                 best = i;
         kept.push_back(best);
     }

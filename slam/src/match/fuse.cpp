@@ -28,7 +28,8 @@ std::vector<FuseMatch> fuse(const std::vector<ProjectionQuery>& queries,
             const float ex = query.uv.x() - kp.pt.x, ey = query.uv.y() - kp.pt.y;
             if ((ex * ex + ey * ey) * detail::levelValue(&invLevelSigma2, kp.octave) > chi2)
                 continue;
-            const int dist = descriptorDistance(query.descriptor, desc.ptr<uint8_t>(static_cast<int>(i)));
+            const int dist =
+                descriptorDistance(query.descriptor, desc.ptr<uint8_t>(static_cast<int>(i)));
             if (dist < bestDist) {
                 bestDist = dist;
                 bestIdx = static_cast<int>(i);

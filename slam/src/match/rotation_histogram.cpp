@@ -23,7 +23,9 @@ void RotationHistogram::add(float angleDiffDeg, int matchIndex) {
 std::vector<bool> RotationHistogram::keptBins() const {
     // The three largest bins by count, lower bin first on ties.
     int best[3] = {-1, -1, -1};
-    auto count = [&](int b) { return b < 0 ? 0 : static_cast<int>(bins_[static_cast<size_t>(b)].size()); };
+    auto count = [&](int b) {
+        return b < 0 ? 0 : static_cast<int>(bins_[static_cast<size_t>(b)].size());
+    };
     for (int b = 0; b < bins(); ++b) {
         const int n = count(b);
         if (n == 0) continue;

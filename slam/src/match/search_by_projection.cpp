@@ -77,8 +77,7 @@ int searchByProjection(const std::vector<ProjectionQuery>& queries,
 
 int searchByProjectionWithRotation(const std::vector<TrackedQuery>& queries,
                                    const std::vector<cv::KeyPoint>& kps, const cv::Mat& desc,
-                                   const FeatureGrid& grid,
-                                   const std::vector<char>& alreadyMatched,
+                                   const FeatureGrid& grid, const std::vector<char>& alreadyMatched,
                                    std::vector<int>& matchOfQuery, int thHigh,
                                    bool checkOrientation, const std::vector<float>* levelScale) {
     constexpr const char* kWhere = "searchByProjectionWithRotation";

@@ -25,15 +25,12 @@ bool epipole(const Eigen::Matrix3d& F12, Eigen::Vector2d& e2) {
 
 }  // namespace
 
-int searchForTriangulation(const std::vector<cv::KeyPoint>& kps1, const cv::Mat& desc1,
-                           const std::vector<char>& skip1,
-                           const std::vector<cv::KeyPoint>& kps2, const cv::Mat& desc2,
-                           const std::vector<char>& skip2, const FeatureGrid& grid2,
-                           const Eigen::Matrix3d& F12, const std::vector<float>& scaleFactors,
-                           const std::vector<float>& levelSigma2,
-                           std::vector<std::pair<size_t, size_t>>& pairs,
-                           const TriangulationSearchParams& params,
-                           const std::vector<std::vector<size_t>>* candidates) {
+int searchForTriangulation(
+    const std::vector<cv::KeyPoint>& kps1, const cv::Mat& desc1, const std::vector<char>& skip1,
+    const std::vector<cv::KeyPoint>& kps2, const cv::Mat& desc2, const std::vector<char>& skip2,
+    const FeatureGrid& grid2, const Eigen::Matrix3d& F12, const std::vector<float>& scaleFactors,
+    const std::vector<float>& levelSigma2, std::vector<std::pair<size_t, size_t>>& pairs,
+    const TriangulationSearchParams& params, const std::vector<std::vector<size_t>>* candidates) {
     constexpr const char* kWhere = "searchForTriangulation";
     pairs.clear();
     if (!detail::validFeatures(kWhere, kps1, desc1) ||

@@ -50,7 +50,8 @@ TEST(FeatureGrid, AreaQueryEqualsBruteForce) {
         const float x = rng.uniform(-60.f, 820.f), y = rng.uniform(-60.f, 540.f);
         const float r = rng.uniform(0.5f, 120.f);
         const int minLevel = rng.uniform(-1, 4);
-        const int maxLevel = rng.uniform(0, 3) == 0 ? -1 : rng.uniform(minLevel < 0 ? 0 : minLevel, 8);
+        const int maxLevel =
+            rng.uniform(0, 3) == 0 ? -1 : rng.uniform(minLevel < 0 ? 0 : minLevel, 8);
         const auto expected = bruteArea(kps, x, y, r, minLevel, maxLevel);
         ASSERT_EQ(grid.featuresInArea(x, y, r, minLevel, maxLevel), expected)
             << "x " << x << " y " << y << " r " << r << " levels " << minLevel << ".." << maxLevel;

@@ -56,8 +56,7 @@ TEST(OrbExtractor, ScaleTablesFollowTheScaleFactor) {
     for (size_t l = 0; l < quota.size(); ++l) sum += quota[l];
     EXPECT_EQ(sum, 1000);
     EXPECT_EQ(quota[0], 217);  // 1000 (1 - 1/1.2) / (1 - 1.2^-8) = 216.7
-    for (size_t l = 1; l + 1 < quota.size(); ++l)
-        EXPECT_NEAR(quota[l], quota[l - 1] / 1.2, 1.0);
+    for (size_t l = 1; l + 1 < quota.size(); ++l) EXPECT_NEAR(quota[l], quota[l - 1] / 1.2, 1.0);
 }
 
 TEST(OrbExtractor, InvalidParamsAreClamped) {
@@ -238,9 +237,10 @@ void expectRepeatable(double angleDeg, double scale, int minMatches) {
     const double precision = static_cast<double>(r.consistent) / r.matches;
     const double angleRate = static_cast<double>(r.angleOk) / r.consistent;
     const double shift = r.octaveShift / r.consistent;
-    std::printf("rotation %.0f deg, scale %.2f: %d mutual matches, %.1f %% consistent, "
-                "%.1f %% with the expected orientation, mean level shift %.2f\n",
-                angleDeg, scale, r.matches, 100 * precision, 100 * angleRate, shift);
+    std::printf(
+        "rotation %.0f deg, scale %.2f: %d mutual matches, %.1f %% consistent, "
+        "%.1f %% with the expected orientation, mean level shift %.2f\n",
+        angleDeg, scale, r.matches, 100 * precision, 100 * angleRate, shift);
     EXPECT_GE(r.matches, minMatches);
     EXPECT_GE(precision, 0.95);
     EXPECT_GE(angleRate, 0.95);
@@ -249,11 +249,21 @@ void expectRepeatable(double angleDeg, double scale, int minMatches) {
 }
 
 // About 1000 features per image; a zoom leaves only 1 / s^2 of image 1 in view.
-TEST(OrbRepeatability, Rotation30) { expectRepeatable(30, 1.0, 250); }
-TEST(OrbRepeatability, Rotation90) { expectRepeatable(90, 1.0, 220); }
-TEST(OrbRepeatability, Scale12) { expectRepeatable(0, 1.2, 200); }
-TEST(OrbRepeatability, Scale15) { expectRepeatable(0, 1.5, 100); }
-TEST(OrbRepeatability, Rotation30Scale12) { expectRepeatable(30, 1.2, 170); }
+TEST(OrbRepeatability, Rotation30) {
+    expectRepeatable(30, 1.0, 250);
+}
+TEST(OrbRepeatability, Rotation90) {
+    expectRepeatable(90, 1.0, 220);
+}
+TEST(OrbRepeatability, Scale12) {
+    expectRepeatable(0, 1.2, 200);
+}
+TEST(OrbRepeatability, Scale15) {
+    expectRepeatable(0, 1.5, 100);
+}
+TEST(OrbRepeatability, Rotation30Scale12) {
+    expectRepeatable(30, 1.2, 170);
+}
 
 }  // namespace
 }  // namespace slam

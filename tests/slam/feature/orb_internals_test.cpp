@@ -2,8 +2,8 @@
 // quadtree distribution.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <set>
 #include <tuple>
 
@@ -190,8 +190,9 @@ TEST(Quadtree, SpreadsOverClustersAndKeepsTheStrongest) {
 
     // Every kept corner is the strongest of its node: in particular the
     // globally strongest corner is always kept.
-    const auto strongest = std::max_element(corners.begin(), corners.end(),
-        [](const auto& a, const auto& b) { return a.response < b.response; });
+    const auto strongest =
+        std::max_element(corners.begin(), corners.end(),
+                         [](const auto& a, const auto& b) { return a.response < b.response; });
     const int strongestIdx = static_cast<int>(strongest - corners.begin());
     EXPECT_TRUE(std::binary_search(kept.begin(), kept.end(), strongestIdx));
 }

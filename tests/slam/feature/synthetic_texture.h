@@ -51,12 +51,16 @@ inline cv::Mat warp(const cv::Mat& img, const cv::Mat& H, cv::Size size) {
 inline cv::Point2f apply(const cv::Mat& H, const cv::Point2f& p) {
     const double x = p.x, y = p.y;
     if (H.rows == 2) {
-        return {static_cast<float>(H.at<double>(0, 0) * x + H.at<double>(0, 1) * y + H.at<double>(0, 2)),
-                static_cast<float>(H.at<double>(1, 0) * x + H.at<double>(1, 1) * y + H.at<double>(1, 2))};
+        return {static_cast<float>(H.at<double>(0, 0) * x + H.at<double>(0, 1) * y +
+                                   H.at<double>(0, 2)),
+                static_cast<float>(H.at<double>(1, 0) * x + H.at<double>(1, 1) * y +
+                                   H.at<double>(1, 2))};
     }
     const double w = H.at<double>(2, 0) * x + H.at<double>(2, 1) * y + H.at<double>(2, 2);
-    return {static_cast<float>((H.at<double>(0, 0) * x + H.at<double>(0, 1) * y + H.at<double>(0, 2)) / w),
-            static_cast<float>((H.at<double>(1, 0) * x + H.at<double>(1, 1) * y + H.at<double>(1, 2)) / w)};
+    return {static_cast<float>(
+                (H.at<double>(0, 0) * x + H.at<double>(0, 1) * y + H.at<double>(0, 2)) / w),
+            static_cast<float>(
+                (H.at<double>(1, 0) * x + H.at<double>(1, 1) * y + H.at<double>(1, 2)) / w)};
 }
 
 }  // namespace slam::test

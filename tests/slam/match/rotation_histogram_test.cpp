@@ -59,9 +59,9 @@ TEST(RotationHistogram, KeepsTheNeighboursOfTheMainBin) {
     // One rotation near a bin edge (336 deg) split 100 : 4, plus 4 votes two
     // bins away: the straddling side stays, the far one goes.
     RotationHistogram h;
-    for (int i = 0; i < 100; ++i) h.add(-25.0f, i);  // 335: bin 27
+    for (int i = 0; i < 100; ++i) h.add(-25.0f, i);    // 335: bin 27
     for (int i = 100; i < 104; ++i) h.add(-23.5f, i);  // 336.5: bin 28
-    for (int i = 104; i < 108; ++i) h.add(-1.0f, i);  // 359: bin 29
+    for (int i = 104; i < 108; ++i) h.add(-1.0f, i);   // 359: bin 29
     const std::vector<int> kept = h.keepTopThree();
     EXPECT_EQ(kept.size(), 104u);
     EXPECT_EQ(kept.back(), 103);

@@ -75,9 +75,9 @@ TEST(SearchByProjection, SkipsAlreadyMatchedFeatures) {
     EXPECT_GT(nSome, nAll / 2);
     // A wrong mask size is a caller bug: nothing is matched.
     std::vector<int> none;
-    EXPECT_EQ(searchByProjection(queries, v.kps2, v.desc2, v.grid2, std::vector<char>(5, 0), none,
-                                 0.8f),
-              0);
+    EXPECT_EQ(
+        searchByProjection(queries, v.kps2, v.desc2, v.grid2, std::vector<char>(5, 0), none, 0.8f),
+        0);
 }
 
 // Two candidates with near-equal descriptors around one query: the ratio
@@ -125,12 +125,10 @@ TEST(SearchByProjectionWithRotation, MatchesAgreeAndRotationCheckRemovesOutliers
         queries.push_back(q);
     }
     std::vector<int> checked, unchecked;
-    const int nChecked = searchByProjectionWithRotation(queries, v.kps2, v.desc2, v.grid2, {},
-                                                        checked, TH_HIGH, true,
-                                                        &orb.scaleFactors());
-    const int nUnchecked = searchByProjectionWithRotation(queries, v.kps2, v.desc2, v.grid2, {},
-                                                          unchecked, TH_HIGH, false,
-                                                          &orb.scaleFactors());
+    const int nChecked = searchByProjectionWithRotation(
+        queries, v.kps2, v.desc2, v.grid2, {}, checked, TH_HIGH, true, &orb.scaleFactors());
+    const int nUnchecked = searchByProjectionWithRotation(
+        queries, v.kps2, v.desc2, v.grid2, {}, unchecked, TH_HIGH, false, &orb.scaleFactors());
     auto score = [&](const std::vector<int>& m, int& correct, int& wrong) {
         correct = wrong = 0;
         for (size_t q = 0; q < m.size(); ++q) {
@@ -147,8 +145,8 @@ TEST(SearchByProjectionWithRotation, MatchesAgreeAndRotationCheckRemovesOutliers
     std::printf("tracking: without rotation check %d right / %d wrong, with %d right / %d wrong\n",
                 goodU, badU, goodC, badC);
     EXPECT_GE(goodU, 300);
-    EXPECT_GT(badU, 30);                  // the decoys did produce wrong matches
-    EXPECT_LT(badC, badU / 3);            // most of them turn inconsistently
+    EXPECT_GT(badU, 30);        // the decoys did produce wrong matches
+    EXPECT_LT(badC, badU / 3);  // most of them turn inconsistently
     // Orientation noise has a tail (about 10 % of the right matches turn by
     // over 12 deg more or less than the image), so bins of 12 deg cost a few.
     EXPECT_GE(goodC, goodU * 88 / 100);

@@ -15,8 +15,8 @@ TEST(SearchForInitialization, MatchesAgreeWithTheWarp) {
     std::vector<cv::Point2f> prev;
     for (const cv::KeyPoint& kp : v.kps1) prev.push_back(kp.pt);
     std::vector<int> matches12;
-    const int n = searchForInitialization(v.kps1, v.desc1, v.kps2, v.desc2, v.grid2, prev,
-                                          matches12);
+    const int n =
+        searchForInitialization(v.kps1, v.desc1, v.kps2, v.desc2, v.grid2, prev, matches12);
     ASSERT_EQ(matches12.size(), v.kps1.size());
     int counted = 0, correct = 0;
     std::set<int> used;
@@ -57,8 +57,8 @@ TEST(SearchForInitialization, WindowLimitsTheSearch) {
     EXPECT_LE(narrow, wide / 10);
     // With the motion as prediction, the small window suffices again.
     for (auto& p : prev2) p += cv::Point2f(60, 0);
-    const int predicted = searchForInitialization(v.kps1, v.desc1, v.kps2, v.desc2, v.grid2,
-                                                  prev2, matches12, 0.9f, true, 40);
+    const int predicted = searchForInitialization(v.kps1, v.desc1, v.kps2, v.desc2, v.grid2, prev2,
+                                                  matches12, 0.9f, true, 40);
     EXPECT_GE(predicted, wide * 9 / 10);
 }
 
@@ -73,8 +73,8 @@ TEST(SearchForInitialization, RejectsInconsistentInput) {
     for (int m : matches12) EXPECT_EQ(m, -1);
     std::vector<cv::Point2f> ok;
     for (const cv::KeyPoint& kp : v.kps1) ok.push_back(kp.pt);
-    EXPECT_EQ(searchForInitialization(v.kps1, v.desc1.rowRange(0, 10), v.kps2, v.desc2, v.grid2,
-                                      ok, matches12),
+    EXPECT_EQ(searchForInitialization(v.kps1, v.desc1.rowRange(0, 10), v.kps2, v.desc2, v.grid2, ok,
+                                      matches12),
               0);
 }
 

@@ -1,8 +1,8 @@
 #include <algorithm>
 #include <numeric>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "slam/match/orb_matcher.h"
 
@@ -29,7 +29,8 @@ void flipBits(uint8_t* d, int n, cv::RNG& rng) {
     for (int k = 0; k < n; ++k) {
         const int j = rng.uniform(k, 256);
         std::swap(bits[static_cast<size_t>(k)], bits[static_cast<size_t>(j)]);
-        d[bits[static_cast<size_t>(k)] / 8] ^= static_cast<uint8_t>(1u << (bits[static_cast<size_t>(k)] % 8));
+        d[bits[static_cast<size_t>(k)] / 8] ^=
+            static_cast<uint8_t>(1u << (bits[static_cast<size_t>(k)] % 8));
     }
 }
 
@@ -41,7 +42,8 @@ EpipolarScene makeScene(const Eigen::Vector3d& centre2, uint64_t seed) {
         s.sigma2.push_back(s.scales.back() * s.scales.back());
     }
     // Camera 1 at the origin; camera 2 turned 4 deg about y, centre centre2.
-    const Eigen::Matrix3d R21 = Eigen::AngleAxisd(4.0 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
+    const Eigen::Matrix3d R21 =
+        Eigen::AngleAxisd(4.0 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
     const Eigen::Vector3d t21 = -R21 * centre2;
     Eigen::Matrix3d tx;
     tx << 0, -t21.z(), t21.y(), t21.z(), 0, -t21.x(), -t21.y(), t21.x(), 0;
@@ -62,7 +64,8 @@ EpipolarScene makeScene(const Eigen::Vector3d& centre2, uint64_t seed) {
         return p.x() > 20 && p.y() > 20 && p.x() < 732 && p.y() < 460;
     };
     while (s.kps1.size() < 600) {
-        const Eigen::Vector3d X(rng.uniform(-4.0, 4.0), rng.uniform(-2.5, 2.5), rng.uniform(5.0, 12.0));
+        const Eigen::Vector3d X(rng.uniform(-4.0, 4.0), rng.uniform(-2.5, 2.5),
+                                rng.uniform(5.0, 12.0));
         const Eigen::Vector2d u1 = project(X), u2 = project(R21 * X + t21);
         if (!inside(u1) || !inside(u2)) continue;
         const int octave = rng.uniform(0, 4);
@@ -72,7 +75,8 @@ EpipolarScene makeScene(const Eigen::Vector3d& centre2, uint64_t seed) {
                         31.f * s.scales[static_cast<size_t>(octave)], angle, 0, octave);
         cv::KeyPoint k2(cv::Point2f(static_cast<float>(u2.x() + rng.gaussian(0.3)),
                                     static_cast<float>(u2.y() + rng.gaussian(0.3))),
-                        k1.size, std::fmod(angle + 340.f + static_cast<float>(rng.gaussian(2.0)), 360.f), 0,
+                        k1.size,
+                        std::fmod(angle + 340.f + static_cast<float>(rng.gaussian(2.0)), 360.f), 0,
                         octave);
         std::vector<uint8_t> d(32);
         for (auto& b : d) b = static_cast<uint8_t>(rng.uniform(0, 256));
@@ -106,12 +110,14 @@ EpipolarScene makeScene(const Eigen::Vector3d& centre2, uint64_t seed) {
     s.truth12.assign(s.kps1.size(), -1);
     s.desc1.create(static_cast<int>(s.kps1.size()), 32, CV_8U);
     for (size_t i = 0; i < desc1Rows.size(); ++i)
-        std::copy(desc1Rows[i].begin(), desc1Rows[i].end(), s.desc1.ptr<uint8_t>(static_cast<int>(i)));
+        std::copy(desc1Rows[i].begin(), desc1Rows[i].end(),
+                  s.desc1.ptr<uint8_t>(static_cast<int>(i)));
     s.desc2.create(static_cast<int>(view2.size()), 32, CV_8U);
     for (size_t k = 0; k < order.size(); ++k) {
         const size_t src = order[k];
         s.kps2.push_back(view2[src]);
-        std::copy(desc2Rows[src].begin(), desc2Rows[src].end(), s.desc2.ptr<uint8_t>(static_cast<int>(k)));
+        std::copy(desc2Rows[src].begin(), desc2Rows[src].end(),
+                  s.desc2.ptr<uint8_t>(static_cast<int>(k)));
         s.decoy2.push_back(owner2[src] < 0);
         if (owner2[src] >= 0) s.truth12[static_cast<size_t>(owner2[src])] = static_cast<int>(k);
     }
@@ -150,8 +156,8 @@ TEST(SearchForTriangulation, HonoursSkipMasks) {
     for (size_t i = 0; i < skip1.size(); i += 5) skip1[i] = 1;
     for (size_t i = 1; i < skip1.size(); i += 5) skip2[static_cast<size_t>(s.truth12[i])] = 1;
     std::vector<std::pair<size_t, size_t>> pairs;
-    searchForTriangulation(s.kps1, s.desc1, skip1, s.kps2, s.desc2, skip2, s.grid2, s.F12,
-                           s.scales, s.sigma2, pairs);
+    searchForTriangulation(s.kps1, s.desc1, skip1, s.kps2, s.desc2, skip2, s.grid2, s.F12, s.scales,
+                           s.sigma2, pairs);
     ASSERT_GE(pairs.size(), 300u);
     for (const auto& [i1, i2] : pairs) {
         EXPECT_FALSE(skip1[i1]);
@@ -205,7 +211,8 @@ TEST(SearchForTriangulation, SkipsFeaturesNearTheEpipole) {
         return d2 < 100.0 * static_cast<double>(s.scales[static_cast<size_t>(kp.octave)]);
     };
     int trueNear = 0;
-    for (size_t i2 = 0; i2 < s.kps2.size(); ++i2) trueNear += !s.decoy2[i2] && nearEpipole(s.kps2[i2]);
+    for (size_t i2 = 0; i2 < s.kps2.size(); ++i2)
+        trueNear += !s.decoy2[i2] && nearEpipole(s.kps2[i2]);
     EXPECT_GT(trueNear, 0) << "the scene must put some features near the epipole";
     for (const auto& [i1, i2] : pairs) {
         EXPECT_FALSE(nearEpipole(s.kps2[i2]));

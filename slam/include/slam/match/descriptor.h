@@ -29,7 +29,8 @@ inline int descriptorDistance(const uint8_t* a, const uint8_t* b) {
 
 // a, b: one row each of a CV_8U descriptor matrix (1 x 32).
 inline int descriptorDistance(const cv::Mat& a, const cv::Mat& b) {
-    assert(a.type() == CV_8U && b.type() == CV_8U && a.total() == static_cast<size_t>(kDescriptorBytes) &&
+    assert(a.type() == CV_8U && b.type() == CV_8U &&
+           a.total() == static_cast<size_t>(kDescriptorBytes) &&
            b.total() == static_cast<size_t>(kDescriptorBytes));
     return descriptorDistance(a.ptr<uint8_t>(), b.ptr<uint8_t>());
 }

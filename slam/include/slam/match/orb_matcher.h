@@ -39,9 +39,9 @@ int searchForInitialization(const std::vector<cv::KeyPoint>& kps1, const cv::Mat
 
 // A map point projected into a frame.
 struct ProjectionQuery {
-    Eigen::Vector2f uv;         // undistorted pixel
-    int predictedLevel = 0;     // pyramid level predicted from the distance
-    float radius = 0;           // window half-size, before level scaling
+    Eigen::Vector2f uv;                   // undistorted pixel
+    int predictedLevel = 0;               // pyramid level predicted from the distance
+    float radius = 0;                     // window half-size, before level scaling
     const uint8_t* descriptor = nullptr;  // 32 bytes (borrowed); nullptr: query skipped
 };
 
@@ -62,10 +62,10 @@ int searchByProjection(const std::vector<ProjectionQuery>& queries,
 // A map point seen in the previous frame, projected into the current one
 // with the motion model.
 struct TrackedQuery {
-    Eigen::Vector2f uv;         // undistorted pixel in the current frame
-    int octave = 0;             // of the previous frame's keypoint
-    float angle = 0;            // of the previous frame's keypoint, degrees
-    float radius = 0;           // window half-size, before level scaling
+    Eigen::Vector2f uv;                   // undistorted pixel in the current frame
+    int octave = 0;                       // of the previous frame's keypoint
+    float angle = 0;                      // of the previous frame's keypoint, degrees
+    float radius = 0;                     // window half-size, before level scaling
     const uint8_t* descriptor = nullptr;  // 32 bytes (borrowed); nullptr: query skipped
 };
 
@@ -79,8 +79,7 @@ struct TrackedQuery {
 // Out: matchOfQuery[q] = feature or -1. Returns the number of matches kept.
 int searchByProjectionWithRotation(const std::vector<TrackedQuery>& queries,
                                    const std::vector<cv::KeyPoint>& kps, const cv::Mat& desc,
-                                   const FeatureGrid& grid,
-                                   const std::vector<char>& alreadyMatched,
+                                   const FeatureGrid& grid, const std::vector<char>& alreadyMatched,
                                    std::vector<int>& matchOfQuery, int thHigh = TH_HIGH,
                                    bool checkOrientation = true,
                                    const std::vector<float>* levelScale = nullptr);
@@ -110,10 +109,10 @@ struct TriangulationSearchParams {
 // skip vector means nothing is skipped. scaleFactors / levelSigma2: per
 // level of view 2. Out: pairs (i1, i2), ascending in i1. Returns its size.
 int searchForTriangulation(const std::vector<cv::KeyPoint>& kps1, const cv::Mat& desc1,
-                           const std::vector<char>& skip1,
-                           const std::vector<cv::KeyPoint>& kps2, const cv::Mat& desc2,
-                           const std::vector<char>& skip2, const FeatureGrid& grid2,
-                           const Eigen::Matrix3d& F12, const std::vector<float>& scaleFactors,
+                           const std::vector<char>& skip1, const std::vector<cv::KeyPoint>& kps2,
+                           const cv::Mat& desc2, const std::vector<char>& skip2,
+                           const FeatureGrid& grid2, const Eigen::Matrix3d& F12,
+                           const std::vector<float>& scaleFactors,
                            const std::vector<float>& levelSigma2,
                            std::vector<std::pair<size_t, size_t>>& pairs,
                            const TriangulationSearchParams& params = {},
