@@ -3,6 +3,7 @@
 // 640x480 pinhole camera, seeded point clouds and noisy projections.
 
 #include <cstdint>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -87,6 +88,14 @@ inline TwoViews makeTwoViews(std::mt19937_64& rng, const std::vector<Eigen::Vect
         tv.outlier.push_back(out ? 1 : 0);
     }
     return tv;
+}
+
+// CPU time of the calling thread: timing printouts stay meaningful on a
+// loaded build machine where wall time mostly measures the other jobs.
+inline double threadCpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 }  // namespace slam::test

@@ -1,0 +1,59 @@
+#pragma once
+// Bundle adjustment of keyframe poses and map points (local BA in mapping,
+// global BA after a loop, with the same code). Ceres, Schur complement with
+// the points eliminated first, one thread: for a given input and no
+// cancellation the result is bit-identical run to run. Reentrant.
+
+#include <atomic>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slam/geometry/se3.h"
+
+namespace slam {
+
+struct BAPose {
+    SE3 Tcw;
+    bool fixed;  // fixed poses fix the gauge (and hold covisible-but-not-local keyframes)
+};
+
+struct BAPoint {
+    Eigen::Vector3d Xw;
+    bool fixed = false;
+};
+
+struct BAObservation {
+    int pose, point;     // indices into the poses / points vectors
+    Eigen::Vector2d uv;  // undistorted keypoint, pixels
+    double invSigma2;
+};
+
+struct BAOptions {
+    int iterations = 5;         // first pass, robust
+    int refineIterations = 10;  // second pass, outliers removed, no kernel
+    bool robust = true;
+    double huberChi2 = 5.991;  // Huber delta^2 and the outlier threshold
+    bool removeOutliers = true;
+    // Checked after every iteration: when it becomes true the adjustment
+    // stops, keeping the last accepted step, and skips the second pass.
+    // nullptr (the default) never aborts, which the deterministic KPN
+    // pipeline relies on.
+    const std::atomic<bool>* cancel = nullptr;
+};
+
+struct BAResult {
+    std::vector<char> outlierObservation;  // per observation, after the final pass
+    double initialCost = 0.0;  // Ceres cost (0.5 sum rho(chi2)) at the start
+    double finalCost = 0.0;    // Ceres cost at the end of the last pass (inliers only after a refine)
+    int iterations = 0;        // over both passes
+    bool aborted = false;      // stopped by `cancel`
+};
+
+// Updates the non-fixed poses and points in place. Poses and points that no
+// observation refers to are left untouched. An observation with an index out
+// of range is a programming error: std::invalid_argument naming it.
+BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
+                      const std::vector<BAObservation>& obs, const Eigen::Matrix3d& K, const BAOptions& options);
+
+}  // namespace slam

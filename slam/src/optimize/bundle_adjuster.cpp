@@ -1,0 +1,197 @@
+#include "slam/optimize/bundle_adjuster.h"
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <ceres/iteration_callback.h>
+#include <ceres/loss_function.h>
+#include <ceres/ordered_groups.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include "kpn/log.h"
+#include "lie_manifolds.h"
+#include "reprojection_costs.h"
+
+namespace slam {
+
+namespace {
+
+// Up to this many free poses the reduced camera system is small enough for
+// a dense Cholesky; beyond, SuiteSparse handles the sparse camera graph.
+constexpr int kDenseSchurMaxPoses = 40;
+
+class CancelCallback final : public ceres::IterationCallback {
+public:
+    explicit CancelCallback(const std::atomic<bool>* flag) : flag_(flag) {}
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+        if (flag_->load(std::memory_order_relaxed)) {
+            cancelled_ = true;
+            // Keep the parameters of the last accepted step.
+            return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+        }
+        return ceres::SOLVER_CONTINUE;
+    }
+    bool cancelled() const { return cancelled_; }
+
+private:
+    const std::atomic<bool>* flag_;
+    bool cancelled_ = false;
+};
+
+void validate(const std::vector<BAPose>& poses, const std::vector<BAPoint>& points,
+              const std::vector<BAObservation>& obs) {
+    for (size_t i = 0; i < obs.size(); ++i) {
+        const BAObservation& o = obs[i];
+        if (o.pose < 0 || static_cast<size_t>(o.pose) >= poses.size() || o.point < 0 ||
+            static_cast<size_t>(o.point) >= points.size()) {
+            throw std::invalid_argument("bundleAdjust: observation " + std::to_string(i) + " refers to pose " +
+                                        std::to_string(o.pose) + " of " + std::to_string(poses.size()) +
+                                        " and point " + std::to_string(o.point) + " of " +
+                                        std::to_string(points.size()));
+        }
+    }
+}
+
+}  // namespace
+
+BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
+                      const std::vector<BAObservation>& obs, const Eigen::Matrix3d& K, const BAOptions& options) {
+    validate(poses, points, obs);
+    BAResult result;
+    result.outlierObservation.assign(obs.size(), 0);
+    if (obs.empty()) return result;
+    if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
+        result.aborted = true;
+        return result;
+    }
+
+    std::vector<std::array<double, detail::kSE3Ambient>> poseParams(poses.size());
+    std::vector<std::array<double, 3>> pointParams(points.size());
+    for (size_t i = 0; i < poses.size(); ++i) detail::toParams(poses[i].Tcw, poseParams[i].data());
+    for (size_t i = 0; i < points.size(); ++i) {
+        Eigen::Map<Eigen::Vector3d>(pointParams[i].data()) = points[i].Xw;
+    }
+    std::vector<char> active(obs.size(), 1);
+    std::vector<char> poseUsed(poses.size(), 0), pointUsed(points.size(), 0);
+
+    detail::SE3Manifold manifold;
+    ceres::LossFunctionWrapper loss(
+        options.robust ? new ceres::HuberLoss(std::sqrt(options.huberChi2)) : nullptr, ceres::TAKE_OWNERSHIP);
+    ceres::Problem::Options problemOptions;
+    problemOptions.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problemOptions.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    // Indices were validated above and every block is added once per
+    // observation by this function: Ceres's per-call checks only cost time.
+    problemOptions.disable_all_safety_checks = true;
+    ceres::Problem problem(problemOptions);
+    const detail::PinholeK k(K);
+    for (size_t i = 0; i < obs.size(); ++i) {
+        const auto pi = static_cast<size_t>(obs[i].pose);
+        const auto xi = static_cast<size_t>(obs[i].point);
+        problem.AddResidualBlock(new detail::PosePointReprojectionCost(obs[i].uv, obs[i].invSigma2, k, &active[i]),
+                                 &loss, poseParams[pi].data(), pointParams[xi].data());
+        poseUsed[pi] = pointUsed[xi] = 1;
+    }
+
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    int freePoses = 0, freePoints = 0;
+    for (size_t i = 0; i < poses.size(); ++i) {
+        if (!poseUsed[i]) continue;
+        problem.SetManifold(poseParams[i].data(), &manifold);
+        if (poses[i].fixed) problem.SetParameterBlockConstant(poseParams[i].data());
+        freePoses += poses[i].fixed ? 0 : 1;
+        ordering->AddElementToGroup(poseParams[i].data(), 1);
+    }
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (!pointUsed[i]) continue;
+        if (points[i].fixed) problem.SetParameterBlockConstant(pointParams[i].data());
+        freePoints += points[i].fixed ? 0 : 1;
+        ordering->AddElementToGroup(pointParams[i].data(), 0);  // eliminated first
+    }
+
+    ceres::Solver::Options solverOptions;
+    solverOptions.num_threads = 1;
+    solverOptions.logging_type = ceres::SILENT;
+    solverOptions.minimizer_progress_to_stdout = false;
+    if (freePoses > 0 && freePoints > 0) {
+        solverOptions.linear_solver_type =
+            freePoses <= kDenseSchurMaxPoses ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
+        solverOptions.linear_solver_ordering = ordering;
+    } else {
+        // Only one kind of block moves: no Schur structure to exploit.
+        solverOptions.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    }
+    solverOptions.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    std::unique_ptr<CancelCallback> callback;
+    if (options.cancel) {
+        callback = std::make_unique<CancelCallback>(options.cancel);
+        solverOptions.callbacks.push_back(callback.get());
+    }
+
+    auto classify = [&] {
+        int nBad = 0;
+        for (size_t i = 0; i < obs.size(); ++i) {
+            if (!active[i]) continue;
+            const SE3 T = detail::se3FromParams(poseParams[static_cast<size_t>(obs[i].pose)].data());
+            const Eigen::Vector3d Pc =
+                T * Eigen::Map<const Eigen::Vector3d>(pointParams[static_cast<size_t>(obs[i].point)].data());
+            bool bad = !(Pc.z() > 0);
+            if (!bad) {
+                const Eigen::Vector2d uv(K(0, 0) * Pc.x() / Pc.z() + K(0, 2), K(1, 1) * Pc.y() / Pc.z() + K(1, 2));
+                bad = !((uv - obs[i].uv).squaredNorm() * obs[i].invSigma2 <= options.huberChi2);
+            }
+            if (bad) {
+                result.outlierObservation[i] = 1;
+                active[i] = 0;
+                ++nBad;
+            }
+        }
+        return nBad;
+    };
+
+    ceres::Solver::Summary summary;
+    solverOptions.max_num_iterations = options.iterations;
+    ceres::Solve(solverOptions, &problem, &summary);
+    result.initialCost = summary.initial_cost;
+    result.finalCost = summary.final_cost;
+    result.iterations = static_cast<int>(summary.iterations.size());
+    result.aborted = callback && callback->cancelled();
+
+    if (!result.aborted && options.removeOutliers) {
+        classify();
+        loss.Reset(nullptr, ceres::TAKE_OWNERSHIP);
+        solverOptions.max_num_iterations = options.refineIterations;
+        ceres::Solve(solverOptions, &problem, &summary);
+        result.finalCost = summary.final_cost;
+        result.iterations += static_cast<int>(summary.iterations.size());
+        result.aborted = callback && callback->cancelled();
+        // Observations still inconsistent after the refinement are reported
+        // too, so that the caller can erase them from the map.
+        classify();
+    } else if (!result.aborted) {
+        classify();
+    }
+    KPN_LOG_DEBUG("bundle-adjust") << obs.size() << " observations, " << freePoses << " free poses, " << freePoints
+                                   << " free points: " << result.iterations << " iterations, cost "
+                                   << result.initialCost << " -> " << result.finalCost << ", last pass "
+                                   << summary.preprocessor_time_in_seconds * 1e3 << " ms preprocess, "
+                                   << summary.minimizer_time_in_seconds * 1e3 << " ms minimiser ("
+                                   << summary.linear_solver_time_in_seconds * 1e3 << " ms linear solver, "
+                                   << (summary.residual_evaluation_time_in_seconds +
+                                       summary.jacobian_evaluation_time_in_seconds) * 1e3
+                                   << " ms evaluation)";
+
+    for (size_t i = 0; i < poses.size(); ++i) {
+        if (poseUsed[i] && !poses[i].fixed) poses[i].Tcw = detail::se3FromParams(poseParams[i].data());
+    }
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (pointUsed[i] && !points[i].fixed) points[i].Xw = Eigen::Map<const Eigen::Vector3d>(pointParams[i].data());
+    }
+    return result;
+}
+
+}  // namespace slam
