@@ -12,3 +12,8 @@ if(KPNSLAM_BUILD_BENCHMARKS)
     target_link_libraries(bench_orb PRIVATE slam::slam benchmark::benchmark kpnslam::warnings)
     target_compile_definitions(bench_orb PRIVATE KPNSLAM_DATA_DIR="${KPNSLAM_DATA_DIR}")
 endif()
+
+kpnslam_add_test(test_slam_feature_dataset
+    SOURCES orb_dataset_test.cpp
+    LIBS slam::slam
+    LABELS dataset)
