@@ -83,3 +83,18 @@ set(CPACK_PACKAGE_DIRECTORY ${PROJECT_BINARY_DIR}/packages)
 # Only what install() rules name; no test or benchmark binaries.
 set(CPACK_STRIP_FILES TRUE)
 include(CPack)
+
+# --- the package's system test ----------------------------------------------
+# qemu/run-systest.sh boots an emulated armhf (or aarch64) Debian image,
+# installs this package in it and runs slamd under systemd; label `qemu`.
+# Opt-in: the first run builds the image under emulation (many minutes), so
+# plain CI leaves it out; -DKPNSLAM_QEMU_SYSTEST=armhf registers it.
+set(KPNSLAM_QEMU_SYSTEST "" CACHE STRING
+    "Register the qemu-system test for this architecture (armhf or aarch64; empty: none)")
+if(KPNSLAM_QEMU_SYSTEST AND KPNSLAM_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
+    add_test(NAME qemu_systest_${KPNSLAM_QEMU_SYSTEST}
+             COMMAND ${PROJECT_SOURCE_DIR}/qemu/run-systest.sh ${KPNSLAM_QEMU_SYSTEST}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(qemu_systest_${KPNSLAM_QEMU_SYSTEST} PROPERTIES
+        LABELS qemu TIMEOUT 3600 RUN_SERIAL TRUE)
+endif()

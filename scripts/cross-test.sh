@@ -20,7 +20,7 @@ stage() {  # stage <name> <command...>: runs it and prints how long it took
     shift
     start=$(date +%s)
     "$@" || rc=$?
-    echo "cross-test: $name: $(($(date +%s) - start)) s (exit $rc)"
+    echo "cross-test: $name: $(($(date +%s) - start)) s (exit $rc)" >&2
     return $rc
 }
 
