@@ -10,6 +10,7 @@
 #include <set>
 
 #include "graph_node.h"
+#include "kpn/log.h"
 
 namespace kpn {
 namespace {
@@ -300,6 +301,8 @@ void Graph::runNode(Node& node) {
 }
 
 void Graph::fail(const std::string& message) {
+    // Logged once here, where it is found; wait() hands it to the owner.
+    KPN_LOG_ERROR("kpn") << message << "; cancelling the graph";
     {
         std::lock_guard lock(errorMutex_);
         if (!firstError_) firstError_ = Error(message);

@@ -29,6 +29,20 @@ Status checkRing(const Process& p, const std::string& name, const ReplicationOpt
     return Status::success();
 }
 
+// Replicas are wired by replica 0's port names, so all must have the same.
+bool samePorts(const Process& a, const Process& b) {
+    if (a.inputs().size() != b.inputs().size() || a.outputs().size() != b.outputs().size()) return false;
+    for (const InPortBase* in : a.inputs()) {
+        const InPortBase* other = b.input(in->name());
+        if (!other || other->tokenType() != in->tokenType()) return false;
+    }
+    for (const OutPortBase* out : a.outputs()) {
+        const OutPortBase* other = b.output(out->name());
+        if (!other || other->tokenType() != out->tokenType()) return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 Status Graph::addReplicated(std::string name, int replicas, const Factory& factory,
@@ -48,6 +62,10 @@ Status Graph::addReplicated(std::string name, int replicas, const Factory& facto
                          std::to_string(i));
         }
         if (Status s = checkRing(*p, name, options); !s) return s;
+        if (!made.empty() && !samePorts(*made.front(), *p)) {
+            return Error("replicated process '" + name + "': replica " + std::to_string(i) +
+                         " has other ports than replica 0");
+        }
         p->replica_ = i;
         p->replicas_ = replicas;
         made.push_back(std::move(p));

@@ -2,6 +2,7 @@
 // FIFO order, end of stream, cancellation, move-only tokens.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -23,18 +24,25 @@ INSTANTIATE_TEST_SUITE_P(Strategies, ChannelRules,
 TEST_P(ChannelRules, BlockingOnEmpty) {
     auto ends = makeChannel<int>("c", 4, GetParam());
     std::atomic<bool> done{false};
+    std::atomic<std::int64_t> readAt{0};
     std::optional<int> got;
     std::thread reader([&] {
+        readAt.store(std::chrono::steady_clock::now().time_since_epoch().count());
         got = ends.reader.read();
         done.store(true);
     });
     std::this_thread::sleep_for(50ms);
     EXPECT_FALSE(done.load()) << "read returned from an empty channel";
+    const std::int64_t writeAt = std::chrono::steady_clock::now().time_since_epoch().count();
     ASSERT_EQ(ends.writer.write(7), ChannelStatus::Ok);
     reader.join();
     ASSERT_TRUE(got.has_value());
     EXPECT_EQ(*got, 7);
-    EXPECT_GT(ends.channel->stats().readerBlockedNs, 40'000'000u);
+    // The reader was blocked from its read() to our write, less whatever
+    // the scheduler kept it from starting to wait (25 ms of slack).
+    const auto minBlocked = static_cast<std::uint64_t>(std::max<std::int64_t>(0, writeAt - readAt.load() - 25'000'000));
+    EXPECT_GE(ends.channel->stats().readerBlockedNs, minBlocked);
+    EXPECT_GT(ends.channel->stats().readerBlockedNs, 0u);
 }
 
 TEST_P(ChannelRules, BlockingOnFull) {
@@ -42,18 +50,23 @@ TEST_P(ChannelRules, BlockingOnFull) {
     ASSERT_EQ(ends.writer.write(1), ChannelStatus::Ok);
     ASSERT_EQ(ends.writer.write(2), ChannelStatus::Ok);
     std::atomic<bool> done{false};
+    std::atomic<std::int64_t> writeAt{0};
     std::thread writer([&] {
+        writeAt.store(std::chrono::steady_clock::now().time_since_epoch().count());
         EXPECT_EQ(ends.writer.write(3), ChannelStatus::Ok);
         done.store(true);
     });
     std::this_thread::sleep_for(50ms);
     EXPECT_FALSE(done.load()) << "write returned on a full channel";
     EXPECT_EQ(ends.channel->stats().fill, 2u);
+    const std::int64_t readAt = std::chrono::steady_clock::now().time_since_epoch().count();
     EXPECT_EQ(ends.reader.read(), 1);
     writer.join();
     EXPECT_EQ(ends.reader.read(), 2);
     EXPECT_EQ(ends.reader.read(), 3);
-    EXPECT_GT(ends.channel->stats().writerBlockedNs, 40'000'000u);
+    const auto minBlocked = static_cast<std::uint64_t>(std::max<std::int64_t>(0, readAt - writeAt.load() - 25'000'000));
+    EXPECT_GE(ends.channel->stats().writerBlockedNs, minBlocked);
+    EXPECT_GT(ends.channel->stats().writerBlockedNs, 0u);
 }
 
 TEST_P(ChannelRules, FifoOrder) {

@@ -130,6 +130,12 @@ TEST(Replication, BadRingPortsAreErrors) {
     ASSERT_FALSE(s);
     EXPECT_EQ(s.error().message, "replicated process 'sum': no input port 'nope' for the ring");
     EXPECT_FALSE(g.addReplicated("x", 0, [](int) { return std::make_unique<RunningSum>(); }));
+    Status mixed = g.addReplicated("m", 2, [](int r) -> std::unique_ptr<Process> {
+        if (r == 0) return std::make_unique<RandomWork>(1);
+        return std::make_unique<Sink>();
+    });
+    ASSERT_FALSE(mixed);
+    EXPECT_EQ(mixed.error().message, "replicated process 'm': replica 1 has other ports than replica 0");
 }
 
 // Sleeps a pseudo-random 0..300 us before passing a token on.
