@@ -19,6 +19,18 @@ KeyFrame::KeyFrame(uint64_t id, const Frame& frame)
       grid_(frame.grid()),
       mapPoints_(frame.mapPoints) {}
 
+KeyFrame::KeyFrame(const KeyFrameData& d, const PinholeCamera& camera, const ScaleLevels& levels)
+    : id_(d.id),
+      frameId_(d.frameId),
+      timestamp_(d.timestamp),
+      Tcw_(d.Tcw),
+      camera_(&camera),
+      levels_(&levels),
+      keysUn_(d.keysUn),
+      descriptors_(d.descriptors),
+      grid_(d.keysUn, camera.undistortedBounds()),
+      mapPoints_(d.keysUn.size()) {}
+
 int KeyFrame::trackedMapPoints(int minObs) const {
     int n = 0;
     for (const auto& mp : mapPoints_)

@@ -18,6 +18,8 @@ void MapPoint::addObservation(const KeyFramePtr& kf, int index) {
 bool MapPoint::eraseObservation(const KeyFrame& kf) {
     auto it = observations_.find(kf.id());
     if (it == observations_.end()) return false;
+    const Observation o = it->second;
+    if (o.keyframe->mapPoint(o.index).get() == this) o.keyframe->eraseMapPoint(o.index);
     observations_.erase(it);
     if (reference_.get() == &kf) reference_ = observations_.empty() ? nullptr : observations_.begin()->second.keyframe;
     if (observations_.size() <= 2) {

@@ -7,7 +7,7 @@
 #include "kpn/log.h"
 #include "map_matching.h"
 #include "slam/camera/pinhole_camera.h"
-#include "slam/optimize/bundle_adjustment.h"
+#include "slam/optimize/bundle_adjuster.h"
 #include "two_view_geometry.h"
 
 namespace slam {

@@ -7,7 +7,7 @@
 #include "map_matching.h"
 #include "slam/camera/pinhole_camera.h"
 #include "slam/match/orb_matcher.h"
-#include "slam/optimize/bundle_adjustment.h"
+#include "slam/optimize/bundle_adjuster.h"
 #include "slam/optimize/pose_optimizer.h"
 #include "slam/solve/pnp.h"
 #include "slam/solve/two_view.h"

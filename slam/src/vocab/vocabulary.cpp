@@ -13,6 +13,12 @@ using vocab_detail::hamming;
 using vocab_detail::loadDescriptor;
 
 kpn::Result<Vocabulary> Vocabulary::create(VocabularyData data, const std::string& name) {
+    const std::uint64_t id = VocabularyFile::checksum(data);
+    return build(std::move(data), name, id);
+}
+
+kpn::Result<Vocabulary> Vocabulary::build(VocabularyData data, const std::string& name,
+                                          std::uint64_t id) {
     auto bad = [&](const std::string& what) { return kpn::Error(name + ": " + what); };
     if (data.branching < 2 || data.branching > 64)
         return bad("branching k = " + std::to_string(data.branching) + ", expected 2..64");
@@ -62,15 +68,16 @@ kpn::Result<Vocabulary> Vocabulary::create(VocabularyData data, const std::strin
             v.nodeOfWord_.push_back(static_cast<NodeId>(i));
         }
     }
-    v.id_ = VocabularyFile::checksum(data);
+    v.id_ = id;
     v.data_ = std::move(data);
     return v;
 }
 
 kpn::Result<Vocabulary> Vocabulary::load(const std::string& path) {
-    auto data = VocabularyFile::read(path);
+    VocabularyFileHeader header;
+    auto data = VocabularyFile::read(path, &header);
     if (!data) return data.error();
-    return create(std::move(data).value(), path);
+    return build(std::move(data).value(), path, header.checksum);
 }
 
 kpn::Status Vocabulary::save(const std::string& path) const {

@@ -124,6 +124,9 @@ kpn::Result<VocabularyData> VocabularyFile::parse(const std::vector<std::uint8_t
     if (h.scoring != static_cast<std::uint32_t>(Scoring::L1))
         return bad(name, "unknown scoring id " + std::to_string(h.scoring) + " (0 = L1)");
     if (h.nodeCount == 0) return bad(name, "node count is 0; a vocabulary has at least a root");
+    // Kept canonical, so that a loaded vocabulary re-serialises to the same
+    // bytes and its id is the same however it was obtained.
+    if (getU32(p + 52) != 0) return bad(name, "reserved header field at offset 52 is not 0");
 
     const std::uint64_t expected = static_cast<std::uint64_t>(kHeaderSize) + descriptionSize +
                                    static_cast<std::uint64_t>(h.nodeCount) * kNodeRecordSize;

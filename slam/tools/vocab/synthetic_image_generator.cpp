@@ -36,7 +36,7 @@ cv::Point randomPoint(const cv::Mat& img, SeededRandom& rng) {
             rng.range(-img.rows / 10, img.rows + img.rows / 10)};
 }
 
-void drawRotatedRect(cv::Mat& img, SeededRandom& rng, int scale) {
+void drawRotatedRect(cv::Mat& img, SeededRandom& rng, int scale, const cv::Scalar& colour) {
     const cv::RotatedRect r(cv::Point2f(randomPoint(img, rng)),
                             cv::Size2f(static_cast<float>(rng.range(scale / 8, scale)),
                                        static_cast<float>(rng.range(scale / 8, scale))),
@@ -44,10 +44,10 @@ void drawRotatedRect(cv::Mat& img, SeededRandom& rng, int scale) {
     cv::Point2f corners[4];
     r.points(corners);
     std::vector<cv::Point> poly(corners, corners + 4);
-    cv::fillConvexPoly(img, poly, grey(rng), rng.below(2) ? cv::LINE_AA : cv::LINE_8);
+    cv::fillConvexPoly(img, poly, colour, rng.below(2) ? cv::LINE_AA : cv::LINE_8);
 }
 
-void drawPolygon(cv::Mat& img, SeededRandom& rng, int scale) {
+void drawPolygon(cv::Mat& img, SeededRandom& rng, int scale, const cv::Scalar& colour) {
     const cv::Point c = randomPoint(img, rng);
     const int n = rng.range(3, 8);
     std::vector<cv::Point> poly;
@@ -57,13 +57,13 @@ void drawPolygon(cv::Mat& img, SeededRandom& rng, int scale) {
         poly.emplace_back(c.x + static_cast<int>(r * std::cos(a)), c.y + static_cast<int>(r * std::sin(a)));
     }
     std::vector<std::vector<cv::Point>> polys{poly};
-    cv::fillPoly(img, polys, grey(rng), cv::LINE_AA);
+    cv::fillPoly(img, polys, colour, cv::LINE_AA);
 }
 
-void drawEllipse(cv::Mat& img, SeededRandom& rng, int scale) {
+void drawEllipse(cv::Mat& img, SeededRandom& rng, int scale, const cv::Scalar& colour) {
     const cv::Size axes(rng.range(scale / 10 + 1, scale / 2), rng.range(scale / 10 + 1, scale / 2));
     const int thickness = rng.below(3) ? cv::FILLED : rng.range(1, 6);
-    cv::ellipse(img, randomPoint(img, rng), axes, rng.uniform(0.0, 180.0), 0.0, 360.0, grey(rng),
+    cv::ellipse(img, randomPoint(img, rng), axes, rng.uniform(0.0, 180.0), 0.0, 360.0, colour,
                 thickness, cv::LINE_AA);
 }
 
@@ -89,10 +89,10 @@ void drawBlob(cv::Mat& img, SeededRandom& rng, int scale) {
     }
 }
 
-void drawLines(cv::Mat& img, SeededRandom& rng) {
+void drawLines(cv::Mat& img, SeededRandom& rng, const cv::Scalar& colour) {
     const int n = rng.range(1, 6);
     for (int i = 0; i < n; ++i)
-        cv::line(img, randomPoint(img, rng), randomPoint(img, rng), grey(rng), rng.range(1, 5),
+        cv::line(img, randomPoint(img, rng), randomPoint(img, rng), colour, rng.range(1, 5),
                  cv::LINE_AA);
 }
 
@@ -115,7 +115,7 @@ void drawCheckerboard(cv::Mat& img, SeededRandom& rng, int scale) {
     warped.copyTo(img, warpedMask);
 }
 
-void drawGlyphs(cv::Mat& img, SeededRandom& rng) {
+void drawGlyphs(cv::Mat& img, SeededRandom& rng, const cv::Scalar& colour) {
     static const char kAlphabet[] = "ABCDEFGHJKLMNPQRSTUVWXYZ0123456789#%&@";
     std::string text;
     const int n = rng.range(2, 8);
@@ -123,7 +123,36 @@ void drawGlyphs(cv::Mat& img, SeededRandom& rng) {
     const int fonts[] = {cv::FONT_HERSHEY_SIMPLEX, cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_COMPLEX,
                          cv::FONT_HERSHEY_TRIPLEX, cv::FONT_HERSHEY_PLAIN};
     cv::putText(img, text, randomPoint(img, rng), fonts[rng.below(5)], rng.uniform(0.5, 3.0),
-                grey(rng), rng.range(1, 4), cv::LINE_AA);
+                colour, rng.range(1, 4), cv::LINE_AA);
+}
+
+// Fractal value noise in [0, 1]: random grids from coarse to fine, each
+// upsampled and added with a falling amplitude, like the 1/f spectrum of
+// natural texture (bark, gravel, concrete) that flat shapes lack.
+cv::Mat fractalNoise(cv::Size size, SeededRandom& rng) {
+    cv::Mat sum(size, CV_32F, cv::Scalar(0)), grid, up;
+    const double persistence = rng.uniform(0.45, 0.8);
+    double amplitude = 1.0, total = 0.0;
+    for (int cells = rng.range(2, 6); cells < std::max(size.width, size.height) / 2; cells *= 2) {
+        const int gw = cells, gh = std::max(2, cells * size.height / size.width);
+        grid.create(gh, gw, CV_32F);
+        for (int y = 0; y < gh; ++y)
+            for (int x = 0; x < gw; ++x) grid.at<float>(y, x) = static_cast<float>(rng.uniform());
+        cv::resize(grid, up, size, 0, 0, cv::INTER_CUBIC);
+        sum += up * amplitude;
+        total += amplitude;
+        amplitude *= persistence;
+    }
+    return sum / total;
+}
+
+// A texture as 8-bit grey with a random contrast and mean.
+cv::Mat texture(cv::Size size, SeededRandom& rng) {
+    const cv::Mat n = fractalNoise(size, rng);
+    const double contrast = rng.uniform(80.0, 500.0), mean = rng.uniform(30.0, 225.0);
+    cv::Mat out;
+    n.convertTo(out, CV_8U, contrast, mean - 0.5 * contrast);
+    return out;
 }
 
 void addNoise(cv::Mat& img, SeededRandom& rng) {
@@ -160,27 +189,48 @@ SyntheticImageGenerator::SyntheticImageGenerator(int width, int height)
     : width_(width), height_(height) {}
 
 cv::Mat SyntheticImageGenerator::generate(std::uint64_t seed) const {
-    // Mix the seed so that consecutive seeds start unrelated streams.
-    SeededRandom rng(seed * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL);
+    SeededRandom rng(seed);
     cv::Mat img(height_, width_, CV_8U);
-    if (rng.below(4) == 0)
-        img.setTo(grey(rng));
-    else
-        drawGradient(img, rng);
+    switch (rng.below(3)) {
+        case 0: img.setTo(grey(rng)); break;
+        case 1: drawGradient(img, rng); break;
+        default: img = texture(img.size(), rng); break;
+    }
+    // A few textures per image; textured shapes take one with their own
+    // contrast, so regions differ in texture and not only in grey level.
+    std::vector<cv::Mat> textures;
+    for (int i = 0; i < 3; ++i) textures.push_back(fractalNoise(img.size(), rng));
     const int scale = std::max(8, std::min(width_, height_) / 2);
     const int shapes = rng.range(25, 90);
+    cv::Mat mask(img.size(), CV_8U), fill;
     for (int i = 0; i < shapes; ++i) {
         // Shapes shrink as they are drawn: large occluded background, fine
         // foreground detail, so features appear at every pyramid level.
         const int s = std::max(8, static_cast<int>(scale * (1.0 - 0.8 * i / shapes)));
-        switch (rng.below(8)) {
-            case 0: case 1: drawRotatedRect(img, rng, s); break;
-            case 2: drawPolygon(img, rng, s); break;
-            case 3: drawEllipse(img, rng, s); break;
-            case 4: drawBlob(img, rng, s); break;
-            case 5: drawLines(img, rng); break;
-            case 6: drawCheckerboard(img, rng, s); break;
-            default: drawGlyphs(img, rng); break;
+        const auto kind = rng.below(8);
+        if (kind == 4) {
+            drawBlob(img, rng, s);
+            continue;
+        }
+        if (kind == 6) {
+            drawCheckerboard(img, rng, s);
+            continue;
+        }
+        const bool textured = rng.below(5) < 2;
+        cv::Mat& canvas = textured ? mask : img;
+        const cv::Scalar colour = textured ? cv::Scalar(255) : grey(rng);
+        if (textured) mask.setTo(0);
+        switch (kind) {
+            case 0: case 1: drawRotatedRect(canvas, rng, s, colour); break;
+            case 2: drawPolygon(canvas, rng, s, colour); break;
+            case 3: drawEllipse(canvas, rng, s, colour); break;
+            case 5: drawLines(canvas, rng, colour); break;
+            default: drawGlyphs(canvas, rng, colour); break;
+        }
+        if (textured) {
+            const double contrast = rng.uniform(80.0, 500.0), mean = rng.uniform(30.0, 225.0);
+            textures[rng.below(textures.size())].convertTo(fill, CV_8U, contrast, mean - 0.5 * contrast);
+            fill.copyTo(img, mask);
         }
     }
     if (rng.below(3) == 0) {

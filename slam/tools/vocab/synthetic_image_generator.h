@@ -1,7 +1,8 @@
 #pragma once
-// Procedural training images for the shipped vocabulary: gradients, filled
-// rectangles, polygons, ellipses, blurred blobs, lines, checkerboards and
-// glyphs over noise, then a random perspective warp. Owning every pixel
+// Procedural training images for the shipped vocabulary: flat, gradient or
+// fractal-noise backgrounds; rectangles, polygons, ellipses, lines and glyphs
+// filled flat or with fractal texture; blurred blobs and checkerboards; then
+// blur, pixel noise and a random perspective warp. Owning every pixel
 // means the shipped vocabulary carries no third-party image licence.
 // Deterministic for a seed (own PRNG, OpenCV's deterministic drawing).
 // Reentrant; instances are immutable.

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <system_error>
 
-#include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "kpn/log.h"
+#include "slam/feature/orb_extractor.h"
 #include "synthetic_image_generator.h"
 
 namespace slam::tools {
@@ -43,6 +43,19 @@ kpn::Result<std::string> aslImageFolder(const std::string& sequence) {
     return kpn::Error(sequence + ": not an ASL sequence (expected mav0/cam0/data or cam0/data)");
 }
 
+namespace {
+
+// The tracker's own extractor, so the words describe exactly the features
+// the SLAM will look up.
+cv::Mat extract(const OrbExtractor& orb, const cv::Mat& gray) {
+    std::vector<cv::KeyPoint> keypoints;
+    cv::Mat descriptors;
+    orb.extract(gray, keypoints, descriptors);
+    return descriptors;
+}
+
+}  // namespace
+
 TrainingSet::TrainingSet(const TrainingSetOptions& options) : options_(options) {}
 
 kpn::Result<std::vector<std::string>> TrainingSet::imagePaths() const {
@@ -63,29 +76,21 @@ kpn::Result<std::vector<std::string>> TrainingSet::imagePaths() const {
     return paths;
 }
 
-cv::Mat TrainingSet::extract(const cv::Mat& gray) const {
-    // ORB-SLAM2's pyramid (8 levels, factor 1.2, FAST threshold 20), so the
-    // words describe the features the tracker will see.
-    cv::Ptr<cv::ORB> orb = cv::ORB::create(options_.featuresPerImage, 1.2f, 8, 31, 0, 2,
-                                           cv::ORB::HARRIS_SCORE, 31, 20);
-    std::vector<cv::KeyPoint> keypoints;
-    cv::Mat descriptors;
-    orb->detectAndCompute(gray, cv::noArray(), keypoints, descriptors);
-    return descriptors;
-}
-
 kpn::Result<std::vector<cv::Mat>> TrainingSet::descriptors() const {
     auto paths = imagePaths();
     if (!paths) return paths.error();
+    OrbParams params;
+    params.nFeatures = options_.featuresPerImage;
+    const OrbExtractor orb(params);
     std::vector<cv::Mat> out;
     for (const std::string& path : *paths) {
         const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
         if (gray.empty()) return kpn::Error(path + ": cannot read as an image");
-        out.push_back(extract(gray));
+        out.push_back(extract(orb, gray));
     }
     const SyntheticImageGenerator generator(options_.syntheticWidth, options_.syntheticHeight);
     for (int i = 0; i < options_.syntheticCount; ++i) {
-        out.push_back(extract(generator.generate(options_.seed + static_cast<std::uint64_t>(i))));
+        out.push_back(extract(orb, generator.generate(options_.seed + static_cast<std::uint64_t>(i))));
         if ((i + 1) % 100 == 0)
             KPN_LOG_INFO("slam-vocab") << "synthetic images: " << (i + 1) << "/" << options_.syntheticCount;
     }
@@ -104,7 +109,8 @@ std::string TrainingSet::summary(std::size_t imageFiles) const {
              std::to_string(options_.syntheticWidth) + "x" + std::to_string(options_.syntheticHeight) +
              " (seeds " + std::to_string(options_.seed) + "..)";
     }
-    return s + ", up to " + std::to_string(options_.featuresPerImage) + " ORB features each";
+    return s + ", up to " + std::to_string(options_.featuresPerImage) +
+           " ORB features each (slam::OrbExtractor, ORB-SLAM2 pyramid)";
 }
 
 }  // namespace slam::tools

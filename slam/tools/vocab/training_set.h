@@ -1,7 +1,7 @@
 #pragma once
 // Where training descriptors come from: image folders, ASL (EuRoC-layout)
 // sequences and procedural images, each image reduced to its ORB
-// descriptors. Errors name the folder or image that failed.
+// descriptors (slam::OrbExtractor with ORB-SLAM2's defaults). Errors name the folder or image that failed.
 // Not thread-safe (single-owner; used by the tool's main).
 
 #include <cstdint>
@@ -39,8 +39,6 @@ public:
     std::string summary(std::size_t imageFiles) const;
 
 private:
-    cv::Mat extract(const cv::Mat& gray) const;
-
     TrainingSetOptions options_;
 };
 

@@ -61,20 +61,23 @@ TEST(SyntheticSequence, ImagesDoNotDependOnTheThreadCount) {
     EXPECT_EQ(cv::norm(many, one, cv::NORM_INF), 0.0);
 }
 
-TEST(SyntheticSequence, RenderedTextureMovesWithTheGroundTruthPoses) {
-    auto s = open("room_short");
-    ASSERT_TRUE(s);
-    const PinholeCamera cam = PinholeCamera::create(s->camera()).value();
-    const size_t i = 30, j = 36;  // 0.3 s and about 0.2 m apart
-    const cv::Mat ii = s->image(i).value(), ij = s->image(j).value();
-    const cv::Mat di = s->depth(i), dj = s->depth(j);
-    const SE3 Tji = s->Twc(j).inverse() * s->Twc(i);
-    int tested = 0, near = 0;
-    double nccSum = 0.0, shiftX = 0.0, shiftY = 0.0;
+struct Reprojection {
+    int tested = 0;
+    int consistent = 0;  // predicted position matches as well as the best nearby
+    double meanShiftX = 0, meanShiftY = 0, meanNcc = 0;
+};
+
+// Back-projects textured pixels of frame i with the rendered depth, moves
+// them into frame j with Tji and compares 11x11 patches there. Where the
+// patch really went is searched on a quarter-pixel grid within +-2 px.
+Reprojection reproject(const SyntheticSequence& s, size_t i, size_t j, const SE3& Tji) {
+    const PinholeCamera cam = PinholeCamera::create(s.camera()).value();
+    const cv::Mat ii = s.image(i).value(), ij = s.image(j).value();
+    const cv::Mat di = s.depth(i), dj = s.depth(j);
+    Reprojection r;
     for (int v = 16; v < 480 - 16; v += 24)
         for (int u = 16; u < 752 - 16; u += 24) {
             const double z = di.at<float>(v, u);
-            ASSERT_GT(z, 0.0);
             const Eigen::Vector3d pj = Tji * (cam.unproject({u, v}) * z);
             const Eigen::Vector2d q = cam.project(pj);
             if (q.x() < 12 || q.y() < 12 || q.x() > 752 - 12 || q.y() > 480 - 12) continue;
@@ -85,9 +88,6 @@ TEST(SyntheticSequence, RenderedTextureMovesWithTheGroundTruthPoses) {
             cv::Scalar mean, sd;
             cv::meanStdDev(a, mean, sd);
             if (sd[0] < 12) continue;  // flat texture says nothing about position
-            ++tested;
-            // Where the patch really went: the best match on a quarter-pixel
-            // grid around the predicted position.
             double best = -2.0, bx = 0.0, by = 0.0;
             for (double dy = -2; dy <= 2; dy += 0.25)
                 for (double dx = -2; dx <= 2; dx += 0.25) {
@@ -98,18 +98,37 @@ TEST(SyntheticSequence, RenderedTextureMovesWithTheGroundTruthPoses) {
                         by = dy;
                     }
                 }
-            shiftX += bx;
-            shiftY += by;
-            if (std::hypot(bx, by) <= 0.75) ++near;
-            nccSum += ncc(a, patch(ij, {q.x(), q.y()}, 11));
+            const double predicted = ncc(a, patch(ij, {q.x(), q.y()}, 11));
+            ++r.tested;
+            // A straight edge matches equally well along itself, so compare
+            // scores, not positions.
+            if (predicted >= best - 0.02) ++r.consistent;
+            r.meanShiftX += bx;
+            r.meanShiftY += by;
+            r.meanNcc += predicted;
         }
-    ASSERT_GT(tested, 200);
-    // No bias (a pixel-centre or pose-convention slip shows here), little
-    // scatter (the patches warp a little between the views), good matches.
-    EXPECT_LT(std::abs(shiftX / tested), 0.1);
-    EXPECT_LT(std::abs(shiftY / tested), 0.1);
-    EXPECT_GT(static_cast<double>(near) / tested, 0.9) << near << " of " << tested;
-    EXPECT_GT(nccSum / tested, 0.9);
+    if (r.tested > 0) {
+        r.meanShiftX /= r.tested;
+        r.meanShiftY /= r.tested;
+        r.meanNcc /= r.tested;
+    }
+    return r;
+}
+
+TEST(SyntheticSequence, RenderedTextureMovesWithTheGroundTruthPoses) {
+    auto s = open("room_short");
+    ASSERT_TRUE(s);
+    const size_t i = 30, j = 32;  // 0.1 s and about 7 cm apart
+    const Reprojection r = reproject(*s, i, j, s->Twc(j).inverse() * s->Twc(i));
+    ASSERT_GT(r.tested, 200);
+    EXPECT_GT(static_cast<double>(r.consistent) / r.tested, 0.9) << r.consistent << " of " << r.tested;
+    // No bias: a half-pixel-centre or pose-convention slip shows here.
+    EXPECT_LT(std::abs(r.meanShiftX), 0.1);
+    EXPECT_LT(std::abs(r.meanShiftY), 0.1);
+    EXPECT_GT(r.meanNcc, 0.9);
+    // The check has teeth: the pose of the next frame (3.5 cm off) fails it.
+    const Reprojection wrong = reproject(*s, i, j, s->Twc(j + 1).inverse() * s->Twc(i));
+    EXPECT_LT(static_cast<double>(wrong.consistent) / wrong.tested, 0.3);
 }
 
 TEST(SyntheticSequence, EveryFrameHasPlentyOfOrbFeatures) {

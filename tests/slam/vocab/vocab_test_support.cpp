@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "slam/feature/orb_extractor.h"
 #include "synthetic_image_generator.h"
 
 namespace slam::testing {
@@ -18,8 +18,9 @@ cv::Mat syntheticImage(std::uint64_t seed, int width, int height) {
 
 OrbFeatures orbFeatures(const cv::Mat& gray, int features) {
     OrbFeatures f;
-    cv::Ptr<cv::ORB> orb = cv::ORB::create(features, 1.2f, 8, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 20);
-    orb->detectAndCompute(gray, cv::noArray(), f.keypoints, f.descriptors);
+    OrbParams params;
+    params.nFeatures = features;
+    OrbExtractor(params).extract(gray, f.keypoints, f.descriptors);
     return f;
 }
 

@@ -22,9 +22,19 @@ namespace slam {
 class Frame;
 class PinholeCamera;
 
+// What a keyframe is made of, apart from its links (map files).
+struct KeyFrameData {
+    uint64_t id = 0, frameId = 0;
+    double timestamp = 0;
+    SE3 Tcw;
+    std::vector<cv::KeyPoint> keysUn;
+    cv::Mat descriptors;
+};
+
 class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
 public:
     KeyFrame(uint64_t id, const Frame& frame);
+    KeyFrame(const KeyFrameData& data, const PinholeCamera& camera, const ScaleLevels& levels);
 
     uint64_t id() const { return id_; }
     uint64_t frameId() const { return frameId_; }

@@ -23,6 +23,12 @@ public:
 
     uint64_t nextKeyFrameId() { return nextKfId_++; }
     uint64_t nextMapPointId() { return nextMpId_++; }
+    uint64_t peekNextKeyFrameId() const { return nextKfId_; }
+    uint64_t peekNextMapPointId() const { return nextMpId_; }
+    void setNextIds(uint64_t keyframe, uint64_t mapPoint) {
+        nextKfId_ = keyframe;
+        nextMpId_ = mapPoint;
+    }
 
     void addKeyFrame(const KeyFramePtr& kf) { keyframes_[kf->id()] = kf; }
     void addMapPoint(const MapPointPtr& mp) { points_[mp->id()] = mp; }

@@ -59,6 +59,12 @@ public:
     void increaseVisible(int n = 1) { visible_ += n; }
     void increaseFound(int n = 1) { found_ += n; }
     int visible() const { return visible_; }
+    // Map files restore the counters and the creating keyframe.
+    void restore(int visible, int found, uint64_t firstKfId) {
+        visible_ = visible;
+        found_ = found;
+        firstKfId_ = firstKfId;
+    }
     int found() const { return found_; }
     float foundRatio() const { return visible_ > 0 ? static_cast<float>(found_) / static_cast<float>(visible_) : 0.f; }
 

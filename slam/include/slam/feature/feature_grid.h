@@ -4,8 +4,9 @@
 // features near a predicted position or an epipolar line.
 //
 // Keypoints outside the bounds (possible at the rim of a strongly distorted
-// image) are kept in the nearest border cell, so queries stay exact: every
-// query returns exactly what a brute-force scan over all keypoints would.
+// image) are kept in the nearest border cell, so queries stay exact: an area
+// query returns exactly what a brute-force scan over all keypoints would, a
+// line query too up to float rounding at the very edge of the band.
 // Immutable after construction; safe to query from several threads.
 
 #include <array>

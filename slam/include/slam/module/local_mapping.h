@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "slam/data/map.h"
-#include "slam/optimize/bundle_adjustment.h"
+#include "slam/optimize/bundle_adjuster.h"
 
 namespace slam {
 

@@ -10,14 +10,12 @@ namespace slam {
 
 class SeededRandom {
 public:
-    explicit SeededRandom(std::uint64_t seed) : state_(seed) {}
+    // The seed goes through the SplitMix finaliser first: SplitMix64 walks a
+    // fixed sequence, so raw seeds s and s + 0x9e37.. would give one stream
+    // shifted by a draw, and nearby seeds nearly shifted ones.
+    explicit SeededRandom(std::uint64_t seed) : state_(mix(seed)) {}
 
-    std::uint64_t next() {
-        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    }
+    std::uint64_t next() { return mix(state_ += 0x9e3779b97f4a7c15ULL); }
 
     // Uniform integer in [0, bound); bound > 0. The modulo bias is below
     // 2^-40 for the bounds used here and is the same everywhere.
@@ -33,6 +31,12 @@ public:
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
 private:
+    static std::uint64_t mix(std::uint64_t z) {
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        return z ^ (z >> 31);
+    }
+
     std::uint64_t state_;
 };
 

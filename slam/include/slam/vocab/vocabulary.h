@@ -71,6 +71,9 @@ private:
     static constexpr std::uint32_t kNoWord = 0xffffffffu;
 
     Vocabulary() = default;
+    // create() with the id already known (the checksum of the file read).
+    static kpn::Result<Vocabulary> build(VocabularyData data, const std::string& name,
+                                         std::uint64_t id);
     // Descends to the leaf; returns the leaf node and sets `levelNode` to the
     // node at `level` on the path (or the leaf when it is shallower).
     NodeId descend(const Descriptor& d, int level, NodeId& levelNode) const;

@@ -1,0 +1,41 @@
+#pragma once
+// Map persistence: the whole map (keyframes with their features and poses,
+// map points with their observations, the spanning tree and loop edges, the
+// id counters) in a versioned binary file with a checksum, plus the identity
+// of the vocabulary it was built with. Covisibility is derived from the
+// observations on load, not stored.
+//
+// saveMap() never destroys a previous file: it writes <path>.tmp, fsyncs it,
+// renames it over <path> and fsyncs the folder. Errors name the file and what
+// was wrong (truncated, bad magic, unsupported version, checksum mismatch,
+// camera or vocabulary mismatch).
+
+#include <cstdint>
+#include <string>
+
+#include "kpn/result.h"
+#include "slam/camera/pinhole_camera.h"
+#include "slam/data/map.h"
+
+namespace slam {
+
+struct MapFileInfo {
+    uint32_t version = 0;
+    uint64_t vocabularyId = 0;  // 0: built without a vocabulary
+    CameraIntrinsics camera;
+    int levels = 0;
+    float scaleFactor = 0;
+    size_t keyframes = 0, points = 0;
+};
+
+constexpr uint32_t kMapFileVersion = 1;
+
+kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,
+                    const ScaleLevels& levels, uint64_t vocabularyId);
+
+// Loads into an empty `map`. `camera` and `levels` must match the file's
+// (the keyframes borrow them); `expectedVocabularyId` 0 accepts any.
+kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const PinholeCamera& camera,
+                                 const ScaleLevels& levels, uint64_t expectedVocabularyId);
+
+}  // namespace slam

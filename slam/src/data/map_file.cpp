@@ -1,0 +1,307 @@
+#include "slam/data/map_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+namespace slam {
+namespace {
+
+constexpr char kMagic[8] = {'K', 'P', 'N', 'S', 'M', 'A', 'P', '\0'};
+
+uint64_t fnv1a(const std::string& bytes) {
+    uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+class Writer {
+public:
+    template <typename T>
+    void put(const T& v) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+    }
+    void bytes(const void* p, size_t n) { buf_.append(static_cast<const char*>(p), n); }
+    void pose(const SE3& T) {
+        const auto& q = T.rotation();
+        for (double v : {q.w(), q.x(), q.y(), q.z()}) put(v);
+        for (int i = 0; i < 3; ++i) put(T.translation()[i]);
+    }
+    std::string& buffer() { return buf_; }
+
+private:
+    std::string buf_;
+};
+
+class Reader {
+public:
+    explicit Reader(const std::string& buf) : buf_(buf) {}
+    template <typename T>
+    bool get(T& v) {
+        if (pos_ + sizeof(T) > buf_.size()) return false;
+        std::memcpy(&v, buf_.data() + pos_, sizeof(T));
+        pos_ += sizeof(T);
+        return true;
+    }
+    bool bytes(void* p, size_t n) {
+        if (pos_ + n > buf_.size()) return false;
+        std::memcpy(p, buf_.data() + pos_, n);
+        pos_ += n;
+        return true;
+    }
+    bool pose(SE3& T) {
+        double q[4], t[3];
+        for (double& v : q)
+            if (!get(v)) return false;
+        for (double& v : t)
+            if (!get(v)) return false;
+        T = SE3(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(t[0], t[1], t[2]));
+        return true;
+    }
+    size_t pos() const { return pos_; }
+
+private:
+    const std::string& buf_;
+    size_t pos_ = 0;
+};
+
+std::string errnoText() { return std::strerror(errno); }
+
+kpn::Status writeDurably(const std::string& path, const std::string& data) {
+    const std::string tmp = path + ".tmp";
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) return kpn::Error(tmp + ": cannot create: " + errnoText());
+    size_t off = 0;
+    while (off < data.size()) {
+        const ssize_t n = ::write(fd, data.data() + off, data.size() - off);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            const std::string e = errnoText();
+            ::close(fd);
+            ::unlink(tmp.c_str());
+            return kpn::Error(tmp + ": write failed: " + e);
+        }
+        off += static_cast<size_t>(n);
+    }
+    if (::fsync(fd) != 0) {
+        const std::string e = errnoText();
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        return kpn::Error(tmp + ": fsync failed: " + e);
+    }
+    ::close(fd);
+    if (::rename(tmp.c_str(), path.c_str()) != 0) {
+        const std::string e = errnoText();
+        ::unlink(tmp.c_str());
+        return kpn::Error(path + ": cannot replace with " + tmp + ": " + e);
+    }
+    const std::string dir = std::filesystem::path(path).parent_path().empty()
+                                ? std::string(".")
+                                : std::filesystem::path(path).parent_path().string();
+    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+        ::fsync(dfd);
+        ::close(dfd);
+    }
+    return {};
+}
+
+}  // namespace
+
+kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,
+                    const ScaleLevels& levels, uint64_t vocabularyId) {
+    Writer w;
+    w.bytes(kMagic, sizeof(kMagic));
+    w.put(kMapFileVersion);
+    w.put(vocabularyId);
+    const auto& in = camera.intrinsics();
+    for (double v : {in.fx, in.fy, in.cx, in.cy}) w.put(v);
+    w.put(static_cast<int32_t>(in.width));
+    w.put(static_cast<int32_t>(in.height));
+    for (double d : in.distortion) w.put(d);
+    w.put(static_cast<int32_t>(levels.levels));
+    w.put(levels.scaleFactor);
+    w.put(map.peekNextKeyFrameId());
+    w.put(map.peekNextMapPointId());
+
+    w.put(static_cast<uint64_t>(map.numKeyFrames()));
+    for (const auto& [id, kf] : map.keyframes()) {
+        w.put(kf->id());
+        w.put(kf->frameId());
+        w.put(kf->timestamp());
+        w.pose(kf->pose());
+        w.put(static_cast<int64_t>(kf->parent() && !kf->parent()->isBad() ? static_cast<int64_t>(kf->parent()->id()) : -1));
+        w.put(static_cast<uint32_t>(kf->loopEdges().size()));
+        for (const auto& [lid, l] : kf->loopEdges()) w.put(lid);
+        w.put(static_cast<uint32_t>(kf->numFeatures()));
+        for (const auto& kp : kf->keysUn()) {
+            w.put(kp.pt.x);
+            w.put(kp.pt.y);
+            w.put(kp.angle);
+            w.put(kp.size);
+            w.put(kp.response);
+            w.put(static_cast<int32_t>(kp.octave));
+        }
+        for (int i = 0; i < kf->numFeatures(); ++i) w.bytes(kf->descriptor(i), 32);
+    }
+    size_t goodPoints = 0;
+    for (const auto& [id, mp] : map.mapPoints())
+        if (!mp->isBad()) ++goodPoints;
+    w.put(static_cast<uint64_t>(goodPoints));
+    for (const auto& [id, mp] : map.mapPoints()) {
+        if (mp->isBad()) continue;
+        w.put(mp->id());
+        for (int i = 0; i < 3; ++i) w.put(mp->position()[i]);
+        w.put(static_cast<int64_t>(mp->referenceKeyFrame() ? static_cast<int64_t>(mp->referenceKeyFrame()->id()) : -1));
+        w.put(mp->firstKeyFrameId());
+        w.put(static_cast<int32_t>(mp->visible()));
+        w.put(static_cast<int32_t>(mp->found()));
+        w.put(static_cast<uint32_t>(mp->observations().size()));
+        for (const auto& [kid, o] : mp->observations()) {
+            w.put(kid);
+            w.put(static_cast<int32_t>(o.index));
+        }
+    }
+    const uint64_t sum = fnv1a(w.buffer());
+    w.put(sum);
+    return writeDurably(path, w.buffer());
+}
+
+kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const PinholeCamera& camera,
+                                 const ScaleLevels& levels, uint64_t expectedVocabularyId) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) return kpn::Error(path + ": cannot open map file");
+    std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    auto bad = [&](const std::string& what) { return kpn::Error(path + ": " + what); };
+    if (buf.size() < sizeof(kMagic) + 4 + 8) return bad("not a kpnslam map file (too short)");
+    if (std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0) return bad("not a kpnslam map file (bad magic)");
+    uint64_t stored = 0;
+    std::memcpy(&stored, buf.data() + buf.size() - 8, 8);
+    const std::string payload = buf.substr(0, buf.size() - 8);
+    if (fnv1a(payload) != stored) return bad("checksum mismatch (file truncated or corrupt)");
+    if (!map.keyframes().empty() || !map.mapPoints().empty()) return bad("refusing to load into a non-empty map");
+
+    Reader r(payload);
+    char magic[8];
+    r.bytes(magic, 8);
+    MapFileInfo info;
+    const auto truncated = [&] { return bad("truncated at byte " + std::to_string(r.pos())); };
+    if (!r.get(info.version)) return truncated();
+    if (info.version != kMapFileVersion)
+        return bad("unsupported map file version " + std::to_string(info.version) + " (this build reads " +
+                   std::to_string(kMapFileVersion) + ")");
+    if (!r.get(info.vocabularyId)) return truncated();
+    if (expectedVocabularyId != 0 && info.vocabularyId != expectedVocabularyId)
+        return bad("built with another vocabulary (id " + std::to_string(info.vocabularyId) + ", loaded vocabulary " +
+                   std::to_string(expectedVocabularyId) + ")");
+    CameraIntrinsics& c = info.camera;
+    int32_t w = 0, h = 0, nl = 0;
+    if (!r.get(c.fx) || !r.get(c.fy) || !r.get(c.cx) || !r.get(c.cy) || !r.get(w) || !r.get(h)) return truncated();
+    c.width = w;
+    c.height = h;
+    for (double& d : c.distortion)
+        if (!r.get(d)) return truncated();
+    if (!r.get(nl) || !r.get(info.scaleFactor)) return truncated();
+    info.levels = nl;
+    const auto& cur = camera.intrinsics();
+    auto close = [](double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(a)); };
+    if (!close(c.fx, cur.fx) || !close(c.fy, cur.fy) || !close(c.cx, cur.cx) || !close(c.cy, cur.cy) ||
+        c.width != cur.width || c.height != cur.height)
+        return bad("made with another camera calibration (fx " + std::to_string(c.fx) + ", " + std::to_string(c.width) +
+                   "x" + std::to_string(c.height) + ")");
+    if (nl != levels.levels || std::abs(info.scaleFactor - levels.scaleFactor) > 1e-6f)
+        return bad("made with other ORB pyramid settings (" + std::to_string(nl) + " levels)");
+    uint64_t nextKf = 0, nextMp = 0, nkf = 0;
+    if (!r.get(nextKf) || !r.get(nextMp) || !r.get(nkf)) return truncated();
+
+    std::map<uint64_t, int64_t> parents;
+    std::map<uint64_t, std::vector<uint64_t>> loops;
+    for (uint64_t k = 0; k < nkf; ++k) {
+        KeyFrameData d;
+        int64_t parent = -1;
+        uint32_t nloop = 0, n = 0;
+        if (!r.get(d.id) || !r.get(d.frameId) || !r.get(d.timestamp) || !r.pose(d.Tcw) || !r.get(parent) ||
+            !r.get(nloop))
+            return truncated();
+        for (uint32_t i = 0; i < nloop; ++i) {
+            uint64_t l = 0;
+            if (!r.get(l)) return truncated();
+            loops[d.id].push_back(l);
+        }
+        if (!r.get(n) || n > 1000000) return truncated();
+        d.keysUn.resize(n);
+        for (auto& kp : d.keysUn) {
+            int32_t oct = 0;
+            if (!r.get(kp.pt.x) || !r.get(kp.pt.y) || !r.get(kp.angle) || !r.get(kp.size) || !r.get(kp.response) ||
+                !r.get(oct))
+                return truncated();
+            if (oct < 0 || oct >= levels.levels) return bad("keyframe " + std::to_string(d.id) + ": bad pyramid level");
+            kp.octave = oct;
+        }
+        d.descriptors = cv::Mat(static_cast<int>(n), 32, CV_8U);
+        if (n && !r.bytes(d.descriptors.data, static_cast<size_t>(n) * 32)) return truncated();
+        parents[d.id] = parent;
+        map.addKeyFrame(std::make_shared<KeyFrame>(d, camera, levels));
+    }
+    uint64_t nmp = 0;
+    if (!r.get(nmp)) return truncated();
+    const auto& kfs = map.keyframes();
+    for (uint64_t k = 0; k < nmp; ++k) {
+        uint64_t id = 0, first = 0;
+        double p[3];
+        int64_t ref = -1;
+        int32_t visible = 0, found = 0;
+        uint32_t nobs = 0;
+        if (!r.get(id) || !r.get(p[0]) || !r.get(p[1]) || !r.get(p[2]) || !r.get(ref) || !r.get(first) ||
+            !r.get(visible) || !r.get(found) || !r.get(nobs))
+            return truncated();
+        auto refIt = ref >= 0 ? kfs.find(static_cast<uint64_t>(ref)) : kfs.end();
+        auto mp = std::make_shared<MapPoint>(id, Eigen::Vector3d(p[0], p[1], p[2]),
+                                             refIt == kfs.end() ? nullptr : refIt->second);
+        mp->restore(visible, found, first);
+        for (uint32_t i = 0; i < nobs; ++i) {
+            uint64_t kid = 0;
+            int32_t idx = 0;
+            if (!r.get(kid) || !r.get(idx)) return truncated();
+            auto it = kfs.find(kid);
+            if (it == kfs.end() || idx < 0 || idx >= it->second->numFeatures())
+                return bad("map point " + std::to_string(id) + ": observation of unknown keyframe " +
+                           std::to_string(kid) + " feature " + std::to_string(idx));
+            mp->addObservation(it->second, idx);
+            it->second->setMapPoint(idx, mp);
+        }
+        map.addMapPoint(mp);
+    }
+    if (r.pos() != payload.size()) return bad("unexpected data after the map points");
+    for (const auto& [id, mp] : map.mapPoints()) {
+        mp->computeDistinctiveDescriptor();
+        mp->updateNormalAndDepth(levels);
+    }
+    for (const auto& [id, kf] : kfs) {
+        kf->updateConnections();
+        const int64_t p = parents[id];
+        auto it = p >= 0 ? kfs.find(static_cast<uint64_t>(p)) : kfs.end();
+        kf->changeParent(it == kfs.end() ? nullptr : it->second);
+        for (uint64_t l : loops[id]) {
+            auto lt = kfs.find(l);
+            if (lt != kfs.end()) kf->addLoopEdge(lt->second);
+        }
+    }
+    if (!kfs.empty()) map.setFirstKeyFrame(kfs.begin()->second);
+    map.setNextIds(nextKf, nextMp);
+    info.keyframes = map.numKeyFrames();
+    info.points = map.numMapPoints();
+    return info;
+}
+
+}  // namespace slam

@@ -1,0 +1,70 @@
+#include <gtest/gtest.h>
+
+#include "map_fixture.h"
+
+namespace slam {
+namespace {
+
+TEST(Map, CovisibilityWeightsCountSharedPoints) {
+    test::MapFixture f(4, 200);
+    const auto& kfs = f.map.keyframes();
+    const KeyFrame& k0 = *kfs.at(0);
+    const KeyFrame& k1 = *kfs.at(1);
+    int shared = 0;
+    for (const auto& mp : k1.mapPoints())
+        if (mp && mp->isObservedBy(k0)) ++shared;
+    EXPECT_EQ(k0.weight(k1), shared);
+    EXPECT_EQ(k1.weight(k0), shared);
+    // Ordered by weight, then id.
+    const auto& cov = k0.covisibles();
+    for (size_t i = 1; i < cov.size(); ++i) EXPECT_GE(k0.weight(*cov[i - 1]), k0.weight(*cov[i]));
+}
+
+TEST(Map, SpanningTreeParentIsStrongestEarlierConnection) {
+    test::MapFixture f(4, 200);
+    const auto& kfs = f.map.keyframes();
+    EXPECT_EQ(kfs.at(0)->parent(), nullptr);
+    for (uint64_t id = 1; id < 4; ++id) ASSERT_NE(kfs.at(id)->parent(), nullptr) << id;
+}
+
+TEST(Map, BadKeyFrameDetachesPointsAndReparentsChildren) {
+    test::MapFixture f(5, 300);
+    auto kfs = f.map.keyframes();
+    KeyFramePtr victim = kfs.at(2);
+    std::vector<KeyFrame*> children;
+    for (const auto& [id, c] : victim->children()) children.push_back(c);
+    victim->setBad();
+    EXPECT_TRUE(victim->isBad());
+    for (const auto& [id, mp] : f.map.mapPoints()) EXPECT_FALSE(mp->isObservedBy(*victim));
+    for (KeyFrame* c : children) {
+        ASSERT_NE(c->parent(), nullptr);
+        EXPECT_FALSE(c->parent()->isBad());
+    }
+    for (const auto& [id, kf] : kfs)
+        if (kf != victim) EXPECT_EQ(kf->weight(*victim), 0);
+    f.map.purgeBad();
+    EXPECT_EQ(f.map.keyframes().count(2), 0u);
+}
+
+TEST(Map, PointWithTooFewViewsBecomesBad) {
+    test::MapFixture f(3, 50);
+    auto mp = f.map.mapPoints().at(1);  // point 1 is seen by all three keyframes
+    ASSERT_EQ(mp->numObservations(), 3);
+    mp->eraseObservation(*f.map.keyframes().at(2));
+    EXPECT_TRUE(mp->isBad());  // monocular points need at least three views to live on after erasure
+    for (const auto& [id, kf] : f.map.keyframes()) EXPECT_EQ(kf->mapPoint(1), nullptr);
+}
+
+TEST(Map, ReplacementMovesObservations) {
+    test::MapFixture f(3, 50);
+    auto a = f.map.mapPoints().at(1);  // both seen by all three keyframes
+    auto b = f.map.mapPoints().at(5);
+    const int before = b->numObservations();
+    a->replaceWith(b);
+    EXPECT_TRUE(a->isBad());
+    EXPECT_EQ(a->replacement(), b);
+    EXPECT_EQ(b->numObservations(), before);  // same keyframes observed both
+}
+
+}  // namespace
+}  // namespace slam
