@@ -1,5 +1,7 @@
 #include "slam/pipeline/slam_system.h"
 
+#include "slam/data/map_file.h"
+
 namespace slam {
 
 namespace {
@@ -49,6 +51,7 @@ kpn::Status SlamSystem::applyDue(uint64_t frameId, BaResultSource& results) {
 
 kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double timestamp, FrameFeatures features,
                                                    BaResultSource& results) {
+    std::lock_guard lock(stateMutex_);
     if (auto s = applyDue(frameId, results); !s) return s.error();
     if (tracking_.state() == TrackingState::NotInitialized && config_.initFeatureFactor > 1 && !features.image.empty())
         features = extract(features.image, initExtractor_);
@@ -79,7 +82,22 @@ FrameOutcome SlamSystem::processFrame(uint64_t frameId, double timestamp, FrameF
 }
 
 kpn::Status SlamSystem::finish(BaResultSource& results) {
+    std::lock_guard lock(stateMutex_);
     return applyDue(UINT64_MAX, results);
+}
+
+kpn::Status SlamSystem::saveMap(const std::string& path) const {
+    std::lock_guard lock(stateMutex_);
+    return slam::saveMap(path, map_, camera_, levels_, 0);
+}
+
+kpn::Status SlamSystem::loadMap(const std::string& path) {
+    std::lock_guard lock(stateMutex_);
+    if (map_.numKeyFrames() > 0) return kpn::Error(path + ": a map can only be loaded before the first frame");
+    auto info = slam::loadMap(path, map_, camera_, levels_, 0);
+    if (!info) return info.error();
+    tracking_.startInMap();
+    return {};
 }
 
 kpn::Status SlamSystem::finish() { return finish(inline_); }
@@ -96,6 +114,7 @@ SE3 keyFramePose(const KeyFrame& kf) {
 }
 
 Trajectory SlamSystem::trajectory() const {
+    std::lock_guard lock(stateMutex_);
     Trajectory out;
     for (const auto& r : tracking_.records()) {
         const SE3 Tcw = r.Tcr * keyFramePose(*r.reference);
@@ -105,6 +124,7 @@ Trajectory SlamSystem::trajectory() const {
 }
 
 Trajectory SlamSystem::keyFrameTrajectory() const {
+    std::lock_guard lock(stateMutex_);
     Trajectory out;
     for (const auto& [id, kf] : map_.keyframes())
         if (!kf->isBad()) out.push_back({kf->timestamp(), kf->pose().inverse()});

@@ -53,6 +53,8 @@ public:
     TrackingResult track(std::unique_ptr<Frame> frame);
 
     TrackingState state() const { return state_; }
+    // The map was loaded from a file: relocalise in it instead of initialising.
+    void startInMap() { state_ = TrackingState::Lost; }
     // Reference keyframe and relative pose of each tracked frame, so the
     // trajectory follows later map corrections.
     struct FrameRecord {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -88,8 +89,13 @@ public:
 
     // Every tracked frame's pose through its reference keyframe, so later map
     // corrections (bundle adjustment, loop closing) are reflected.
+    // trajectory(), keyFrameTrajectory() and saveMap() may be called from any
+    // thread while a network runs: they wait for the frame in progress.
     Trajectory trajectory() const;
     Trajectory keyFrameTrajectory() const;
+    kpn::Status saveMap(const std::string& path) const;
+    // Loads a map to track in (relocalising first). Only before the first frame.
+    kpn::Status loadMap(const std::string& path);
 
     const Map& map() const { return map_; }
     TrackingState state() const { return tracking_.state(); }
@@ -110,6 +116,10 @@ private:
     InlineBaSolver inline_;
 
     kpn::Status applyDue(uint64_t frameId, BaResultSource& results);
+
+    // Held by the sequential part for each frame, and by readers from other
+    // threads; frame order itself comes from the network's ring.
+    mutable std::mutex stateMutex_;
 };
 
 // The pose of a keyframe, following the spanning tree for culled ones.

@@ -1,0 +1,193 @@
+#include "kpn_slam_backend.h"
+
+#include <numeric>
+
+#include "kpn/log.h"
+#include "slam/io/tum_trajectory.h"
+
+namespace slamd {
+
+// One-slot input of the network (a live camera keeps only the newest frame;
+// the daemon decides what to do with a refused one). Ends the stream on close().
+class KpnSlamBackend::Inbox final : public slam::FrameSource {
+public:
+    bool tryPut(slam::SourceFrame f) {
+        std::lock_guard lock(mutex_);
+        if (closed_ || slot_) return false;
+        slot_ = std::move(f);
+        cv_.notify_all();
+        return true;
+    }
+    std::optional<kpn::Result<slam::SourceFrame>> next() override {
+        std::unique_lock lock(mutex_);
+        cv_.wait(lock, [&] { return slot_ || closed_; });
+        if (!slot_) return std::nullopt;
+        slam::SourceFrame f = std::move(*slot_);
+        slot_.reset();
+        return kpn::Result<slam::SourceFrame>(std::move(f));
+    }
+    void close() {
+        std::lock_guard lock(mutex_);
+        closed_ = true;
+        cv_.notify_all();
+    }
+
+private:
+    std::mutex mutex_;
+    std::condition_variable cv_;
+    std::optional<slam::SourceFrame> slot_;
+    bool closed_ = false;
+};
+
+KpnSlamBackend::KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config, std::string mapFile)
+    : camera_(camera), system_(camera_, config), mapFile_(std::move(mapFile)) {}
+
+KpnSlamBackend::~KpnSlamBackend() { (void)stopNetwork(); }
+
+kpn::Result<kpn::Topology> KpnSlamBackend::topologyFor(const Mapping& mapping) const {
+    if (mapping.source.empty()) return kpn::Error("mapping '" + mapping.name + "' has no topology file");
+    auto topo = slam::loadSlamTopology(mapping.source);
+    if (!topo) return topo.error();
+    // The daemon's pins (possibly folded onto this machine) decide the cores.
+    for (auto& p : topo->processes) {
+        std::vector<std::vector<int>> cores(static_cast<size_t>(p.replicas));
+        bool any = false;
+        for (const auto& pin : mapping.pins)
+            if (pin.process == p.name && pin.replica >= 0 && pin.replica < p.replicas) {
+                cores[static_cast<size_t>(pin.replica)] = pin.cpus;
+                any = true;
+            }
+        if (any) p.cores = cores;
+    }
+    topo->policy = kpn::CorePolicy::Strict;
+    return topo;
+}
+
+kpn::Status KpnSlamBackend::launch(const Mapping& mapping) {
+    auto topo = topologyFor(mapping);
+    if (!topo) return topo.error();
+    inbox_ = std::make_unique<Inbox>();
+    network_ = std::make_unique<slam::SlamNetwork>(system_, *topo);
+    {
+        std::lock_guard lock(mutex_);
+        mapping_ = mapping.name;
+        lastError_ = {};
+    }
+    runner_ = std::thread([this] {
+        kpn::Status s = network_->run(*inbox_, [this](const slam::FrameOutcome& o) { onFrame(o); });
+        if (!s) KPN_LOG_ERROR("backend") << "SLAM network stopped: " << s.error().message;
+        std::lock_guard lock(mutex_);
+        lastError_ = s;
+    });
+    return {};
+}
+
+kpn::Status KpnSlamBackend::start(const Mapping& mapping) {
+    if (started_) return kpn::Error("the SLAM backend is already started");
+    if (!mapFile_.empty())
+        if (auto s = system_.loadMap(mapFile_); !s) return s;
+    if (auto s = launch(mapping); !s) return s;
+    started_ = true;
+    return {};
+}
+
+bool KpnSlamBackend::trySubmit(const Frame& frame) {
+    if (!inbox_) return false;
+    uint64_t index;
+    {
+        std::lock_guard lock(mutex_);
+        index = nextIndex_;
+    }
+    if (!inbox_->tryPut({index, frame.timestamp, frame.gray})) return false;
+    std::lock_guard lock(mutex_);
+    ++nextIndex_;
+    ++submitted_;
+    inFlight_.emplace_back(index, std::chrono::steady_clock::now());
+    return true;
+}
+
+void KpnSlamBackend::onFrame(const slam::FrameOutcome& o) {
+    const auto now = std::chrono::steady_clock::now();
+    std::lock_guard lock(mutex_);
+    ++processed_;
+    state_ = slam::toString(o.state);
+    if (o.Tcw) pose_ = o.Tcw->inverse();
+    while (!inFlight_.empty() && inFlight_.front().first <= o.frameId) {
+        if (inFlight_.front().first == o.frameId) {
+            recentLatency_.push_back(std::chrono::duration<double>(now - inFlight_.front().second).count());
+            if (recentLatency_.size() > 50) recentLatency_.pop_front();
+        }
+        inFlight_.pop_front();
+    }
+    recentDone_.push_back(now);
+    while (recentDone_.size() > 2 && now - recentDone_.front() > std::chrono::seconds(5)) recentDone_.pop_front();
+}
+
+BackendStats KpnSlamBackend::stats() const {
+    BackendStats s;
+    kpn::GraphSnapshot snap;
+    {
+        std::lock_guard lock(mutex_);
+        s.framesSubmitted = submitted_;
+        s.framesProcessed = processed_;
+        s.trackingState = lastError_ ? state_ : "failed: " + lastError_.error().message;
+        s.poseTwc = pose_;
+        s.mapping = mapping_;
+        if (recentDone_.size() >= 2) {
+            const double span = std::chrono::duration<double>(recentDone_.back() - recentDone_.front()).count();
+            if (span > 0) s.fps = static_cast<double>(recentDone_.size() - 1) / span;
+        }
+        if (!recentLatency_.empty())
+            s.latencyS = std::accumulate(recentLatency_.begin(), recentLatency_.end(), 0.0) /
+                         static_cast<double>(recentLatency_.size());
+    }
+    if (network_) snap = network_->snapshot();
+    for (const auto& c : snap.channels)
+        s.channels.push_back({c.name, c.tokens, c.fill, c.highWater, c.capacity, 1e-9 * static_cast<double>(c.writerBlockedNs),
+                              1e-9 * static_cast<double>(c.readerBlockedNs)});
+    for (const auto& p : snap.processes) {
+        const auto hash = p.name.find('#');
+        int replica = 0;
+        if (hash != std::string::npos && std::isdigit(static_cast<unsigned char>(p.name[hash + 1])))
+            replica = std::atoi(p.name.c_str() + hash + 1);
+        s.processes.push_back({p.name, replica, p.cores, 1e-9 * static_cast<double>(p.busyNs),
+                               1e-9 * static_cast<double>(p.blockedNs)});
+    }
+    return s;
+}
+
+kpn::Status KpnSlamBackend::setAffinity(const Mapping& mapping) {
+    if (!network_) return kpn::Error("the SLAM backend is not running");
+    auto topo = topologyFor(mapping);
+    if (!topo) return topo.error();
+    if (auto s = network_->setMapping(topo->mapping(), kpn::CorePolicy::Strict); !s) return s;
+    std::lock_guard lock(mutex_);
+    mapping_ = mapping.name;
+    return {};
+}
+
+kpn::Status KpnSlamBackend::stopNetwork() {
+    if (inbox_) inbox_->close();
+    if (runner_.joinable()) runner_.join();
+    std::lock_guard lock(mutex_);
+    return lastError_;
+}
+
+kpn::Status KpnSlamBackend::reconfigure(const Mapping& mapping) {
+    auto topo = topologyFor(mapping);
+    if (!topo) return topo.error();
+    // Drain: every accepted frame is tracked and every adjustment applied,
+    // then the new network continues on the same map.
+    if (auto s = stopNetwork(); !s) return s;
+    return launch(mapping);
+}
+
+kpn::Status KpnSlamBackend::saveMap(const std::string& path) { return system_.saveMap(path); }
+
+kpn::Status KpnSlamBackend::writeTrajectory(const std::string& path) {
+    return slam::writeTumTrajectory(path, system_.trajectory());
+}
+
+kpn::Status KpnSlamBackend::drainAndStop() { return stopNetwork(); }
+
+}  // namespace slamd

@@ -1,0 +1,67 @@
+#pragma once
+// The real backend: the KPN SLAM network of slam/ (LI -> T replicas -> LM
+// replicas -> LC) fed by the daemon's frames. The SLAM state (map,
+// trajectory) lives in one slam::SlamSystem that outlives the networks, so a
+// profile switch with another replication count drains the running network
+// and starts the new one on the same map: no accepted frame and no map point
+// is lost. Thread-safe (see SlamBackend).
+
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "kpn/topology.h"
+#include "slam/pipeline/slam_network.h"
+#include "slam/pipeline/slam_system.h"
+#include "slam_backend.h"
+
+namespace slamd {
+
+class KpnSlamBackend final : public SlamBackend {
+public:
+    // `mapFile`: a map to continue in (empty for a new map).
+    KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config, std::string mapFile = {});
+    ~KpnSlamBackend() override;
+    KpnSlamBackend(const KpnSlamBackend&) = delete;
+    KpnSlamBackend& operator=(const KpnSlamBackend&) = delete;
+
+    std::string name() const override { return "kpn-slam"; }
+    kpn::Status start(const Mapping& mapping) override;
+    bool trySubmit(const Frame& frame) override;
+    BackendStats stats() const override;
+    kpn::Status setAffinity(const Mapping& mapping) override;
+    kpn::Status reconfigure(const Mapping& mapping) override;
+    kpn::Status saveMap(const std::string& path) override;
+    kpn::Status writeTrajectory(const std::string& path) override;
+    kpn::Status drainAndStop() override;
+
+private:
+    class Inbox;
+    kpn::Result<kpn::Topology> topologyFor(const Mapping& mapping) const;
+    kpn::Status launch(const Mapping& mapping);
+    kpn::Status stopNetwork();
+    void onFrame(const slam::FrameOutcome& outcome);
+
+    slam::PinholeCamera camera_;
+    slam::SlamSystem system_;
+    std::unique_ptr<Inbox> inbox_;
+    std::unique_ptr<slam::SlamNetwork> network_;
+    std::thread runner_;
+    std::string mapFile_;
+
+    mutable std::mutex mutex_;
+    kpn::Status lastError_;
+    std::string mapping_;
+    bool started_ = false;
+    uint64_t submitted_ = 0, processed_ = 0, nextIndex_ = 0;
+    std::string state_ = "not-initialized";
+    std::optional<slam::SE3> pose_;
+    std::deque<std::pair<uint64_t, std::chrono::steady_clock::time_point>> inFlight_;
+    std::deque<std::chrono::steady_clock::time_point> recentDone_;
+    std::deque<double> recentLatency_;
+};
+
+}  // namespace slamd
