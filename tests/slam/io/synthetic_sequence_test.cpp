@@ -29,10 +29,16 @@ double ncc(const cv::Mat& a, const cv::Mat& b) {
     return da.dot(db) / (static_cast<double>(a.total()) * sa[0] * sb[0]);
 }
 
-cv::Mat patch(const cv::Mat& img, const cv::Point2d& c, int size) {
-    cv::Mat f, out;
+cv::Mat toFloat(const cv::Mat& img) {
+    cv::Mat f;
     img.convertTo(f, CV_32F);
-    cv::getRectSubPix(f, {size, size}, cv::Point2f(static_cast<float>(c.x), static_cast<float>(c.y)), out);
+    return f;
+}
+
+// Bilinearly sampled size x size patch of a CV_32F image centred at c.
+cv::Mat patch(const cv::Mat& img, const cv::Point2d& c, int size) {
+    cv::Mat out;
+    cv::getRectSubPix(img, {size, size}, cv::Point2f(static_cast<float>(c.x), static_cast<float>(c.y)), out);
     return out;
 }
 
@@ -72,7 +78,7 @@ struct Reprojection {
 // patch really went is searched on a quarter-pixel grid within +-2 px.
 Reprojection reproject(const SyntheticSequence& s, size_t i, size_t j, const SE3& Tji) {
     const PinholeCamera cam = PinholeCamera::create(s.camera()).value();
-    const cv::Mat ii = s.image(i).value(), ij = s.image(j).value();
+    const cv::Mat ii = toFloat(s.image(i).value()), ij = toFloat(s.image(j).value());
     const cv::Mat di = s.depth(i), dj = s.depth(j);
     Reprojection r;
     for (int v = 16; v < 480 - 16; v += 24)
@@ -187,7 +193,7 @@ TEST(SyntheticSequence, DistortedImagesMatchTheUndistortedViewThroughTheCameraMo
     ASSERT_TRUE(plain && distorted);
     const PinholeCamera cam = PinholeCamera::create(distorted->camera()).value();
     ASSERT_TRUE(cam.distorted());
-    const cv::Mat a = distorted->image(1).value(), b = plain->image(1).value();
+    const cv::Mat a = toFloat(distorted->image(1).value()), b = toFloat(plain->image(1).value());
     std::vector<cv::Point2f> px;
     for (int v = 60; v < 420; v += 30)
         for (int u = 60; u < 700; u += 30) px.emplace_back(static_cast<float>(u), static_cast<float>(v));
