@@ -7,8 +7,8 @@
 #include <boost/lockfree/spsc_queue.hpp>
 #include <chrono>
 #include <cstdlib>
-#include <string>
 #include <memory>
+#include <string>
 #include <thread>
 
 #include "kpn/endpoints.h"
@@ -60,7 +60,8 @@ T boostPop(Q& q) {
 }
 
 template <typename T, typename Make, typename Check>
-double kpnThroughput(WaitStrategy ws, std::size_t capacity, std::uint64_t tokens, Make make, Check check) {
+double kpnThroughput(WaitStrategy ws, std::size_t capacity, std::uint64_t tokens, Make make,
+                     Check check) {
     auto ends = makeChannel<T>("bench", capacity, ws);
     const auto t0 = Clock::now();
     std::thread producer([&] {
@@ -97,14 +98,19 @@ double boostThroughput(std::size_t capacity, std::uint64_t tokens, Make make, Ch
 
 const char* implName(Impl impl) {
     switch (impl) {
-        case Impl::KpnBlocking: return "kpn-blocking";
-        case Impl::KpnSpin: return "kpn-spin";
-        case Impl::Boost: return "boost-spsc";
+        case Impl::KpnBlocking:
+            return "kpn-blocking";
+        case Impl::KpnSpin:
+            return "kpn-spin";
+        case Impl::Boost:
+            return "boost-spsc";
     }
     return "?";
 }
 
-const char* tokenName(Token token) { return token == Token::Int ? "int" : "pointer"; }
+const char* tokenName(Token token) {
+    return token == Token::Int ? "int" : "pointer";
+}
 
 void pinToAllowed(int i) {
     if (const char* pin = std::getenv("KPN_BENCH_PIN"); pin && std::string(pin) == "0") return;
@@ -130,7 +136,8 @@ double throughputSeconds(Impl impl, Token token, std::size_t capacity, std::uint
     auto checkRaw = [](Payload* p) { return p->value; };
     auto makePtr = [](std::uint64_t i) { return PayloadPtr(&pool[i % pool.size()]); };
     auto checkPtr = [](const PayloadPtr& p) { return p ? p->value : 0; };
-    const WaitStrategy ws = impl == Impl::KpnSpin ? WaitStrategy::SpinYield : WaitStrategy::Blocking;
+    const WaitStrategy ws =
+        impl == Impl::KpnSpin ? WaitStrategy::SpinYield : WaitStrategy::Blocking;
     if (impl == Impl::Boost) {
         return token == Token::Int ? boostThroughput<int>(capacity, tokens, makeInt, checkInt)
                                    : boostThroughput<Payload*>(capacity, tokens, makeRaw, checkRaw);
@@ -158,7 +165,8 @@ std::vector<double> pingPongHandoffNs(Impl impl, int rounds) {
         echo.join();
         return out;
     }
-    const WaitStrategy ws = impl == Impl::KpnSpin ? WaitStrategy::SpinYield : WaitStrategy::Blocking;
+    const WaitStrategy ws =
+        impl == Impl::KpnSpin ? WaitStrategy::SpinYield : WaitStrategy::Blocking;
     auto ping = makeChannel<int>("ping", 1, ws);
     auto pong = makeChannel<int>("pong", 1, ws);
     std::thread echo([&] {

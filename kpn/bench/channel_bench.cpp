@@ -24,7 +24,8 @@ constexpr int kRounds = 20000;
 
 double percentile(std::vector<double> v, double p) {
     std::sort(v.begin(), v.end());
-    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())));
+    const std::size_t i =
+        std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())));
     return v[i];
 }
 
@@ -32,7 +33,8 @@ void throughput(benchmark::State& state, Impl impl, Token token) {
     for (auto _ : state) {
         state.SetIterationTime(kpn::bench::throughputSeconds(impl, token, kCapacity, kTokens));
     }
-    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kTokens));
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(kTokens));
 }
 
 void pingPong(benchmark::State& state, Impl impl) {
@@ -86,12 +88,16 @@ int main(int argc, char** argv) {
         for (Impl i : {Impl::KpnBlocking, Impl::KpnSpin, Impl::Boost}) {
             const std::string name = std::string("throughput/") + kpn::bench::tokenName(t) + "/" +
                                      kpn::bench::implName(i);
-            benchmark::RegisterBenchmark(name.c_str(), throughput, i, t)->UseManualTime()->Unit(benchmark::kMillisecond);
+            benchmark::RegisterBenchmark(name.c_str(), throughput, i, t)
+                ->UseManualTime()
+                ->Unit(benchmark::kMillisecond);
         }
     }
     for (Impl i : {Impl::KpnBlocking, Impl::KpnSpin, Impl::Boost}) {
         const std::string name = std::string("pingpong/") + kpn::bench::implName(i);
-        benchmark::RegisterBenchmark(name.c_str(), pingPong, i)->UseManualTime()->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark(name.c_str(), pingPong, i)
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond);
     }
     benchmark::Initialize(&argc, argv);
     RatioReporter reporter;
@@ -99,15 +105,16 @@ int main(int argc, char** argv) {
     benchmark::Shutdown();
 
     const auto& f = reporter.figures;
-    std::printf("\nratios (kpn / boost::lockfree::spsc_queue, same run; capacity %zu, %llu tokens)\n",
-                kCapacity, static_cast<unsigned long long>(kTokens));
+    std::printf(
+        "\nratios (kpn / boost::lockfree::spsc_queue, same run; capacity %zu, %llu tokens)\n",
+        kCapacity, static_cast<unsigned long long>(kTokens));
     for (const char* token : {"int", "pointer"}) {
         const double boost = find(f, std::string("throughput/") + token + "/boost-spsc");
         for (const char* impl : {"kpn-blocking", "kpn-spin"}) {
             const double kpn = find(f, std::string("throughput/") + token + "/" + impl);
             if (boost > 0) {
-                std::printf("  throughput %-8s %-13s %8.2f Mtok/s vs %8.2f Mtok/s  ratio %.2f\n", token,
-                            impl, kpn / 1e6, boost / 1e6, kpn / boost);
+                std::printf("  throughput %-8s %-13s %8.2f Mtok/s vs %8.2f Mtok/s  ratio %.2f\n",
+                            token, impl, kpn / 1e6, boost / 1e6, kpn / boost);
             }
         }
     }
@@ -115,8 +122,9 @@ int main(int argc, char** argv) {
     for (const char* impl : {"kpn-blocking", "kpn-spin"}) {
         const double median = find(f, std::string("pingpong/") + impl);
         if (boostMedian > 0) {
-            std::printf("  hand-off median %-13s %8.0f ns vs %8.0f ns (boost, spinning)  ratio %.2f\n", impl,
-                        median, boostMedian, median / boostMedian);
+            std::printf(
+                "  hand-off median %-13s %8.0f ns vs %8.0f ns (boost, spinning)  ratio %.2f\n",
+                impl, median, boostMedian, median / boostMedian);
         }
     }
     return 0;

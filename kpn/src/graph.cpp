@@ -37,10 +37,14 @@ std::uint64_t monotonicNs() {
 
 const char* toString(ProcessState state) {
     switch (state) {
-        case ProcessState::Idle: return "idle";
-        case ProcessState::Running: return "running";
-        case ProcessState::Finished: return "finished";
-        case ProcessState::Failed: return "failed";
+        case ProcessState::Idle:
+            return "idle";
+        case ProcessState::Running:
+            return "running";
+        case ProcessState::Finished:
+            return "finished";
+        case ProcessState::Failed:
+            return "failed";
     }
     return "?";
 }
@@ -59,9 +63,11 @@ Graph::~Graph() {
 Status Graph::checkName(const std::string& name) const {
     if (name.empty()) return Error("process name is empty");
     if (name.find_first_of(".#") != std::string::npos) {
-        return Error("process name '" + name + "' contains '.' or '#' (reserved for ports and replicas)");
+        return Error("process name '" + name +
+                     "' contains '.' or '#' (reserved for ports and replicas)");
     }
-    if (find(name) || groups_.count(name)) return Error("process name '" + name + "' is already used");
+    if (find(name) || groups_.count(name))
+        return Error("process name '" + name + "' is already used");
     if (started_.load()) return Error("cannot add process '" + name + "': the graph has started");
     return Status::success();
 }
@@ -94,7 +100,8 @@ std::vector<std::string> Graph::processNames() const {
 }
 
 Status Graph::connect(OutPortBase& out, InPortBase& in, const ChannelOptions& options) {
-    if (started_.load()) return Error("cannot connect " + out.fullName() + ": the graph has started");
+    if (started_.load())
+        return Error("cannot connect " + out.fullName() + ": the graph has started");
     if (find(out.owner().name()) != &out.owner() || find(in.owner().name()) != &in.owner()) {
         return Error("cannot connect " + out.fullName() + " to " + in.fullName() +
                      ": both processes must belong to this graph");
@@ -242,7 +249,8 @@ Status Graph::start(const Mapping& mapping, CorePolicy policy) {
         } catch (const std::exception& e) {
             std::lock_guard lock(n.pinMutex);
             n.alive = false;
-            startError = Error("process '" + n.process->name() + "': cannot start thread: " + e.what());
+            startError =
+                Error("process '" + n.process->name() + "': cannot start thread: " + e.what());
             break;
         }
         if (!n.cores.empty()) {
@@ -330,7 +338,8 @@ Status Graph::wait() {
 }
 
 Status Graph::setMapping(const Mapping& mapping, CorePolicy policy) {
-    if (!started_.load()) return Error("setMapping: the graph has not started (pass the mapping to start())");
+    if (!started_.load())
+        return Error("setMapping: the graph has not started (pass the mapping to start())");
     Result<std::vector<std::vector<int>>> cores = resolve(mapping, policy);
     if (!cores) return cores.error();
     Result<CpuInfo> cpus = CpuInfo::current();

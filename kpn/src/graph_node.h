@@ -38,7 +38,7 @@ struct Graph::Node {
 };
 
 struct Graph::Group {
-    std::vector<Node*> members;  // replicas, distributors and collectors
+    std::vector<Node*> members;                           // replicas, distributors and collectors
     std::map<std::string, Process*, std::less<>> splits;  // input port -> distributor
     std::map<std::string, Process*, std::less<>> merges;  // output port -> collector
 };

@@ -31,7 +31,8 @@ Status checkRing(const Process& p, const std::string& name, const ReplicationOpt
 
 // Replicas are wired by replica 0's port names, so all must have the same.
 bool samePorts(const Process& a, const Process& b) {
-    if (a.inputs().size() != b.inputs().size() || a.outputs().size() != b.outputs().size()) return false;
+    if (a.inputs().size() != b.inputs().size() || a.outputs().size() != b.outputs().size())
+        return false;
     for (const InPortBase* in : a.inputs()) {
         const InPortBase* other = b.input(in->name());
         if (!other || other->tokenType() != in->tokenType()) return false;
@@ -76,14 +77,16 @@ Status Graph::addReplicated(std::string name, int replicas, const Factory& facto
         Node* node = addNode(name, std::move(made[0]));
         node->ringIn = options.ringIn;
         Process& p = *node->process;
-        if (!options.ringIn.empty()) return connect(*p.output(options.ringOut), *p.input(options.ringIn), ring);
+        if (!options.ringIn.empty())
+            return connect(*p.output(options.ringOut), *p.input(options.ringIn), ring);
         return Status::success();
     }
 
     auto group = std::make_unique<Group>();
     std::vector<Process*> replicasIn;
     for (int i = 0; i < replicas; ++i) {
-        Node* node = addNode(name + "#" + std::to_string(i), std::move(made[static_cast<std::size_t>(i)]));
+        Node* node =
+            addNode(name + "#" + std::to_string(i), std::move(made[static_cast<std::size_t>(i)]));
         node->group = name;
         node->ringIn = options.ringIn;
         group->members.push_back(node);
@@ -99,8 +102,8 @@ Status Graph::addReplicated(std::string name, int replicas, const Factory& facto
         group->splits.emplace(in->name(), node->process.get());
         for (int i = 0; i < replicas; ++i) {
             Process& r = *replicasIn[static_cast<std::size_t>(i)];
-            Status s = connect(*node->process->output("out" + std::to_string(i)), *r.input(in->name()),
-                               options.fan);
+            Status s = connect(*node->process->output("out" + std::to_string(i)),
+                               *r.input(in->name()), options.fan);
             if (!s) return s;
         }
     }
@@ -113,8 +116,8 @@ Status Graph::addReplicated(std::string name, int replicas, const Factory& facto
         group->merges.emplace(out->name(), node->process.get());
         for (int i = 0; i < replicas; ++i) {
             Process& r = *replicasIn[static_cast<std::size_t>(i)];
-            Status s = connect(*r.output(out->name()), *node->process->input("in" + std::to_string(i)),
-                               options.fan);
+            Status s = connect(*r.output(out->name()),
+                               *node->process->input("in" + std::to_string(i)), options.fan);
             if (!s) return s;
         }
     }

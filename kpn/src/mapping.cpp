@@ -12,8 +12,10 @@ namespace kpn {
 
 const char* toString(CorePolicy policy) {
     switch (policy) {
-        case CorePolicy::Strict: return "strict";
-        case CorePolicy::Fold: return "fold";
+        case CorePolicy::Strict:
+            return "strict";
+        case CorePolicy::Fold:
+            return "fold";
     }
     return "?";
 }
@@ -60,9 +62,10 @@ Result<std::vector<int>> resolveCores(const std::string& process, const std::vec
             continue;
         }
         if (c >= cpus.configured || c >= CPU_SETSIZE) {
-            return Error(who + "core " + std::to_string(c) + " does not exist (this machine has cores " +
+            return Error(who + "core " + std::to_string(c) +
+                         " does not exist (this machine has cores " +
                          (cpus.configured > 1 ? "0-" + std::to_string(cpus.configured - 1)
-                                                 : std::string("0")) +
+                                              : std::string("0")) +
                          "); the fold policy maps it onto the allowed cores");
         }
         if (!std::binary_search(cpus.allowed.begin(), cpus.allowed.end(), c)) {

@@ -14,7 +14,9 @@ PortBase::PortBase(Process& owner, std::string name, std::type_index type)
 
 PortBase::~PortBase() = default;
 
-std::string PortBase::fullName() const { return owner_.name() + "." + name_; }
+std::string PortBase::fullName() const {
+    return owner_.name() + "." + name_;
+}
 
 std::string PortBase::tokenTypeName() const {
     int status = 0;
@@ -23,7 +25,9 @@ std::string PortBase::tokenTypeName() const {
     return status == 0 && demangled ? std::string(demangled.get()) : std::string(type_.name());
 }
 
-std::atomic<std::uint64_t>* PortBase::ownerBlockedCounter() const { return &owner_.blockedNs_; }
+std::atomic<std::uint64_t>* PortBase::ownerBlockedCounter() const {
+    return &owner_.blockedNs_;
+}
 
 InPortBase::InPortBase(Process& owner, std::string name, std::type_index type)
     : PortBase(owner, std::move(name), type) {

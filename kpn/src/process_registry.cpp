@@ -34,8 +34,8 @@ Status buildGraph(const Topology& topology, const ProcessRegistry& registry, Gra
             for (const std::string& t : registry.types()) known += (known.empty() ? "" : ", ") + t;
             SourceMark m = spec.mark;
             m.key += ".type";
-            return m.error("unknown process type '" + spec.type + "' (registered: " +
-                           (known.empty() ? std::string("none") : known) + ")");
+            return m.error("unknown process type '" + spec.type +
+                           "' (registered: " + (known.empty() ? std::string("none") : known) + ")");
         }
         std::optional<Error> factoryError;
         Graph::Factory make = [&](int replica) -> std::unique_ptr<Process> {
@@ -57,7 +57,8 @@ Status buildGraph(const Topology& topology, const ProcessRegistry& registry, Gra
         if (!s) return spec.mark.error(s.error().message);
     }
     for (const ChannelSpec& c : topology.channels) {
-        if (Status s = graph.connect(c.from, c.to, c.options); !s) return c.mark.error(s.error().message);
+        if (Status s = graph.connect(c.from, c.to, c.options); !s)
+            return c.mark.error(s.error().message);
     }
     return Status::success();
 }

@@ -23,7 +23,8 @@ Report makeReport(const GraphSnapshot& snapshot) {
     Report r;
     r.snapshot = snapshot;
     for (const ProcessStats& p : snapshot.processes) {
-        r.processes.push_back({p.name, share(p.busyNs, p.elapsedNs), share(p.blockedNs, p.elapsedNs)});
+        r.processes.push_back(
+            {p.name, share(p.busyNs, p.elapsedNs), share(p.blockedNs, p.elapsedNs)});
     }
     for (const ChannelStats& c : snapshot.channels) {
         r.channels.push_back({c.name, share(c.writerBlockedNs, snapshot.elapsedNs),
@@ -45,7 +46,8 @@ Report makeReport(const GraphSnapshot& snapshot) {
     for (std::size_t i = 0; i < snapshot.processes.size(); ++i) {
         const ProcessStats& p = snapshot.processes[i];
         const std::string name = unitOf(p);
-        auto u = std::find_if(units.begin(), units.end(), [&](const Unit& x) { return x.name == name; });
+        auto u =
+            std::find_if(units.begin(), units.end(), [&](const Unit& x) { return x.name == name; });
         if (u == units.end()) u = units.insert(units.end(), Unit{name});
         if (p.helper) continue;
         u->busySum += r.processes[i].busyShare;
@@ -75,12 +77,14 @@ Report makeReport(const GraphSnapshot& snapshot) {
         const bool writerIn = inUnit(c.writerProcess);
         if (readerIn && !writerIn) {
             ++sides;
-            why << "; writer of " << c.name << " blocked on full " << percent(cs.writerBlockedShare);
+            why << "; writer of " << c.name << " blocked on full "
+                << percent(cs.writerBlockedShare);
             evidence = evidence && cs.writerBlockedShare >= kBlockedEvidenceShare;
         }
         if (writerIn && !readerIn) {
             ++sides;
-            why << "; reader of " << c.name << " blocked on empty " << percent(cs.readerBlockedShare);
+            why << "; reader of " << c.name << " blocked on empty "
+                << percent(cs.readerBlockedShare);
             evidence = evidence && cs.readerBlockedShare >= kBlockedEvidenceShare;
         }
     }
@@ -115,9 +119,9 @@ std::string formatReport(const Report& r) {
     os << line;
     for (std::size_t i = 0; i < r.channels.size(); ++i) {
         const ChannelStats& c = r.snapshot.channels[i];
-        std::snprintf(line, sizeof(line), "%-36s %8llu %4zu/%-4zu %10zu %11s %11s\n", c.name.c_str(),
-                      static_cast<unsigned long long>(c.tokens), c.fill, c.capacity, c.highWater,
-                      percent(r.channels[i].writerBlockedShare).c_str(),
+        std::snprintf(line, sizeof(line), "%-36s %8llu %4zu/%-4zu %10zu %11s %11s\n",
+                      c.name.c_str(), static_cast<unsigned long long>(c.tokens), c.fill, c.capacity,
+                      c.highWater, percent(r.channels[i].writerBlockedShare).c_str(),
                       percent(r.channels[i].readerBlockedShare).c_str());
         os << line;
     }

@@ -34,7 +34,8 @@ public:
             if (!allowed.count(k)) {
                 std::string known;
                 for (const std::string& a : allowed) known += (known.empty() ? "" : ", ") + a;
-                return mark(kv.first, join(key, k)).error("unknown key (expected one of: " + known + ")");
+                return mark(kv.first, join(key, k))
+                    .error("unknown key (expected one of: " + known + ")");
             }
         }
         return Status::success();
@@ -45,13 +46,15 @@ public:
         return node.Scalar();
     }
 
-    Result<std::int64_t> integer(const YAML::Node& node, const std::string& key, std::int64_t min) const {
+    Result<std::int64_t> integer(const YAML::Node& node, const std::string& key,
+                                 std::int64_t min) const {
         if (node.IsScalar()) {
             const std::string& s = node.Scalar();
             char* end = nullptr;
             errno = 0;
             const long long v = std::strtoll(s.c_str(), &end, 10);
-            if (!s.empty() && end && *end == '\0' && errno == 0 && v >= min) return static_cast<std::int64_t>(v);
+            if (!s.empty() && end && *end == '\0' && errno == 0 && v >= min)
+                return static_cast<std::int64_t>(v);
         }
         return mark(node, key).error("expected an integer >= " + std::to_string(min));
     }
@@ -69,7 +72,8 @@ public:
         return out;
     }
 
-    Status channelOptions(const YAML::Node& node, const std::string& key, ChannelOptions* out) const {
+    Status channelOptions(const YAML::Node& node, const std::string& key,
+                          ChannelOptions* out) const {
         if (node["capacity"]) {
             Result<std::int64_t> c = integer(node["capacity"], join(key, "capacity"), 1);
             if (!c) return c.error();
@@ -101,7 +105,8 @@ private:
 
 Status parseCores(const Reader& r, const YAML::Node& node, const std::string& key, ProcessSpec* p) {
     if (!node.IsSequence() || node.size() == 0) {
-        return r.mark(node, key).error("expected a list of cores, or one list of cores per replica");
+        return r.mark(node, key).error(
+            "expected a list of cores, or one list of cores per replica");
     }
     if (node[0].IsSequence()) {
         if (node.size() != static_cast<std::size_t>(p->replicas)) {
@@ -123,7 +128,8 @@ Status parseCores(const Reader& r, const YAML::Node& node, const std::string& ke
 }
 
 Result<ProcessSpec> parseProcess(const Reader& r, const YAML::Node& node, const std::string& key) {
-    if (Status s = r.requireMap(node, key, {"name", "type", "replicas", "cores", "fan", "params"}); !s) {
+    if (Status s = r.requireMap(node, key, {"name", "type", "replicas", "cores", "fan", "params"});
+        !s) {
         return s.error();
     }
     ProcessSpec p;
@@ -147,7 +153,8 @@ Result<ProcessSpec> parseProcess(const Reader& r, const YAML::Node& node, const 
         p.replicas = static_cast<int>(*n);
     }
     if (node["cores"]) {
-        if (Status s = parseCores(r, node["cores"], Reader::join(key, "cores"), &p); !s) return s.error();
+        if (Status s = parseCores(r, node["cores"], Reader::join(key, "cores"), &p); !s)
+            return s.error();
     }
     if (node["fan"]) {
         const std::string fk = Reader::join(key, "fan");
@@ -169,7 +176,8 @@ Result<ProcessSpec> parseProcess(const Reader& r, const YAML::Node& node, const 
 
 Result<ChannelSpec> parseChannel(const Reader& r, const YAML::Node& node, const std::string& key,
                                  const ChannelOptions& defaults) {
-    if (Status s = r.requireMap(node, key, {"from", "to", "capacity", "wait"}); !s) return s.error();
+    if (Status s = r.requireMap(node, key, {"from", "to", "capacity", "wait"}); !s)
+        return s.error();
     ChannelSpec c;
     c.mark = r.mark(node, key);
     c.options = defaults;
@@ -200,17 +208,21 @@ Result<Topology> parseRoot(const Reader& r, const YAML::Node& root, const std::s
         if (*p == "fold") {
             t.policy = CorePolicy::Fold;
         } else if (*p != "strict") {
-            return r.mark(root["policy"], "policy").error("expected 'strict' or 'fold', got '" + *p + "'");
+            return r.mark(root["policy"], "policy")
+                .error("expected 'strict' or 'fold', got '" + *p + "'");
         }
     }
     ChannelOptions defaults;
     if (root["defaults"]) {
-        if (Status s = r.requireMap(root["defaults"], "defaults", {"capacity", "wait"}); !s) return s.error();
-        if (Status s = r.channelOptions(root["defaults"], "defaults", &defaults); !s) return s.error();
+        if (Status s = r.requireMap(root["defaults"], "defaults", {"capacity", "wait"}); !s)
+            return s.error();
+        if (Status s = r.channelOptions(root["defaults"], "defaults", &defaults); !s)
+            return s.error();
     }
     const YAML::Node procs = root["processes"];
     if (!procs || !procs.IsSequence() || procs.size() == 0) {
-        return r.mark(procs ? procs : root, "processes").error("expected a non-empty list of processes");
+        return r.mark(procs ? procs : root, "processes")
+            .error("expected a non-empty list of processes");
     }
     std::set<std::string> names;
     for (std::size_t i = 0; i < procs.size(); ++i) {
@@ -224,9 +236,11 @@ Result<Topology> parseRoot(const Reader& r, const YAML::Node& root, const std::s
     }
     const YAML::Node chans = root["channels"];
     if (chans) {
-        if (!chans.IsSequence()) return r.mark(chans, "channels").error("expected a list of channels");
+        if (!chans.IsSequence())
+            return r.mark(chans, "channels").error("expected a list of channels");
         for (std::size_t i = 0; i < chans.size(); ++i) {
-            Result<ChannelSpec> c = parseChannel(r, chans[i], Reader::index("channels", i), defaults);
+            Result<ChannelSpec> c =
+                parseChannel(r, chans[i], Reader::index("channels", i), defaults);
             if (!c) return c.error();
             t.channels.push_back(std::move(*c));
         }
@@ -238,7 +252,8 @@ Result<Topology> parseRoot(const Reader& r, const YAML::Node& root, const std::s
 
 std::string SourceMark::where() const {
     std::string out = file;
-    if (line > 0) out.append(":").append(std::to_string(line)).append(":").append(std::to_string(column));
+    if (line > 0)
+        out.append(":").append(std::to_string(line)).append(":").append(std::to_string(column));
     if (!key.empty()) out.append(": ").append(key);
     return out;
 }

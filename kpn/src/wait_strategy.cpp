@@ -4,8 +4,10 @@ namespace kpn {
 
 const char* toString(WaitStrategy strategy) {
     switch (strategy) {
-        case WaitStrategy::Blocking: return "blocking";
-        case WaitStrategy::SpinYield: return "spin";
+        case WaitStrategy::Blocking:
+            return "blocking";
+        case WaitStrategy::SpinYield:
+            return "spin";
     }
     return "?";
 }

@@ -40,7 +40,8 @@ TEST_P(ChannelRules, BlockingOnEmpty) {
     EXPECT_EQ(*got, 7);
     // The reader was blocked from its read() to our write, less whatever
     // the scheduler kept it from starting to wait (25 ms of slack).
-    const auto minBlocked = static_cast<std::uint64_t>(std::max<std::int64_t>(0, writeAt - readAt.load() - 25'000'000));
+    const auto minBlocked =
+        static_cast<std::uint64_t>(std::max<std::int64_t>(0, writeAt - readAt.load() - 25'000'000));
     EXPECT_GE(ends.channel->stats().readerBlockedNs, minBlocked);
     EXPECT_GT(ends.channel->stats().readerBlockedNs, 0u);
 }
@@ -64,7 +65,8 @@ TEST_P(ChannelRules, BlockingOnFull) {
     writer.join();
     EXPECT_EQ(ends.reader.read(), 2);
     EXPECT_EQ(ends.reader.read(), 3);
-    const auto minBlocked = static_cast<std::uint64_t>(std::max<std::int64_t>(0, readAt - writeAt.load() - 25'000'000));
+    const auto minBlocked =
+        static_cast<std::uint64_t>(std::max<std::int64_t>(0, readAt - writeAt.load() - 25'000'000));
     EXPECT_GE(ends.channel->stats().writerBlockedNs, minBlocked);
     EXPECT_GT(ends.channel->stats().writerBlockedNs, 0u);
 }
@@ -74,7 +76,8 @@ TEST_P(ChannelRules, FifoOrder) {
         auto ends = makeChannel<std::uint64_t>("c", capacity, GetParam());
         constexpr std::uint64_t kTokens = 50'000;
         std::thread writer([&] {
-            for (std::uint64_t i = 0; i < kTokens; ++i) ASSERT_EQ(ends.writer.write(i), ChannelStatus::Ok);
+            for (std::uint64_t i = 0; i < kTokens; ++i)
+                ASSERT_EQ(ends.writer.write(i), ChannelStatus::Ok);
             ends.writer.close();
         });
         std::uint64_t expect = 0;

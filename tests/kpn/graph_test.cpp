@@ -40,9 +40,9 @@ TEST(GraphRules, EndOfStreamThroughChain) {
 // A process that blocks reading `in` forever: nothing is ever written to it.
 class Stuck : public Process {
 public:
-    InPort<std::int64_t> data{*this, "data"};   // never read: its writer fills it
-    InPort<std::int64_t> in{*this, "in"};       // read: stays empty
-    OutPort<std::int64_t> out{*this, "out"};    // never written
+    InPort<std::int64_t> data{*this, "data"};  // never read: its writer fills it
+    InPort<std::int64_t> in{*this, "in"};      // read: stays empty
+    OutPort<std::int64_t> out{*this, "out"};   // never written
     void run() override {
         while (auto x = in.read()) {
         }
@@ -63,7 +63,8 @@ TEST(GraphRules, CancelWhileProducerBlockedOnFullAndConsumerOnEmpty) {
         ASSERT_TRUE(g.connect("z.out", "y.data", {.capacity = 4, .strategy = ws}));
         ASSERT_TRUE(g.start());
         // Wait until the producer has filled its FIFO and is blocked.
-        for (int i = 0; i < 500 && g.snapshot().channels[0].fill < 4; ++i) std::this_thread::sleep_for(2ms);
+        for (int i = 0; i < 500 && g.snapshot().channels[0].fill < 4; ++i)
+            std::this_thread::sleep_for(2ms);
         ASSERT_EQ(g.snapshot().channels[0].fill, 4u);
         std::this_thread::sleep_for(20ms);
         const auto t0 = std::chrono::steady_clock::now();

@@ -43,7 +43,8 @@ TEST(MappingErrors, StrictRejectsMissingAndDisallowedCores) {
               "(sched_getaffinity)");
     EXPECT_FALSE(resolveCores("LI", {-1}, xu4Subset, CorePolicy::Fold));
     EXPECT_FALSE(resolveCores("LI", {}, xu4Subset, CorePolicy::Strict));
-    EXPECT_EQ(*resolveCores("LI", {5, 4, 5}, xu4Subset, CorePolicy::Strict), (std::vector<int>{4, 5}));
+    EXPECT_EQ(*resolveCores("LI", {5, 4, 5}, xu4Subset, CorePolicy::Strict),
+              (std::vector<int>{4, 5}));
 }
 
 TEST(MappingFold, CoreModAllowedCount) {
@@ -51,7 +52,8 @@ TEST(MappingFold, CoreModAllowedCount) {
     EXPECT_EQ(*resolveCores("T#0", {5}, twoCores, CorePolicy::Fold), std::vector<int>{1});
     EXPECT_EQ(*resolveCores("T#1", {0}, twoCores, CorePolicy::Fold), std::vector<int>{0});
     EXPECT_EQ(*resolveCores("T#2", {2}, twoCores, CorePolicy::Fold), std::vector<int>{0});
-    EXPECT_EQ(*resolveCores("LM", {4, 5, 6, 7}, twoCores, CorePolicy::Fold), (std::vector<int>{0, 1}));
+    EXPECT_EQ(*resolveCores("LM", {4, 5, 6, 7}, twoCores, CorePolicy::Fold),
+              (std::vector<int>{0, 1}));
     const CpuInfo sparse{.configured = 16, .allowed = {3, 9, 12}};
     EXPECT_EQ(*resolveCores("x", {4}, sparse, CorePolicy::Fold), std::vector<int>{9});
 }
@@ -108,7 +110,8 @@ TEST(MappingErrors, GraphStartNamesProcessAndCore) {
         << s.error().message;
     Status unknown = g.start({{"nobody", {0}}});
     ASSERT_FALSE(unknown);
-    EXPECT_EQ(unknown.error().message, "mapping names 'nobody', which is not a process of this graph");
+    EXPECT_EQ(unknown.error().message,
+              "mapping names 'nobody', which is not a process of this graph");
     // Nothing ran: the graph can still start with a valid mapping.
     ASSERT_TRUE(g.start({{"sink", {threadCores().front()}}}));
     EXPECT_TRUE(g.wait());

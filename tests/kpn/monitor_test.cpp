@@ -75,7 +75,7 @@ TEST(Monitoring, CountersAndBottleneck) {
     EXPECT_EQ(in.written, static_cast<std::uint64_t>(kTokens));
     EXPECT_EQ(out.tokens, static_cast<std::uint64_t>(kTokens));
     EXPECT_EQ(in.fill, 0u);
-    EXPECT_EQ(in.highWater, 4u);   // the source always runs ahead
+    EXPECT_EQ(in.highWater, 4u);  // the source always runs ahead
     EXPECT_GE(out.highWater, 1u);
     EXPECT_LE(out.highWater, out.capacity);
     EXPECT_EQ(in.writerProcess, "src");
@@ -124,7 +124,8 @@ TEST(Monitoring, ReplicatedGroupIsOneCandidate) {
     EXPECT_EQ(r.bottleneck, "slow");
     EXPECT_TRUE(r.fifoEvidence) << r.reason;
     // Only the channels crossing the group boundary are evidence.
-    EXPECT_NE(r.reason.find("writer of src.out->slow#split.in.in blocked on full"), std::string::npos)
+    EXPECT_NE(r.reason.find("writer of src.out->slow#split.in.in blocked on full"),
+              std::string::npos)
         << r.reason;
     EXPECT_EQ(r.reason.find("slow#0.in"), std::string::npos) << r.reason;
     EXPECT_EQ(process(r.snapshot, "slow#1").group, "slow");

@@ -16,7 +16,9 @@ using test::mix;
 using test::Sink;
 using test::Source;
 
-std::int64_t f(std::int64_t x) { return x * x + 3 * x + 1; }
+std::int64_t f(std::int64_t x) {
+    return x * x + 3 * x + 1;
+}
 
 // f with a pseudo-random amount of work per token (0..200 us), so replicas
 // finish out of order.
@@ -27,7 +29,8 @@ public:
     OutPort<std::int64_t> out{*this, "out"};
     void run() override {
         while (auto x = in.read()) {
-            test::busyFor(std::chrono::microseconds(mix(seed_, static_cast<std::uint64_t>(*x)) % 200));
+            test::busyFor(
+                std::chrono::microseconds(mix(seed_, static_cast<std::uint64_t>(*x)) % 200));
             if (!out.write(f(*x))) return;
         }
     }
@@ -135,7 +138,8 @@ TEST(Replication, BadRingPortsAreErrors) {
         return std::make_unique<Sink>();
     });
     ASSERT_FALSE(mixed);
-    EXPECT_EQ(mixed.error().message, "replicated process 'm': replica 1 has other ports than replica 0");
+    EXPECT_EQ(mixed.error().message,
+              "replicated process 'm': replica 1 has other ports than replica 0");
 }
 
 // Sleeps a pseudo-random 0..300 us before passing a token on.
@@ -169,14 +173,18 @@ TEST(Replication, IdenticalOutputUnderRandomDelaysAndCapacities) {
         const WaitStrategy ws = seed % 2 ? WaitStrategy::Blocking : WaitStrategy::SpinYield;
         Graph g;
         ASSERT_TRUE(g.add("src", std::make_unique<Source>(kTokens)));
-        ASSERT_TRUE(g.addReplicated(
-            "a", static_cast<int>(1 + seed % 4),
-            [seed](int r) { return std::make_unique<Jitter>(seed * 10 + static_cast<std::uint64_t>(r)); },
-            {.fan = {.capacity = capacity(0), .strategy = ws}}));
-        ASSERT_TRUE(g.addReplicated(
-            "b", static_cast<int>(1 + (seed * 3) % 5),
-            [seed](int r) { return std::make_unique<Jitter>(seed * 20 + static_cast<std::uint64_t>(r)); },
-            {.fan = {.capacity = capacity(1), .strategy = ws}}));
+        ASSERT_TRUE(g.addReplicated("a", static_cast<int>(1 + seed % 4),
+                                    [seed](int r) {
+                                        return std::make_unique<Jitter>(
+                                            seed * 10 + static_cast<std::uint64_t>(r));
+                                    },
+                                    {.fan = {.capacity = capacity(0), .strategy = ws}}));
+        ASSERT_TRUE(g.addReplicated("b", static_cast<int>(1 + (seed * 3) % 5),
+                                    [seed](int r) {
+                                        return std::make_unique<Jitter>(
+                                            seed * 20 + static_cast<std::uint64_t>(r));
+                                    },
+                                    {.fan = {.capacity = capacity(1), .strategy = ws}}));
         Sink* sink = g.add("sink", std::make_unique<Sink>()).value();
         ASSERT_TRUE(g.connect("src.out", "a.in", {.capacity = capacity(2), .strategy = ws}));
         ASSERT_TRUE(g.connect("a.out", "b.in", {.capacity = capacity(3), .strategy = ws}));

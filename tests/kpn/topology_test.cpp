@@ -32,13 +32,15 @@ channels:
 
 ProcessRegistry testRegistry() {
     ProcessRegistry reg;
-    EXPECT_TRUE(reg.add("source", [](const ProcessSpec& s, int) -> Result<std::unique_ptr<Process>> {
-        Result<std::int64_t> n = s.intParam("count", 10);
-        if (!n) return n.error();
-        return std::unique_ptr<Process>(std::make_unique<Source>(*n));
-    }));
+    EXPECT_TRUE(
+        reg.add("source", [](const ProcessSpec& s, int) -> Result<std::unique_ptr<Process>> {
+            Result<std::int64_t> n = s.intParam("count", 10);
+            if (!n) return n.error();
+            return std::unique_ptr<Process>(std::make_unique<Source>(*n));
+        }));
     EXPECT_TRUE(reg.add("map", [](const ProcessSpec&, int) -> Result<std::unique_ptr<Process>> {
-        return std::unique_ptr<Process>(std::make_unique<Map>([](std::int64_t x) { return x * 3; }));
+        return std::unique_ptr<Process>(
+            std::make_unique<Map>([](std::int64_t x) { return x * 3; }));
     }));
     EXPECT_TRUE(reg.add("sink", [](const ProcessSpec&, int) -> Result<std::unique_ptr<Process>> {
         return std::unique_ptr<Process>(std::make_unique<Sink>());
@@ -95,31 +97,40 @@ std::string errorOf(const std::string& yaml) {
 }
 
 TEST(TopologyErrors, NameFileKeyAndLine) {
-    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: source, replica: 2}\n"),
-              "bad.yaml:2:29: processes[0].replica: unknown key (expected one of: cores, fan, name, "
-              "params, replicas, type)");
+    EXPECT_EQ(
+        errorOf("processes:\n  - {name: A, type: source, replica: 2}\n"),
+        "bad.yaml:2:29: processes[0].replica: unknown key (expected one of: cores, fan, name, "
+        "params, replicas, type)");
     EXPECT_EQ(errorOf("processes:\n  - {name: A, type: source, replicas: 0}\n"),
               "bad.yaml:2:39: processes[0].replicas: expected an integer >= 1");
-    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: source, replicas: 2, cores: [[1], [2], [3]]}\n"),
-              "bad.yaml:2:49: processes[0].cores: expected one core list per replica (2), got 3");
+    EXPECT_EQ(
+        errorOf("processes:\n  - {name: A, type: source, replicas: 2, cores: [[1], [2], [3]]}\n"),
+        "bad.yaml:2:49: processes[0].cores: expected one core list per replica (2), got 3");
     EXPECT_EQ(errorOf("processes:\n  - {name: A, type: source, cores: [x]}\n"),
               "bad.yaml:2:37: processes[0].cores[0]: expected an integer >= 0");
-    EXPECT_EQ(errorOf("processes:\n  - {name: A}\n"), "bad.yaml:2:5: processes[0]: missing key 'type'");
-    EXPECT_EQ(errorOf("processes:\n  - {name: A.b, type: t}\n"),
-              "bad.yaml:2:12: processes[0].name: expected a non-empty process name without '.' or '#'");
+    EXPECT_EQ(errorOf("processes:\n  - {name: A}\n"),
+              "bad.yaml:2:5: processes[0]: missing key 'type'");
+    EXPECT_EQ(
+        errorOf("processes:\n  - {name: A.b, type: t}\n"),
+        "bad.yaml:2:12: processes[0].name: expected a non-empty process name without '.' or '#'");
     EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t}\n  - {name: A, type: t}\n"),
               "bad.yaml:3:12: processes[1].name: process name 'A' is used twice");
-    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t}\nchannels:\n  - {from: A.out, to: B, capacity: 2}\n"),
+    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t}\nchannels:\n  - {from: A.out, to: B, "
+                      "capacity: 2}\n"),
               "bad.yaml:4:23: channels[0].to: expected <process>.<port>, got 'B'");
-    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t}\nchannels:\n  - {from: A.o, to: B.i, capacity: -1}\n"),
+    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t}\nchannels:\n  - {from: A.o, to: B.i, "
+                      "capacity: -1}\n"),
               "bad.yaml:4:36: channels[0].capacity: expected an integer >= 1");
-    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t}\nchannels:\n  - {from: A.o, to: B.i, wait: fast}\n"),
+    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t}\nchannels:\n  - {from: A.o, to: B.i, "
+                      "wait: fast}\n"),
               "bad.yaml:4:32: channels[0].wait: expected 'blocking' or 'spin', got 'fast'");
     EXPECT_EQ(errorOf("policy: loose\nprocesses:\n  - {name: A, type: t}\n"),
               "bad.yaml:1:9: policy: expected 'strict' or 'fold', got 'loose'");
     EXPECT_EQ(errorOf("procs: []\n"),
-              "bad.yaml:1:1: procs: unknown key (expected one of: channels, defaults, policy, processes)");
-    EXPECT_EQ(errorOf("channels: []\n"), "bad.yaml:1:1: processes: expected a non-empty list of processes");
+              "bad.yaml:1:1: procs: unknown key (expected one of: channels, defaults, policy, "
+              "processes)");
+    EXPECT_EQ(errorOf("channels: []\n"),
+              "bad.yaml:1:1: processes: expected a non-empty list of processes");
     EXPECT_NE(errorOf("processes: [\n").find("bad.yaml:2:1: invalid YAML"), std::string::npos)
         << errorOf("processes: [\n");
 }
@@ -140,16 +151,18 @@ std::string buildErrorOf(const std::string& yaml) {
 }
 
 TEST(TopologyErrors, BuildErrorsNameFileAndKey) {
-    EXPECT_EQ(buildErrorOf("processes:\n  - {name: A, type: tracker}\n"),
-              "net.yaml:2:5: processes[0].type: unknown process type 'tracker' (registered: map, sink, "
-              "source)");
+    EXPECT_EQ(
+        buildErrorOf("processes:\n  - {name: A, type: tracker}\n"),
+        "net.yaml:2:5: processes[0].type: unknown process type 'tracker' (registered: map, sink, "
+        "source)");
     EXPECT_EQ(buildErrorOf("processes:\n  - {name: A, type: source, params: {count: many}}\n"),
               "net.yaml:2:45: processes[0].params.count: expected an integer, got 'many'");
     EXPECT_EQ(buildErrorOf("processes:\n  - {name: A, type: source}\n  - {name: B, type: sink}\n"
                            "channels:\n  - {from: A.out, to: B.input}\n"),
               "net.yaml:5:5: channels[0]: 'B.input': process 'B' has no such input port");
-    EXPECT_EQ(buildErrorOf("processes:\n  - {name: A, type: source}\n  - {name: B, type: map, replicas: 2}\n"
-                           "channels:\n  - {from: A.out, to: B.inn}\n"),
+    EXPECT_EQ(buildErrorOf(
+                  "processes:\n  - {name: A, type: source}\n  - {name: B, type: map, replicas: 2}\n"
+                  "channels:\n  - {from: A.out, to: B.inn}\n"),
               "net.yaml:5:5: channels[0]: 'B.inn': replicated process 'B' has no such input port");
 }
 

@@ -66,7 +66,9 @@ private:
     struct Slot {
         alignas(T) unsigned char bytes[sizeof(T)];
     };
-    T* slot(std::uint64_t s) { return std::launder(reinterpret_cast<T*>(slots_[slotIndex(s)].bytes)); }
+    T* slot(std::uint64_t s) {
+        return std::launder(reinterpret_cast<T*>(slots_[slotIndex(s)].bytes));
+    }
 
     std::unique_ptr<Slot[]> slots_;
 };

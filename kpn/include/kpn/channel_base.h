@@ -120,7 +120,9 @@ protected:
         }
     }
 
-    std::size_t slotIndex(std::uint64_t slot) const { return static_cast<std::size_t>(slot & mask_); }
+    std::size_t slotIndex(std::uint64_t slot) const {
+        return static_cast<std::size_t>(slot & mask_);
+    }
     // Positions of the tokens still queued; only meaningful once neither
     // endpoint is in use (the channel's destructor).
     std::uint64_t queuedBegin() const { return head_.load(std::memory_order_acquire); }

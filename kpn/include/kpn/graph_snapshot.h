@@ -16,9 +16,9 @@ const char* toString(ProcessState state);
 
 struct ProcessStats {
     std::string name;
-    std::string group;            // replicated group ("T" for "T#1"); "" if none
-    bool helper = false;          // a group's distributor or collector
-    std::vector<int> cores;       // pinned cores; empty = unpinned
+    std::string group;       // replicated group ("T" for "T#1"); "" if none
+    bool helper = false;     // a group's distributor or collector
+    std::vector<int> cores;  // pinned cores; empty = unpinned
     ProcessState state = ProcessState::Idle;
     std::uint64_t elapsedNs = 0;  // since its thread started, until it ended
     std::uint64_t blockedNs = 0;  // inside channel reads/writes that had to wait

@@ -91,8 +91,8 @@ public:
         if (Status s = checkConnectable(in, options); !s) return s.error();
         auto* typed = dynamic_cast<InPort<T>*>(&in);
         if (!typed) return Error("cannot connect " + fullName() + " to " + in.fullName());
-        auto ends = makeChannel<T>(fullName() + "->" + in.fullName(), options.capacity,
-                                   options.strategy);
+        auto ends =
+            makeChannel<T>(fullName() + "->" + in.fullName(), options.capacity, options.strategy);
         attach(std::move(ends.writer));
         typed->attach(std::move(ends.reader));
         return ends.channel;

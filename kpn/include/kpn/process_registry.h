@@ -38,7 +38,8 @@ class ProcessRegistry {
 public:
     // A factory may fail (a bad param): return an Error, best one built by
     // spec.intParam() & co, which name the file and key.
-    using Factory = std::function<Result<std::unique_ptr<Process>>(const ProcessSpec& spec, int replica)>;
+    using Factory =
+        std::function<Result<std::unique_ptr<Process>>(const ProcessSpec& spec, int replica)>;
 
     // Error if the type is already registered or the factory is empty.
     Status add(std::string type, Factory factory, RingPorts ring = {});

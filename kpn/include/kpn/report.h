@@ -34,10 +34,10 @@ struct Report {
     GraphSnapshot snapshot;
     std::vector<ProcessShare> processes;
     std::vector<ChannelShare> channels;
-    std::string bottleneck;        // a process or group name; "" when the graph has no process
+    std::string bottleneck;  // a process or group name; "" when the graph has no process
     double bottleneckBusyShare = 0.0;
-    bool fifoEvidence = false;     // the FIFO criterion holds for the bottleneck
-    std::string reason;            // one sentence explaining the verdict
+    bool fifoEvidence = false;  // the FIFO criterion holds for the bottleneck
+    std::string reason;         // one sentence explaining the verdict
 };
 
 // A share at or above this counts as "mostly blocked" for the FIFO evidence.

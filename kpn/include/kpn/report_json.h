@@ -29,18 +29,24 @@ inline void to_json(nlohmann::json& j, const ChannelStats& c) {
 }
 
 inline void to_json(nlohmann::json& j, const ProcessStats& p) {
-    j = nlohmann::json{{"name", p.name},           {"group", p.group},
-                       {"helper", p.helper},       {"cores", p.cores},
-                       {"state", toString(p.state)}, {"elapsed_ns", p.elapsedNs},
-                       {"blocked_ns", p.blockedNs}, {"busy_ns", p.busyNs}};
+    j = nlohmann::json{{"name", p.name},
+                       {"group", p.group},
+                       {"helper", p.helper},
+                       {"cores", p.cores},
+                       {"state", toString(p.state)},
+                       {"elapsed_ns", p.elapsedNs},
+                       {"blocked_ns", p.blockedNs},
+                       {"busy_ns", p.busyNs}};
 }
 
 inline void to_json(nlohmann::json& j, const GraphSnapshot& s) {
-    j = nlohmann::json{{"elapsed_ns", s.elapsedNs}, {"processes", s.processes}, {"channels", s.channels}};
+    j = nlohmann::json{
+        {"elapsed_ns", s.elapsedNs}, {"processes", s.processes}, {"channels", s.channels}};
 }
 
 inline void to_json(nlohmann::json& j, const ProcessShare& p) {
-    j = nlohmann::json{{"name", p.name}, {"busy_share", p.busyShare}, {"blocked_share", p.blockedShare}};
+    j = nlohmann::json{
+        {"name", p.name}, {"busy_share", p.busyShare}, {"blocked_share", p.blockedShare}};
 }
 
 inline void to_json(nlohmann::json& j, const ChannelShare& c) {
