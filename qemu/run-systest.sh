@@ -12,6 +12,7 @@
 #   KPNSLAM_SYSTEST_TIMEOUT      seconds for the whole boot (default 900)
 #   KPNSLAM_SYSTEST_SMP          guest CPUs (default 2: the host's cores)
 #   KPNSLAM_SYSTEST_OUT          folder for console.log and the payload (default build/systest-<arch>)
+#   KPNSLAM_SYSTEST_SLAMD_ARGS   extra slamd options in the guest (e.g. --backend kpn)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
@@ -36,7 +37,7 @@ mkdir -p "$out/payload"
 cp "$here/guest/systest.sh" "$here/guest/daemon-steps.sh" "$out/payload/"
 cp "$deb" "$out/payload/"
 "$here/fake-sysfs.sh" "$out/payload/fake-sysfs"
-if [ -d "$here/guest/slamd" ]; then cp -r "$here/guest/slamd" "$out/payload/"; fi
+printf '%s\n' "${KPNSLAM_SYSTEST_SLAMD_ARGS:-}" >"$out/payload/slamd-args"
 mke2fs -q -t ext4 -L kpnslam-data -d "$out/payload" "$out/payload.img" 256M
 
 log "booting $image with $(basename "$deb")"

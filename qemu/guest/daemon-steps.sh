@@ -10,11 +10,18 @@
 
 sysfs=/run/kpnslam-sysfs
 dropin=/run/systemd/system/slam.service.d/kpnslam-systest.conf
-common="--sysfs-root $sysfs --set daemon.exit_at_end=false"
+# payload/slamd-args: extra options from the host (KPNSLAM_SYSTEST_SLAMD_ARGS,
+# e.g. --backend kpn).
+common="--sysfs-root $sysfs --set daemon.exit_at_end=false $(cat "$payload/slamd-args" 2>/dev/null)"
 
+# Besides ExecStart: the unit's ProtectSystem=strict leaves /run read-only,
+# so the fake tree is made writable for it; and the watchdog is relaxed,
+# because software-emulated ARM runs the pipeline many times slower than the
+# board (the shipped WatchdogSec is for real hardware).
 run_with() {  # run_with <slamd options...>: the drop-in for the next start
     mkdir -p "$(dirname "$dropin")"
-    printf '[Service]\nExecStart=\nExecStart=/usr/bin/slamd %s\n' "$*" >"$dropin"
+    printf '[Service]\nExecStart=\nExecStart=/usr/bin/slamd %s\nReadWritePaths=%s\nWatchdogSec=120s\n' \
+        "$*" "$sysfs" >"$dropin"
     systemctl daemon-reload
 }
 journal() { journalctl -u slam.service -n "${1:-5}" --no-pager -o cat | tr '\n' ' '; }
