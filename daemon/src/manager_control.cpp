@@ -1,5 +1,6 @@
 // Manager's answers to the control socket (ControlApi).
 #include <cmath>
+#include <filesystem>
 
 #include "kpn/log.h"
 #include "manager.h"
@@ -132,6 +133,9 @@ kpn::Result<json> Manager::setFlightTime(double seconds, const std::string& who)
 kpn::Result<json> Manager::saveMap(const std::string& path, const std::string& who) {
     auto full = statePath(path);
     if (!full) return full.error();
+    // Sub-folders of the state directory are created on demand ("maps/m1.json").
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(*full).parent_path(), ec);
     if (auto st = backend_->saveMap(*full); !st) return st.error();
     KPN_LOG_INFO("control") << "map saved to " << *full << " for " << who;
     return json{{"path", *full}};

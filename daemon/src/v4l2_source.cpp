@@ -174,9 +174,7 @@ ReadResult V4l2Source::disconnected(const std::string& why) {
 ReadResult V4l2Source::retryOpen(int timeoutMs) {
     const auto now = std::chrono::steady_clock::now();
     if (now < nextRetry_) {
-        const auto wait = std::min(std::chrono::milliseconds(timeoutMs),
-                                   std::chrono::duration_cast<std::chrono::milliseconds>(nextRetry_ - now));
-        std::this_thread::sleep_for(wait);
+        std::this_thread::sleep_until(std::min(now + std::chrono::milliseconds(timeoutMs), nextRetry_));
         if (std::chrono::steady_clock::now() < nextRetry_) return {ReadStatus::Disconnected, {}, "waiting for device"};
     }
     if (auto st = openDevice(); !st) {

@@ -1,4 +1,17 @@
 # Tests of the daemon (governor, policy, socket, capture) and of slam-dse (dse/).
+if(TARGET daemon_core)
+    kpnslam_add_test(test_daemon_governor SOURCES governor_test.cpp LIBS daemon_core LABELS unit)
+    kpnslam_add_test(test_daemon_battery SOURCES battery_test.cpp LIBS daemon_core LABELS unit)
+    kpnslam_add_test(test_daemon_config SOURCES config_test.cpp LIBS daemon_core LABELS unit)
+    kpnslam_add_test(test_daemon_policy SOURCES policy_test.cpp LIBS daemon_core LABELS unit)
+    kpnslam_add_test(test_daemon_capture
+        SOURCES capture_test.cpp fake_v4l2_device.cpp LIBS daemon_core LABELS unit)
+    kpnslam_add_test(test_daemon_control SOURCES control_test.cpp LIBS daemon_core LABELS integration)
+    kpnslam_add_test(test_daemon_e2e SOURCES slamd_e2e_test.cpp LIBS daemon_core LABELS integration TIMEOUT 120)
+    target_compile_definitions(test_daemon_e2e PRIVATE
+        SLAMD_BIN="$<TARGET_FILE:slamd>" SLAMCTL_BIN="$<TARGET_FILE:slamctl>")
+    add_dependencies(test_daemon_e2e slamd slamctl)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dse/CMakeLists.txt)
     add_subdirectory(dse)
 endif()

@@ -1,0 +1,307 @@
+// The control socket over a real Unix socket in a temp dir: every command,
+// malformed and oversized requests, permission checks, 50 clients at once,
+// an inherited (socket-activated) listener.
+#include <gtest/gtest.h>
+#include <sys/epoll.h>
+#include <sys/eventfd.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstring>
+#include <memory>
+#include <thread>
+
+#include "control_server.h"
+#include "ctl_client.h"
+#include "temp_dir.h"
+
+namespace slamd {
+namespace {
+
+using nlohmann::json;
+using test::TempDir;
+
+class FakeApi : public ControlApi {
+public:
+    json status() override { return {{"state", "running"}, {"fps", 12.5}, {"frames", {{"processed", ++statusCalls}}}}; }
+    json profile() override { return {{"active", active}, {"mode", manual ? "manual" : "auto"}}; }
+    kpn::Result<json> setProfile(const std::string& name, const std::string& who) override {
+        if (name != "A" && name != "B" && name != "C") return kpn::Error("no profile named '" + name + "'");
+        active = name;
+        manual = true;
+        lastWho = who;
+        return profile();
+    }
+    kpn::Result<json> setAutomatic(const std::string&) override {
+        manual = false;
+        return profile();
+    }
+    json flightTime() override { return {{"required_flight_time_s", flight}}; }
+    kpn::Result<json> setFlightTime(double s, const std::string&) override {
+        flight = s;
+        return flightTime();
+    }
+    kpn::Result<json> saveMap(const std::string& path, const std::string&) override {
+        savedMap = path;
+        return json{{"path", "/state/" + path}};
+    }
+
+    std::atomic<int> statusCalls{0};
+    std::string active = "A";
+    bool manual = false;
+    double flight = 1140;
+    std::string savedMap, lastWho;
+};
+
+// Runs an EventLoop with a ControlServer on its own thread.
+class Harness {
+public:
+    Harness(AccessPolicy policy, ControlServerConfig cfg, int inheritedFd = -1)
+        : dispatcher_(api, std::move(policy)), server_(loop_, dispatcher_, cfg), stopFd_(::eventfd(0, EFD_CLOEXEC)) {
+        path = cfg.path;
+        auto st = server_.start(inheritedFd);
+        EXPECT_TRUE(st) << (st ? "" : st.error().message);
+        (void)loop_.add(stopFd_, EPOLLIN, [this](uint32_t) { loop_.quit(); });
+        thread_ = std::thread([this] { (void)loop_.run(); });
+    }
+    ~Harness() {
+        const uint64_t one = 1;
+        (void)!::write(stopFd_, &one, sizeof one);
+        thread_.join();
+        server_.stop();
+        ::close(stopFd_);
+    }
+    bool activated() const { return server_.activated(); }
+
+    FakeApi api;
+    std::string path;
+
+private:
+    EventLoop loop_;
+    CommandDispatcher dispatcher_;
+    ControlServer server_;
+    int stopFd_;
+    std::thread thread_;
+};
+
+AccessPolicy allowSelf() { return AccessPolicy{{::getuid()}, {}}; }
+// Nobody this test runs as: control commands must be refused.
+AccessPolicy allowNobody() { return AccessPolicy{{4242}, {4243}}; }
+
+ControlServerConfig serverConfig(const TempDir& t) {
+    ControlServerConfig c;
+    c.path = t / "slamd.sock";
+    return c;
+}
+
+json ask(CtlClient& c, const json& req) {
+    EXPECT_TRUE(c.send(req));
+    auto r = c.readReply(5000);
+    EXPECT_TRUE(r) << (r ? "" : r.error().message);
+    return r ? *r : json();
+}
+
+TEST(ControlSocket, EveryCommand) {
+    TempDir t;
+    Harness h(allowSelf(), serverConfig(t));
+    CtlClient c;
+    ASSERT_TRUE(c.connect(h.path));
+
+    json r = ask(c, {{"cmd", "status"}, {"id", 7}});
+    EXPECT_EQ(r["ok"], true);
+    EXPECT_EQ(r["id"], 7);
+    EXPECT_EQ(r["result"]["state"], "running");
+
+    r = ask(c, {{"cmd", "profile"}, {"action", "get"}});
+    EXPECT_EQ(r["result"]["active"], "A");
+    r = ask(c, {{"cmd", "profile"}, {"action", "set"}, {"name", "C"}});
+    EXPECT_EQ(r["ok"], true);
+    EXPECT_EQ(r["result"]["active"], "C");
+    EXPECT_EQ(r["result"]["mode"], "manual");
+    EXPECT_NE(h.api.lastWho.find("uid " + std::to_string(::getuid())), std::string::npos);
+    r = ask(c, {{"cmd", "profile"}, {"action", "set"}, {"name", "Q"}});
+    EXPECT_EQ(r["ok"], false);
+    EXPECT_EQ(r["error"]["code"], "failed");
+    EXPECT_EQ(r["error"]["message"], "no profile named 'Q'");
+    r = ask(c, {{"cmd", "profile"}, {"action", "auto"}});
+    EXPECT_EQ(r["result"]["mode"], "auto");
+
+    r = ask(c, {{"cmd", "flight_time"}, {"action", "set"}, {"seconds", 900}});
+    EXPECT_EQ(r["result"]["required_flight_time_s"], 900.0);
+    r = ask(c, {{"cmd", "flight_time"}});
+    EXPECT_EQ(r["result"]["required_flight_time_s"], 900.0);
+
+    r = ask(c, {{"cmd", "map"}, {"action", "save"}, {"path", "maps/m1.json"}});
+    EXPECT_EQ(r["result"]["path"], "/state/maps/m1.json");
+    EXPECT_EQ(h.api.savedMap, "maps/m1.json");
+
+    r = ask(c, {{"cmd", "watch"}, {"rate_hz", 20}});
+    EXPECT_EQ(r["result"]["watching"], true);
+    for (int k = 1; k <= 3; ++k) {
+        auto ev = c.readReply(5000);
+        ASSERT_TRUE(ev) << ev.error().message;
+        EXPECT_EQ((*ev)["event"], "status");
+        EXPECT_EQ((*ev)["seq"], k);
+        EXPECT_EQ((*ev)["result"]["state"], "running");
+    }
+    ASSERT_TRUE(c.send({{"cmd", "unwatch"}, {"id", "u"}}));
+    // Events already in flight may precede the unwatch reply.
+    for (int i = 0; i < 10; ++i) {
+        auto m = c.readReply(5000);
+        ASSERT_TRUE(m);
+        if (m->contains("id")) {
+            EXPECT_EQ((*m)["result"]["watching"], false);
+            break;
+        }
+    }
+    r = ask(c, {{"cmd", "status"}, {"id", "after"}});
+    EXPECT_EQ(r["id"], "after");
+}
+
+TEST(ControlSocket, MalformedRequestsGetErrorRepliesAndTheConnectionSurvives) {
+    TempDir t;
+    Harness h(allowSelf(), serverConfig(t));
+    CtlClient c;
+    ASSERT_TRUE(c.connect(h.path));
+    struct Case {
+        std::string line, code;
+    } cases[] = {
+        {"{not json", "bad_json"},
+        {"[1,2,3]", "bad_request"},
+        {"{\"action\":\"get\"}", "bad_request"},
+        {"{\"cmd\":42}", "bad_request"},
+        {"{\"cmd\":\"fly\"}", "unknown_command"},
+        {"{\"cmd\":\"flight_time\",\"action\":\"set\",\"seconds\":\"ten\"}", "bad_request"},
+        {"{\"cmd\":\"profile\",\"action\":\"set\"}", "bad_request"},
+        {"{\"cmd\":\"profile\",\"action\":\"explode\"}", "bad_request"},
+        {"{\"cmd\":\"watch\",\"rate_hz\":1000}", "bad_request"},
+        {"{\"cmd\":\"map\",\"action\":\"load\",\"path\":\"x\"}", "bad_request"},
+        {std::string("{\"cmd\":\"st\xff\xfe\"}"), "bad_json"},
+    };
+    for (const auto& k : cases) {
+        ASSERT_TRUE(c.sendRaw(k.line + "\n"));
+        auto r = c.readReply(5000);
+        ASSERT_TRUE(r) << k.line;
+        EXPECT_EQ((*r)["ok"], false) << k.line;
+        EXPECT_EQ((*r)["error"]["code"], k.code) << k.line << " -> " << r->dump();
+    }
+    EXPECT_EQ(ask(c, {{"cmd", "status"}})["ok"], true);
+}
+
+TEST(ControlSocket, OversizedLineIsRefusedWithoutDisturbingTheDaemon) {
+    TempDir t;
+    Harness h(allowSelf(), serverConfig(t));
+    CtlClient c;
+    ASSERT_TRUE(c.connect(h.path));
+    std::string huge = "{\"cmd\":\"status\",\"pad\":\"" + std::string(200 * 1024, 'x') + "\"}\n";
+    ASSERT_TRUE(c.sendRaw(huge));
+    auto r = c.readReply(5000);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ((*r)["error"]["code"], "line_too_long");
+    // Exactly one error for one long line, then normal service on the same connection.
+    json ok = ask(c, {{"cmd", "status"}, {"id", 1}});
+    EXPECT_EQ(ok["id"], 1);
+    EXPECT_EQ(ok["ok"], true);
+    // And for everyone else.
+    CtlClient other;
+    ASSERT_TRUE(other.connect(h.path));
+    EXPECT_EQ(ask(other, {{"cmd", "status"}})["ok"], true);
+}
+
+TEST(ControlSocket, ControlCommandsNeedAPermittedPeer) {
+    TempDir t;
+    Harness h(allowNobody(), serverConfig(t));
+    CtlClient c;
+    ASSERT_TRUE(c.connect(h.path));
+    for (const json& req : {json{{"cmd", "profile"}, {"action", "set"}, {"name", "C"}},
+                            json{{"cmd", "profile"}, {"action", "auto"}},
+                            json{{"cmd", "flight_time"}, {"action", "set"}, {"seconds", 10}},
+                            json{{"cmd", "map"}, {"action", "save"}, {"path", "m"}}}) {
+        json r = ask(c, req);
+        EXPECT_EQ(r["ok"], false) << req.dump();
+        EXPECT_EQ(r["error"]["code"], "permission_denied") << req.dump();
+        EXPECT_NE(r["error"]["message"].get<std::string>().find("uid " + std::to_string(::getuid())), std::string::npos);
+    }
+    EXPECT_EQ(h.api.active, "A");
+    EXPECT_DOUBLE_EQ(h.api.flight, 1140);
+    EXPECT_TRUE(h.api.savedMap.empty());
+    // Reading is open to everyone who can connect.
+    EXPECT_EQ(ask(c, {{"cmd", "status"}})["ok"], true);
+    EXPECT_EQ(ask(c, {{"cmd", "profile"}, {"action", "get"}})["ok"], true);
+}
+
+TEST(ControlSocket, GroupMembershipGrantsControl) {
+    // The test's own primary group stands in for `slam`.
+    AccessPolicy p{{4242}, {::getgid()}};
+    EXPECT_TRUE(p.permitsControl({1, 4242 + 1, ::getgid()}));
+    EXPECT_FALSE(p.permitsControl({1, 4244, 4245}));
+    EXPECT_TRUE(AccessPolicy::standard("").permitsControl({1, 0, 0}));  // root always
+}
+
+TEST(ControlSocket, FiftyConcurrentClients) {
+    TempDir t;
+    Harness h(allowSelf(), serverConfig(t));
+    constexpr int kClients = 50, kRounds = 20;
+    std::vector<std::unique_ptr<CtlClient>> clients;
+    for (int i = 0; i < kClients; ++i) {
+        clients.push_back(std::make_unique<CtlClient>());
+        ASSERT_TRUE(clients.back()->connect(h.path));
+    }
+    std::atomic<int> good{0};
+    std::vector<std::thread> threads;
+    for (int i = 0; i < kClients; ++i)
+        threads.emplace_back([&, i] {
+            for (int k = 0; k < kRounds; ++k) {
+                const json id = i * 1000 + k;
+                if (!clients[static_cast<std::size_t>(i)]->send({{"cmd", k % 2 ? "status" : "profile"}, {"id", id}}))
+                    return;
+                auto r = clients[static_cast<std::size_t>(i)]->readReply(10000);
+                if (r && (*r)["ok"] == true && (*r)["id"] == id) ++good;
+            }
+        });
+    for (auto& th : threads) th.join();
+    EXPECT_EQ(good.load(), kClients * kRounds);
+}
+
+TEST(ControlSocket, TooManyClientsAreToldSo) {
+    TempDir t;
+    ControlServerConfig cfg = serverConfig(t);
+    cfg.maxClients = 2;
+    Harness h(allowSelf(), cfg);
+    CtlClient a, b, c;
+    ASSERT_TRUE(a.connect(h.path));
+    ASSERT_TRUE(b.connect(h.path));
+    EXPECT_EQ(ask(a, {{"cmd", "status"}})["ok"], true);
+    EXPECT_EQ(ask(b, {{"cmd", "status"}})["ok"], true);
+    ASSERT_TRUE(c.connect(h.path));
+    auto r = c.readReply(5000);
+    ASSERT_TRUE(r);
+    EXPECT_EQ((*r)["error"]["code"], "busy");
+}
+
+TEST(ControlSocket, InheritedListeningSocket) {
+    TempDir t;
+    const std::string path = t / "activated.sock";
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::strncpy(addr.sun_path, path.c_str(), sizeof addr.sun_path - 1);
+    ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    ASSERT_EQ(::listen(fd, 8), 0);
+    ControlServerConfig cfg;
+    cfg.path = t / "unused.sock";
+    {
+        Harness h(allowSelf(), cfg, fd);
+        EXPECT_TRUE(h.activated());
+        CtlClient c;
+        ASSERT_TRUE(c.connect(path));
+        EXPECT_EQ(ask(c, {{"cmd", "status"}})["ok"], true);
+    }
+    EXPECT_FALSE(std::filesystem::exists(cfg.path));
+    ::close(fd);
+}
+
+}  // namespace
+}  // namespace slamd

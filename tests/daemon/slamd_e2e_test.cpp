@@ -1,0 +1,332 @@
+// slamd end to end: the real binary on a recorded (ASL) replay with the
+// passthrough backend, a fake sysfs/cgroup tree and a test NOTIFY_SOCKET;
+// slamctl for status, watch and a profile switch; SIGTERM.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <atomic>
+#include <mutex>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "sysfs_file.h"
+#include "temp_dir.h"
+
+extern char** environ;
+
+namespace slamd {
+namespace {
+
+using nlohmann::json;
+using test::TempDir;
+
+constexpr int kFrames = 100;
+
+void writeAslSequence(const TempDir& t) {
+    t.write("seq/mav0/cam0/sensor.yaml",
+            "sensor_type: camera\ncamera_model: pinhole\nintrinsics: [100, 100, 80, 60]\n"
+            "resolution: [160, 120]\nrate_hz: 20\n"
+            "T_BS:\n  cols: 4\n  rows: 4\n  data: [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]\n");
+    std::string csv = "#timestamp [ns],filename\n";
+    std::filesystem::create_directories(t / "seq/mav0/cam0/data");
+    for (int i = 0; i < kFrames; ++i) {
+        const long long ns = 1403636579763555584LL + 50000000LL * i;
+        const std::string name = std::to_string(ns) + ".png";
+        cv::Mat img(120, 160, CV_8UC1, cv::Scalar(static_cast<double>(i)));
+        cv::imwrite(t / ("seq/mav0/cam0/data/" + name), img);
+        csv += std::to_string(ns) + "," + name + "\n";
+    }
+    t.write("seq/mav0/cam0/data.csv", csv);
+}
+
+void writeFakeSysfs(const TempDir& t) {
+    for (const char* p : {"policy0", "policy1"}) {
+        const std::string d = std::string("sys/devices/system/cpu/cpufreq/") + p + "/";
+        t.write(d + "scaling_available_governors", "ondemand userspace\n");
+        t.write(d + "scaling_governor", "ondemand\n");
+        t.write(d + "scaling_setspeed", "<unsupported>\n");
+        t.write(d + "scaling_cur_freq", "1000000\n");
+    }
+    t.write("cgroup/slam/cpuset.cpus", "0-1\n");
+}
+
+std::string writeConfig(const TempDir& t) {
+    t.write("profiles.yaml",
+            "version: 1\nplatform:\n  name: test-2core\n  clusters:\n"
+            "    big: {cpus: [1], cpufreq_policy: policy1}\n"
+            "    little: {cpus: [0], cpufreq_policy: policy0}\n"
+            "profiles:\n"
+            "  - {name: A, mapping: mapa, freq_khz: {big: 1800000, little: 1000000}, expected_fps: 17.24, expected_power_w: 11.70}\n"
+            "  - {name: C, mapping: mapc, freq_khz: {big: 1600000, little: 800000}, expected_fps: 15.60, expected_power_w: 9.57}\n");
+    // Both CPUs of a 2-core CI machine; fold keeps it valid on one core.
+    t.write("kpn/mapa.yaml", "processes:\n  - {name: LI, type: load_images, cores: [0]}\n");
+    t.write("kpn/mapc.yaml", "processes:\n  - {name: LI, type: load_images, cores: [1]}\n");
+    return t.write("slamd.conf",
+                   "[daemon]\nbackend = null\nstate_dir = " + (t / "state") +
+                       "\ntick_ms = 100\nexit_at_end = false\n"
+                       "[capture]\nsource = replay\n[replay]\npath = " + (t / "seq") + "\nrate = 1\n"
+                       "[profiles]\nfile = " + (t / "profiles.yaml") + "\nkpn_dir = " + (t / "kpn") +
+                       "\ninitial = A\nfold_cpus = true\n"
+                       "[governor]\nrequired_flight_time_s = 60\n"
+                       "[policy]\nsysfs_root = " + (t / "sys") + "\ncgroup_root = " + (t / "cgroup") +
+                       "\ncgroup_path = /slam\n"
+                       "[control]\nsocket = " + (t / "slamd.sock") + "\n");
+}
+
+// A datagram socket standing in for systemd's notify socket. Like PID 1 it
+// reads all the time (a full datagram queue would block sd_notify).
+class NotifySocket {
+public:
+    explicit NotifySocket(const std::string& path) {
+        fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+        sockaddr_un a{};
+        a.sun_family = AF_UNIX;
+        std::strncpy(a.sun_path, path.c_str(), sizeof a.sun_path - 1);
+        EXPECT_EQ(::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+        reader_ = std::thread([this] {
+            while (!stop_) {
+                pollfd p{fd_, POLLIN, 0};
+                if (::poll(&p, 1, 20) <= 0) continue;
+                char buf[4096];
+                const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+                if (n <= 0) continue;
+                std::lock_guard<std::mutex> lock(mutex_);
+                messages_.emplace_back(buf, static_cast<std::size_t>(n));
+            }
+        });
+    }
+    ~NotifySocket() {
+        stop_ = true;
+        reader_.join();
+        ::close(fd_);
+    }
+    // True once a message containing `what` arrived, within the timeout.
+    bool waitFor(const std::string& what, int timeoutMs) {
+        for (int waited = 0; waited <= timeoutMs; waited += 10) {
+            if (count(what) > 0) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        return false;
+    }
+    int count(const std::string& what) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        int n = 0;
+        for (const auto& m : messages_) n += m.find(what) != std::string::npos;
+        return n;
+    }
+
+private:
+    int fd_;
+    std::atomic<bool> stop_{false};
+    std::thread reader_;
+    std::mutex mutex_;
+    std::vector<std::string> messages_;
+};
+
+pid_t spawnSlamd(const std::vector<std::string>& args, const std::vector<std::string>& extraEnv, const std::string& log) {
+    std::vector<std::string> env;
+    for (char** e = environ; *e; ++e)
+        if (std::strncmp(*e, "NOTIFY_SOCKET=", 14) && std::strncmp(*e, "WATCHDOG_", 9) && std::strncmp(*e, "LISTEN_", 7))
+            env.emplace_back(*e);
+    env.insert(env.end(), extraEnv.begin(), extraEnv.end());
+    std::vector<char*> argv{const_cast<char*>(SLAMD_BIN)}, envp;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    for (auto& e : env) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = -1;
+    EXPECT_EQ(posix_spawn(&pid, SLAMD_BIN, &fa, nullptr, argv.data(), envp.data()), 0);
+    posix_spawn_file_actions_destroy(&fa);
+    return pid;
+}
+
+int waitExit(pid_t pid, int timeoutMs) {
+    for (int waited = 0; waited < timeoutMs; waited += 10) {
+        int status = 0;
+        if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    return -1;
+}
+
+struct CtlRun {
+    int rc;
+    std::string out;
+};
+
+CtlRun slamctl(const std::string& socket, const std::string& args) {
+    const std::string cmd = std::string(SLAMCTL_BIN) + " --socket " + socket + " " + args + " 2>&1";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    const int st = ::pclose(p);
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+// Cpus_allowed_list of the thread named `name` in process `pid`.
+std::string threadCpus(pid_t pid, const std::string& name) {
+    const std::string base = "/proc/" + std::to_string(pid) + "/task";
+    for (const auto& e : std::filesystem::directory_iterator(base)) {
+        auto comm = readText(e.path().string() + "/comm");
+        if (!comm || *comm != name) continue;
+        std::ifstream in(e.path().string() + "/status");
+        std::string line;
+        while (std::getline(in, line))
+            if (line.rfind("Cpus_allowed_list:", 0) == 0) return line.substr(line.find_first_not_of(" \t", 18));
+    }
+    return "?";
+}
+
+TEST(SlamdEndToEnd, ReplayStatusProfileSwitchWatchdogAndSigterm) {
+    if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "needs two CPUs to see an affinity change";
+    TempDir t;
+    writeAslSequence(t);
+    writeFakeSysfs(t);
+    const std::string conf = writeConfig(t);
+    NotifySocket notify(t / "notify.sock");
+    const std::string sock = t / "slamd.sock";
+    const pid_t pid = spawnSlamd({"--config", conf}, {"NOTIFY_SOCKET=" + (t / "notify.sock"), "WATCHDOG_USEC=400000"},
+                                 t / "slamd.log");
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
+
+    // Frames flow: wait until some are processed.
+    json st;
+    for (int i = 0; i < 100; ++i) {
+        const CtlRun r = slamctl(sock, "--json status");
+        ASSERT_EQ(r.rc, 0) << r.out;
+        st = json::parse(r.out)["result"];
+        if (st["frames"]["processed"].get<int>() >= 10 && st["fps"].get<double>() > 0) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    EXPECT_GE(st["frames"]["processed"].get<int>(), 10);
+    EXPECT_GT(st["fps"].get<double>(), 5.0);
+    EXPECT_EQ(st["tracking"], "no-slam");
+    EXPECT_EQ(st["profile"]["active"], "A");
+    EXPECT_EQ(st["policy"]["cpuset"]["version"], "v2");
+    EXPECT_EQ(*readText(t / "sys/devices/system/cpu/cpufreq/policy1/scaling_setspeed"), "1800000");
+    EXPECT_EQ(*readText(t / "sys/devices/system/cpu/cpufreq/policy0/scaling_setspeed"), "1000000");
+    EXPECT_EQ(threadCpus(pid, "passthrough"), "0");
+
+    const CtlRun human = slamctl(sock, "status");
+    EXPECT_EQ(human.rc, 0);
+    EXPECT_NE(human.out.find("tracking:   no-slam"), std::string::npos) << human.out;
+    EXPECT_NE(human.out.find(" fps, latency "), std::string::npos) << human.out;
+    EXPECT_NE(human.out.find("profile:    A (auto)"), std::string::npos) << human.out;
+
+    const CtlRun watch = slamctl(sock, "watch --rate 10 --count 3");
+    EXPECT_EQ(watch.rc, 0) << watch.out;
+    EXPECT_EQ(std::count(watch.out.begin(), watch.out.end(), '\n'), 3) << watch.out;
+    EXPECT_NE(watch.out.find("profile A (auto)"), std::string::npos) << watch.out;
+
+    const CtlRun set = slamctl(sock, "profile set C");
+    EXPECT_EQ(set.rc, 0) << set.out;
+    EXPECT_NE(set.out.find("active: C (manual)"), std::string::npos) << set.out;
+    EXPECT_EQ(*readText(t / "sys/devices/system/cpu/cpufreq/policy1/scaling_setspeed"), "1600000");
+    EXPECT_EQ(*readText(t / "sys/devices/system/cpu/cpufreq/policy0/scaling_setspeed"), "800000");
+    EXPECT_EQ(*readText(t / "cgroup/slam/cpuset.cpus"), "1");
+    EXPECT_EQ(threadCpus(pid, "passthrough"), "1");
+    st = json::parse(slamctl(sock, "--json status").out)["result"];
+    EXPECT_EQ(st["processes"][0]["cpus"], json::array({1}));
+    EXPECT_NE(st["governor"]["reason"].get<std::string>().find("manual override"), std::string::npos);
+
+    const CtlRun bad = slamctl(sock, "profile set Z");
+    EXPECT_EQ(bad.rc, 1);
+    EXPECT_NE(bad.out.find("no profile named 'Z'"), std::string::npos) << bad.out;
+
+    const CtlRun ft = slamctl(sock, "flight-time 900");
+    EXPECT_EQ(ft.rc, 0) << ft.out;
+    EXPECT_NE(ft.out.find("required flight time: 900 s"), std::string::npos);
+    const CtlRun map = slamctl(sock, "map save maps/mid.json");
+    EXPECT_EQ(map.rc, 0) << map.out;
+    EXPECT_NE(TempDir::read(t / "state/maps/mid.json").find("\"backend\": \"passthrough\""), std::string::npos);
+    const CtlRun escape = slamctl(sock, "map save ../../etc/x");
+    EXPECT_EQ(escape.rc, 1);
+    EXPECT_NE(escape.out.find("'..' is not allowed"), std::string::npos) << escape.out;
+
+    EXPECT_TRUE(notify.waitFor("WATCHDOG=1", 3000));
+    EXPECT_GE(notify.count("STATUS="), 1);
+
+    ASSERT_EQ(::kill(pid, SIGTERM), 0);
+    EXPECT_EQ(waitExit(pid, 20000), 0) << TempDir::read(t / "slamd.log");
+    EXPECT_TRUE(notify.waitFor("STOPPING=1", 1000));
+    const std::string traj = TempDir::read(t / "state/trajectory.txt");
+    EXPECT_NE(traj.find("# passthrough backend: no SLAM ran"), std::string::npos);
+    const auto lines = std::count(traj.begin(), traj.end(), '\n');
+    EXPECT_GE(lines, 2 + 10);
+    EXPECT_LE(lines, 2 + kFrames);
+    EXPECT_NE(traj.find("1403636579.763555"), std::string::npos) << traj.substr(0, 200);  // first frame's stamp
+    EXPECT_TRUE(std::filesystem::exists(t / "state/map.json"));
+    EXPECT_FALSE(std::filesystem::exists(sock));  // socket removed on exit
+}
+
+TEST(SlamdEndToEnd, ReplayToTheEndExitsCleanlyAndProcessesEveryFrameWhenFast) {
+    TempDir t;
+    writeAslSequence(t);
+    writeFakeSysfs(t);
+    const std::string conf = writeConfig(t);
+    const pid_t pid = spawnSlamd({"--config", conf, "--rate", "0", "--set", "daemon.exit_at_end=true"}, {},
+                                 t / "slamd.log");
+    EXPECT_EQ(waitExit(pid, 30000), 0) << TempDir::read(t / "slamd.log");
+    const std::string traj = TempDir::read(t / "state/trajectory.txt");
+    EXPECT_EQ(std::count(traj.begin(), traj.end(), '\n'), 2 + kFrames);
+}
+
+TEST(SlamdEndToEnd, BadConfigurationFailsNamingFileAndKey) {
+    TempDir t;
+    const std::string conf = t.write("slamd.conf", "[governor]\nmin_dwell = 3\n");
+    const pid_t pid = spawnSlamd({"--config", conf}, {}, t / "slamd.log");
+    EXPECT_EQ(waitExit(pid, 10000), 2);
+    EXPECT_NE(TempDir::read(t / "slamd.log").find(conf + ":2: key 'governor.min_dwell': unknown key"), std::string::npos)
+        << TempDir::read(t / "slamd.log");
+}
+
+TEST(SlamdEndToEnd, RefusedSysfsWriteKeepsRunningOnTheLastGoodProfile) {
+    if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "needs two CPUs";
+    TempDir t;
+    writeAslSequence(t);
+    writeFakeSysfs(t);
+    const std::string conf = writeConfig(t);
+    // C's big frequency goes to policy1: make that attribute unwritable for
+    // anyone, root included, by turning it into a directory after start.
+    const pid_t pid = spawnSlamd({"--config", conf}, {}, t / "slamd.log");
+    const std::string sock = t / "slamd.sock";
+    for (int i = 0; i < 200 && !std::filesystem::exists(sock); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    const std::string f = t / "sys/devices/system/cpu/cpufreq/policy1/scaling_setspeed";
+    std::filesystem::remove(f);
+    std::filesystem::create_directory(f);
+    const CtlRun set = slamctl(sock, "profile set C");
+    EXPECT_EQ(set.rc, 1);
+    EXPECT_NE(set.out.find("policy1/scaling_setspeed: cannot open for writing"), std::string::npos) << set.out;
+    EXPECT_NE(set.out.find("still on profile A"), std::string::npos) << set.out;
+    const json st = json::parse(slamctl(sock, "--json status").out)["result"];
+    EXPECT_EQ(st["profile"]["active"], "A");
+    EXPECT_EQ(st["state"], "running");
+    EXPECT_NE(st["policy"]["last_error"].get<std::string>().find("cannot open for writing"), std::string::npos);
+    EXPECT_EQ(threadCpus(pid, "passthrough"), "0");  // pins restored to A's mapping
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(waitExit(pid, 20000), 0);
+}
+
+}  // namespace
+}  // namespace slamd
