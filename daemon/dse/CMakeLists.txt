@@ -13,7 +13,6 @@ add_library(slam_dse_core STATIC
     dse_config.cpp
     flight_time.cpp
     fps_power_plot.cpp
-    frequency_applier.cpp
     mapping_set.cpp
     measure_command.cpp
     measure_runner.cpp
@@ -36,8 +35,10 @@ add_library(slam_dse_core STATIC
 add_library(slam::dse_core ALIAS slam_dse_core)
 # Headers are included as "dse/<file>.h".
 target_include_directories(slam_dse_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# daemon_core: measure applies configurations with slamd's policy code, and
+# the tests load the written profiles with slamd's parser.
 target_link_libraries(slam_dse_core
-    PUBLIC kpn::kpn yaml-cpp Threads::Threads
+    PUBLIC kpn::kpn yaml-cpp Threads::Threads daemon_core
     PRIVATE nlohmann_json::nlohmann_json kpnslam::warnings)
 
 add_executable(slam-dse main.cpp)

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "dse/frequency_applier.h"
+#include "sysfs_file.h"  // slamd (daemon/src)
 
 namespace dse {
 
@@ -13,13 +13,13 @@ BoardMonitor::BoardMonitor(std::string sysfsRoot, PlatformModel platform,
 kpn::Result<BoardSample> BoardMonitor::sample() const {
     BoardSample s;
     for (const auto& c : platform_.clusters) {
-        auto khz = readSysfsInt(root_ + "/devices/system/cpu/cpufreq/" + c.cpufreqPolicy +
+        auto khz = slamd::readLong(root_ + "/devices/system/cpu/cpufreq/" + c.cpufreqPolicy +
                                 "/scaling_cur_freq");
         if (!khz) return khz.error();
         s.curKhz[c.name] = *khz;
     }
     for (const auto& z : zones_) {
-        auto milli = readSysfsInt(root_ + "/class/thermal/" + z + "/temp");
+        auto milli = slamd::readLong(root_ + "/class/thermal/" + z + "/temp");
         if (!milli) return milli.error();
         s.maxTempC = std::max(s.maxTempC, static_cast<double>(*milli) / 1000.0);
     }

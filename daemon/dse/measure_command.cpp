@@ -5,7 +5,6 @@
 #include "dse/board_monitor.h"
 #include "dse/burn_workload.h"
 #include "dse/dse_config.h"
-#include "dse/frequency_applier.h"
 #include "dse/mapping_set.h"
 #include "dse/measure_runner.h"
 #include "dse/power_source.h"
@@ -63,7 +62,7 @@ int runMeasure(const CliOptions& o) {
 
     auto power = makePowerSource(m.power);
     if (!power) return fail(power.error());
-    auto applier = makeFrequencyApplier(m.sysfsRoot, *platform);
+    auto applier = makeConfigurationApplier(m.sysfsRoot, *platform);
     BoardMonitor monitor(m.sysfsRoot, *platform, m.thermalZones);
     BurnWorkload workload(*times, m.workload);
     MeasureRunner runner(*applier, **power, workload, monitor, *mappings,

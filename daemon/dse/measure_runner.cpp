@@ -19,7 +19,7 @@ double secondsSince(Clock::time_point t0) {
 
 }  // namespace
 
-MeasureRunner::MeasureRunner(FrequencyApplier& applier, PowerSource& power, Workload& workload,
+MeasureRunner::MeasureRunner(ConfigurationApplier& applier, PowerSource& power, Workload& workload,
                              const BoardMonitor& monitor, const MappingSet& mappings,
                              MeasureTiming timing)
     : applier_(applier),
@@ -53,7 +53,7 @@ kpn::Result<MeasuredRecord> MeasureRunner::measureOne(const Configuration& confi
     rec.point.config = config;
     for (const auto& [cluster, mhz] : config.freqMhz)
         rec.targetKhz[cluster] = static_cast<long long>(mhz) * 1000;
-    if (auto s = applier_.apply(rec.targetKhz); !s) return s.error();
+    if (auto s = applier_.apply(*mapping, rec.targetKhz); !s) return s.error();
 
     std::atomic<long long> frames{0};
     if (auto s = workload_.start(*mapping, [&frames] { frames.fetch_add(1); }); !s)

@@ -10,7 +10,7 @@
 
 #include "dse/board_monitor.h"
 #include "dse/design_point.h"
-#include "dse/frequency_applier.h"
+#include "dse/policy_hook.h"
 #include "dse/mapping_set.h"
 #include "dse/power_source.h"
 #include "dse/results_log.h"
@@ -27,7 +27,7 @@ struct MeasureTiming {
 
 class MeasureRunner {
 public:
-    MeasureRunner(FrequencyApplier& applier, PowerSource& power, Workload& workload,
+    MeasureRunner(ConfigurationApplier& applier, PowerSource& power, Workload& workload,
                   const BoardMonitor& monitor, const MappingSet& mappings, MeasureTiming timing);
 
     // Measures every configuration missing from `log`; returns how many it measured.
@@ -36,7 +36,7 @@ public:
     kpn::Result<MeasuredRecord> measureOne(const Configuration& config);
 
 private:
-    FrequencyApplier& applier_;
+    ConfigurationApplier& applier_;
     PowerSource& power_;
     Workload& workload_;
     const BoardMonitor& monitor_;

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "dse/frequency_applier.h"
+#include "sysfs_file.h"  // slamd (daemon/src)
 
 namespace dse {
 
@@ -29,7 +29,7 @@ class HwmonPowerSource : public PowerSource {
 public:
     explicit HwmonPowerSource(std::string path) : path_(std::move(path)) {}
     kpn::Result<double> readWatts() override {
-        auto uw = readSysfsInt(path_);
+        auto uw = slamd::readLong(path_);
         if (!uw) return uw.error();
         return static_cast<double>(*uw) * 1e-6;
     }
@@ -43,9 +43,9 @@ public:
     HwmonViPowerSource(std::string current, std::string voltage)
         : current_(std::move(current)), voltage_(std::move(voltage)) {}
     kpn::Result<double> readWatts() override {
-        auto ma = readSysfsInt(current_);
+        auto ma = slamd::readLong(current_);
         if (!ma) return ma.error();
-        auto mv = readSysfsInt(voltage_);
+        auto mv = slamd::readLong(voltage_);
         if (!mv) return mv.error();
         return static_cast<double>(*ma) * static_cast<double>(*mv) * 1e-6;
     }

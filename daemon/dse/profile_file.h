@@ -1,8 +1,8 @@
 #pragma once
-// Profile format v1 (config/profiles/xu4.yaml, docs/profiles.md): the
-// operating points slamd's governor chooses among. slam-dse writes files of
-// exactly this shape and reads them back. The reader here is slam-dse's own
-// parser of v1; slamd has its loader in daemon/src/. Plain value types.
+// Writing profile format v1 (config/profiles/xu4.yaml, docs/profiles.md): the
+// operating points slamd's governor chooses among. The one parser of the
+// format is slamd's loadProfiles (daemon/src/profile_set.h); the tests load
+// what this writes through it. Plain value types.
 
 #include <map>
 #include <string>
@@ -36,7 +36,6 @@ struct ProfileSet {
 std::string formatProfiles(const ProfileSet& set, const std::string& comment);
 kpn::Status writeProfiles(const std::string& path, const ProfileSet& set,
                           const std::string& comment);
-kpn::Result<ProfileSet> loadProfiles(const std::string& path);
 
 // The platform section of a profile file from a platform model.
 ProfileSet profileSetFor(const PlatformModel& platform);

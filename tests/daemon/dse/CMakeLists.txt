@@ -1,0 +1,17 @@
+# Tests of slam-dse (daemon/dse/): flight-time arithmetic, Pareto and
+# constraint filter, the model and its calibration, profiles v1, and measure
+# end to end on a fake sysfs tree with a scripted power source.
+if(TARGET slam_dse_core)
+    kpnslam_add_test(test_dse_unit
+        SOURCES flight_time_test.cpp pareto_test.cpp model_test.cpp calibration_test.cpp
+                profile_file_test.cpp
+        LIBS slam_dse_core
+        LABELS unit)
+    kpnslam_add_test(test_dse_measure
+        SOURCES measure_test.cpp fake_board.cpp
+        LIBS slam_dse_core
+        LABELS integration
+        TIMEOUT 120)
+    target_compile_definitions(test_dse_measure PRIVATE SLAM_DSE_BIN="$<TARGET_FILE:slam-dse>")
+    add_dependencies(test_dse_measure slam-dse)
+endif()
