@@ -107,13 +107,15 @@ TEST_F(AteReference, AgreesOnEurocBodyAndCameraCentres) {
     auto body = readReferenceTrajectory(gtPath);
     auto sensor = readAslCameraSensor(sensorPath);
     ASSERT_TRUE(body.ok() && sensor.ok());
-    // Every third camera frame, and the same shifted 2.5 ms off the 200 Hz
-    // ground truth so that positions are interpolated.
+    // Every third camera frame, and the same shifted 1.7 ms off the 200 Hz
+    // ground truth so that positions are interpolated. (Not 2.5 ms: at the
+    // midpoint, which sample's rotation --cam takes would hinge on the last
+    // bit of the stamps.)
     std::vector<double> frames, shifted;
     const double t0 = nanosecondsToSeconds(1403638538577829376);
     for (int i = 0; i < 585; i += 3) {
         frames.push_back(t0 + 0.05 * i);
-        shifted.push_back(t0 + 0.05 * i + 0.0025);
+        shifted.push_back(t0 + 0.05 * i + 0.0017);
     }
     test::TempDir d;
     ASSERT_TRUE(writeTumTrajectory(d / "est.txt", makeEstimate(*body, frames, 1)).ok());

@@ -35,7 +35,7 @@ TEST(EurocDataset, LoadsV101MicroWithCalibrationAndCameraGroundTruth) {
     EXPECT_DOUBLE_EQ(c.distortion[3], 1.76187114e-05);
     EXPECT_NEAR(seq->bodyToCamera().translation().x(), -0.0216401454975, 1e-15);
     EXPECT_EQ(seq->timestampNs(0), 1403715273262142976);
-    EXPECT_NEAR(seq->timestamp(1) - seq->timestamp(0), 0.050000128, 1e-12);
+    EXPECT_NEAR(seq->timestamp(1) - seq->timestamp(0), 0.050000128, 3e-7);  // doubles 0.24 us apart
     for (size_t i = 0; i < seq->size(); ++i) {
         auto img = seq->image(i);
         ASSERT_TRUE(img.ok()) << img.error().message;
@@ -82,7 +82,7 @@ void makeKittiLayout(const std::string& src, const test::TempDir& d, const Euroc
     fs::create_directories(seq / "image_0");
     fs::create_directories(d.path() / "poses");
     for (size_t i = 0; i < asl.size(); ++i) {
-        char name[16];
+        char name[32];
         std::snprintf(name, sizeof name, "%06zu.png", i);
         fs::create_symlink(asl.imagePath(i), seq / "image_0" / name);
     }
