@@ -27,6 +27,7 @@ double niceStep(double span) {
 }
 
 std::string label(double v, double step) {
+    if (std::abs(v) < 1e-6 * step) v = 0.0;  // no "-0"
     char buf[32];
     const int digits = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -101,19 +102,19 @@ cv::Mat drawTrajectoryPlot(const std::vector<Eigen::Vector3d>& gt, const std::ve
         if (!px.empty()) cv::circle(img, px.front(), 5, colour, 2, cv::LINE_AA);
     };
     polyline(gt, kGroundTruth, 2);
-    polyline(est, kEstimate, 1);
+    polyline(est, kEstimate, 2);
 
     // Legend in the top margin, right-aligned, clear of the data; scale bar
     // bottom right inside the frame.
-    int lx = o.width - right - 330;
+    int lx = o.width - right - 430;
     for (const auto& [name, colour, shown] : {std::tuple{"ground truth", kGroundTruth, !gt.empty()},
                                              std::tuple{"estimate (aligned)", kEstimate, !est.empty()}}) {
         if (!shown) continue;
         cv::line(img, {lx, 24}, {lx + 25, 24}, colour, 2, cv::LINE_AA);
         cv::putText(img, name, {lx + 30, 28}, font, 0.45, kText, 1, cv::LINE_AA);
-        lx += 150;
+        lx += 180;
     }
-    cv::putText(img, "o start", {o.width - right - 55, 28}, font, 0.45, kText, 1, cv::LINE_AA);
+    cv::putText(img, "o start", {lx, 28}, font, 0.45, kText, 1, cv::LINE_AA);
     const int barPx = static_cast<int>(std::lround(step * scale));
     const cv::Point b1(o.width - right - 15, o.height - bottom - 15), b0(b1.x - barPx, b1.y);
     cv::line(img, b0, b1, kText, 3);

@@ -6,6 +6,7 @@
 // frames. GT is an EuRoC state_groundtruth_estimate0/data.csv or TUM file
 // (as for ate.py), or a sequence (folder or synthetic:<scene>), whose camera
 // ground truth and frame stamps are then used.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -111,8 +112,11 @@ int main(int argc, char** argv) {
         if (std::fclose(f) != 0) return fail(kpn::Error(save + ": write error"));
     }
     if (!plot.empty()) {
+        // Ground truth over the span the estimate covers.
+        const auto [t0, t1] = std::minmax_element(r->times.begin(), r->times.end());
         std::vector<Eigen::Vector3d> gtPositions;
-        for (const auto& p : groundTruth) gtPositions.push_back(p.Twc.translation());
+        for (const auto& p : groundTruth)
+            if (p.timestamp >= *t0 && p.timestamp <= *t1) gtPositions.push_back(p.Twc.translation());
         slam::TrajectoryPlotOptions po;
         char title[128];
         std::snprintf(title, sizeof title, "ATE RMSE %.3f m (%s), %zu poses", r->rmse,
