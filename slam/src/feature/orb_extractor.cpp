@@ -125,8 +125,11 @@ void OrbExtractor::extract(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypo
         if (perLevel[l].empty()) continue;
         const cv::Mat& image = pyramid[l];
         // BRIEF tests on single pixels are noise-sensitive; ORB-SLAM2 blurs
-        // the level with a 7x7, sigma 2 Gaussian before sampling.
-        cv::GaussianBlur(image, blurred, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
+        // the level with a 7x7, sigma 2 Gaussian before sampling. Isolated
+        // border: level 0 may be a view into a larger image, whose pixels
+        // outside the view must not leak in.
+        cv::GaussianBlur(image, blurred, cv::Size(7, 7), 2, 2,
+                         cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED);
         const float scale = scale_[l];
         for (cv::KeyPoint kp : perLevel[l]) {
             const int x = static_cast<int>(kp.pt.x), y = static_cast<int>(kp.pt.y);

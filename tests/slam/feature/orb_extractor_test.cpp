@@ -6,6 +6,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "slam/match/descriptor.h"
@@ -152,6 +153,19 @@ TEST(OrbExtractor, IsDeterministic) {
     // A second extractor with the same params gives the same result too.
     OrbExtractor other(OrbParams{});
     EXPECT_TRUE(identical(a, extract(other, img)));
+    // Independent of OpenCV's worker threads (resize and blur may split rows).
+    const int threads = cv::getNumThreads();
+    cv::setNumThreads(2);  // all this machine's cores; TBB caps it there
+    const Features two = extract(orb, img);
+    cv::setNumThreads(1);
+    const Features single = extract(orb, img);
+    cv::setNumThreads(threads);
+    EXPECT_TRUE(identical(a, single));
+    EXPECT_TRUE(identical(a, two));
+    // A view into a larger image (non-continuous rows) gives the same too.
+    cv::Mat big(img.rows + 20, img.cols + 40, CV_8UC1, cv::Scalar(0));
+    img.copyTo(big(cv::Rect(30, 10, img.cols, img.rows)));
+    EXPECT_TRUE(identical(a, extract(orb, big(cv::Rect(30, 10, img.cols, img.rows)))));
 }
 
 TEST(OrbExtractor, ConcurrentExtractionMatchesSequential) {
