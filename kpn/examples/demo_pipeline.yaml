@@ -4,12 +4,12 @@
 # demo_pipeline_xu4.yaml for a pinned mapping.
 defaults: {capacity: 4, wait: blocking}
 processes:
-  - {name: source, type: frames, params: {count: 2000, pixels: 4096}}
+  - {name: source, type: frames, params: {count: 1000, pixels: 4096}}
   - name: work
     type: checksum
     replicas: 3
     fan: {capacity: 2, wait: blocking}
-    params: {rounds: 16}
+    params: {rounds: 64}
   - {name: sink, type: collect}
 channels:
   - {from: source.out, to: work.in, capacity: 8}

@@ -6,12 +6,12 @@
 policy: fold
 defaults: {capacity: 4, wait: blocking}
 processes:
-  - {name: source, type: frames, cores: [4], params: {count: 2000, pixels: 4096}}
+  - {name: source, type: frames, cores: [4], params: {count: 1000, pixels: 4096}}
   - name: work
     type: checksum
     replicas: 3
     cores: [[5], [6], [7]]
-    params: {rounds: 16}
+    params: {rounds: 64}
   - {name: sink, type: collect, cores: [0]}
 channels:
   - {from: source.out, to: work.in, capacity: 8, wait: spin}
