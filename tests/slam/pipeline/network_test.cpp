@@ -1,0 +1,168 @@
+// The KPN network gives exactly the sequential baseline's trajectory, on
+// every mapping and channel capacity; faults stop it cleanly.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "kpn/topology.h"
+#include "run_helpers.h"
+#include "slam/pipeline/slam_network.h"
+
+namespace slam {
+namespace {
+
+constexpr size_t kFrames = 70;
+
+std::string topologyText(int t, int lm, int capacity) {
+    return "policy: fold\n"
+           "defaults: {capacity: " + std::to_string(capacity) + ", wait: blocking}\n"
+           "processes:\n"
+           "  - {name: LI, type: load_images, cores: [4]}\n"
+           "  - {name: T, type: tracking, replicas: " + std::to_string(t) + "}\n"
+           "  - {name: LM, type: local_mapping, replicas: " + std::to_string(lm) + "}\n"
+           "  - {name: LC, type: loop_closing, cores: [7]}\n"
+           "channels:\n"
+           "  - {from: LI.out, to: T.in}\n"
+           "  - {from: T.out, to: LM.in}\n"
+           "  - {from: LM.out, to: LC.in}\n";
+}
+
+struct Fixture {
+    std::unique_ptr<Sequence> seq;
+    std::optional<PinholeCamera> cam;
+    SlamConfig config;
+    Fixture() {
+        auto s = openSequence("synthetic:room_short");
+        EXPECT_TRUE(s.ok()) << s.error().message;
+        seq = std::move(*s);
+        cam = *PinholeCamera::create(seq->camera());
+        config.tracking.maxFramesBetweenKeyFrames = 20;
+    }
+};
+
+Trajectory sequential(Fixture& f) {
+    SlamSystem sys(*f.cam, f.config);
+    for (size_t i = 0; i < kFrames; ++i) {
+        auto img = f.seq->image(i);
+        EXPECT_TRUE(img.ok());
+        sys.processFrame(i, f.seq->timestamp(i), sys.features(*img));
+    }
+    EXPECT_TRUE(sys.finish().ok());
+    return sys.trajectory();
+}
+
+Trajectory network(Fixture& f, int t, int lm, int capacity, size_t* frames = nullptr) {
+    SlamSystem sys(*f.cam, f.config);
+    auto topo = kpn::parseTopology(topologyText(t, lm, capacity), "test-topology");
+    EXPECT_TRUE(topo.ok()) << topo.error().message;
+    SlamNetwork net(sys, *topo);
+    auto src = makeSequenceSource(*f.seq, false, kFrames);
+    size_t n = 0;
+    uint64_t last = 0;
+    kpn::Status s = net.run(*src, [&](const FrameOutcome& o) {
+        if (n > 0) EXPECT_EQ(o.frameId, last + 1) << "LC must see frames in order";
+        last = o.frameId;
+        ++n;
+    });
+    EXPECT_TRUE(s.ok()) << s.error().message;
+    if (frames) *frames = n;
+    return sys.trajectory();
+}
+
+void expectIdentical(const Trajectory& a, const Trajectory& b, const std::string& what) {
+    ASSERT_EQ(a.size(), b.size()) << what;
+    for (size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].timestamp, b[i].timestamp) << what << " pose " << i;
+        ASSERT_EQ(a[i].Twc.matrix(), b[i].Twc.matrix()) << what << " pose " << i;
+    }
+}
+
+TEST(SlamNetwork, EveryMappingGivesTheSequentialTrajectoryBitForBit) {
+    Fixture f;
+    const Trajectory base = sequential(f);
+    ASSERT_GT(base.size(), kFrames / 2);
+    size_t frames = 0;
+    expectIdentical(base, network(f, 1, 1, 8, &frames), "map1-like");
+    EXPECT_EQ(frames, kFrames);  // end of stream drains every process
+    expectIdentical(base, network(f, 2, 2, 8), "map2-like");
+    expectIdentical(base, network(f, 3, 3, 8), "map3-like");
+}
+
+TEST(SlamNetwork, ChannelCapacitiesDoNotChangeTheResult) {
+    Fixture f;
+    const Trajectory base = network(f, 3, 3, 8);
+    expectIdentical(base, network(f, 3, 2, 1), "capacity 1");
+    expectIdentical(base, network(f, 2, 3, 64), "capacity 64");
+}
+
+// Frames 0..k-1 fine, then an unreadable frame.
+class FailingSource final : public FrameSource {
+public:
+    FailingSource(const Sequence& s, size_t failAt) : seq_(s), failAt_(failAt) {}
+    std::optional<kpn::Result<SourceFrame>> next() override {
+        if (i_ == failAt_) return kpn::Result<SourceFrame>(kpn::Error("frames/000042.png: cannot decode image"));
+        auto img = seq_.image(i_);
+        SourceFrame f{i_, seq_.timestamp(i_), *img};
+        ++i_;
+        return kpn::Result<SourceFrame>(std::move(f));
+    }
+
+private:
+    const Sequence& seq_;
+    size_t failAt_;
+    size_t i_ = 0;
+};
+
+TEST(SlamNetwork, CorruptFrameStopsTheNetworkAndKeepsTheTrajectory) {
+    Fixture f;
+    SlamSystem sys(*f.cam, f.config);
+    auto topo = kpn::parseTopology(topologyText(3, 2, 4), "test-topology");
+    ASSERT_TRUE(topo.ok());
+    SlamNetwork net(sys, *topo);
+    FailingSource src(*f.seq, 42);
+    kpn::Status s = net.run(src);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("LI"), std::string::npos) << s.error().message;
+    EXPECT_NE(s.error().message.find("000042.png"), std::string::npos) << s.error().message;
+    const auto traj = sys.trajectory();
+    EXPECT_GT(traj.size(), 10u);
+    EXPECT_LE(traj.size(), 42u);
+}
+
+TEST(SlamNetwork, ExceptionInAProcessIsNamed) {
+    Fixture f;
+    SlamSystem sys(*f.cam, f.config);
+    auto topo = kpn::parseTopology(topologyText(2, 2, 4), "test-topology");
+    ASSERT_TRUE(topo.ok());
+    SlamNetwork net(sys, *topo);
+    auto src = makeSequenceSource(*f.seq, false, 30);
+    kpn::Status s = net.run(*src, [](const FrameOutcome& o) {
+        if (o.frameId == 20) throw std::runtime_error("sink failure at frame 20");
+    });
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("LC"), std::string::npos) << s.error().message;
+    EXPECT_NE(s.error().message.find("sink failure"), std::string::npos) << s.error().message;
+}
+
+TEST(SlamNetwork, TopologyWithoutMappingIsRejected) {
+    auto topo = kpn::parseTopology(
+        "processes:\n  - {name: LI, type: load_images}\n  - {name: T, type: tracking}\n"
+        "  - {name: LC, type: loop_closing}\nchannels:\n  - {from: LI.out, to: T.in}\n  - {from: T.out, to: LC.in}\n",
+        "bad.yaml");
+    ASSERT_TRUE(topo.ok()) << topo.error().message;
+    kpn::Status s = checkSlamTopology(*topo);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("bad.yaml"), std::string::npos);
+    EXPECT_NE(s.error().message.find("local_mapping"), std::string::npos);
+}
+
+TEST(SlamNetwork, ShippedMappingsLoad) {
+    for (const char* m : {"map1", "map2", "map3"}) {
+        auto t = loadSlamTopology(std::string(KPNSLAM_SOURCE_DIR) + "/config/kpn/" + m + ".yaml");
+        ASSERT_TRUE(t.ok()) << t.error().message;
+        EXPECT_EQ(t->mapping().size(), std::string(m) == "map1" ? 4u : (std::string(m) == "map2" ? 6u : 8u));
+    }
+}
+
+}  // namespace
+}  // namespace slam
