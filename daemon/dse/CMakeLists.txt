@@ -21,6 +21,7 @@ add_library(slam_dse_core STATIC
     pareto.cpp
     performance_model.cpp
     platform_model.cpp
+    png_canvas.cpp
     policy_hook.cpp
     power_source.cpp
     predict_command.cpp
@@ -38,7 +39,7 @@ target_include_directories(slam_dse_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # daemon_core: measure applies configurations with slamd's policy code, and
 # the tests load the written profiles with slamd's parser.
 target_link_libraries(slam_dse_core
-    PUBLIC kpn::kpn yaml-cpp Threads::Threads daemon_core
+    PUBLIC kpn::kpn yaml-cpp Threads::Threads daemon_core opencv_core opencv_imgproc opencv_imgcodecs
     PRIVATE nlohmann_json::nlohmann_json kpnslam::warnings)
 
 add_executable(slam-dse main.cpp)

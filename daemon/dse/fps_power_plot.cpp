@@ -5,13 +5,14 @@
 #include <cstdio>
 #include <map>
 
+#include "dse/png_canvas.h"
 #include "dse/svg_writer.h"
 
 namespace dse {
 
 namespace {
 
-constexpr double kWidth = 720, kHeight = 480;
+constexpr double kWidth = kPlotWidth, kHeight = kPlotHeight;
 constexpr double kLeft = 70, kRight = 160, kTop = 40, kBottom = 60;
 
 // Round axis limits out to a tick step.
@@ -29,7 +30,8 @@ std::string whole(double v) {
 
 }  // namespace
 
-std::string plotFpsPower(const Analysis& a, const ConstraintBox& box, const std::string& title) {
+void plotFpsPower(const Analysis& a, const ConstraintBox& box, const std::string& title,
+                  PlotCanvas& svg) {
     double pLo = box.minPowerW, pHi = box.maxPowerW, fLo = box.minFps, fHi = box.maxFps;
     for (const auto& p : a.points) {
         pLo = std::min(pLo, p.powerW);
@@ -43,7 +45,6 @@ std::string plotFpsPower(const Analysis& a, const ConstraintBox& box, const std:
     auto X = [&](double w) { return kLeft + (w - pLo) / (pHi - pLo) * plotW; };
     auto Y = [&](double f) { return kTop + plotH - (f - fLo) / (fHi - fLo) * plotH; };
 
-    SvgWriter svg(kWidth, kHeight);
     svg.text(kLeft + plotW / 2, 24, title, 15, "middle");
     // Constraint box first, so points draw over it.
     svg.rect(X(box.minPowerW), Y(box.maxFps), X(box.maxPowerW) - X(box.minPowerW),
@@ -95,7 +96,19 @@ std::string plotFpsPower(const Analysis& a, const ConstraintBox& box, const std:
     ly += 18;
     svg.rect(lx - 6, ly - 6, 12, 12, "#9fd89f", "#2e8b2e", 0.25);
     svg.text(lx + 10, ly + 4, "constraints", 12);
-    return svg.str();
+}
+
+kpn::Status savePlot(const Analysis& analysis, const ConstraintBox& box, const std::string& title,
+                     const std::string& path) {
+    const bool png = path.size() > 4 && path.compare(path.size() - 4, 4, ".png") == 0;
+    if (png) {
+        PngCanvas canvas(static_cast<int>(kWidth), static_cast<int>(kHeight));
+        plotFpsPower(analysis, box, title, canvas);
+        return canvas.save(path);
+    }
+    SvgWriter canvas(kWidth, kHeight);
+    plotFpsPower(analysis, box, title, canvas);
+    return canvas.save(path);
 }
 
 }  // namespace dse

@@ -112,11 +112,7 @@ kpn::Status writeOutputs(const Analysis& a, const DseConfig& config,
             return s;
     }
     if (!plotPath.empty()) {
-        const std::string svg = plotFpsPower(a, config.box, platform.name + ": " + how);
-        std::ofstream out(plotPath, std::ios::trunc);
-        if (!out) return kpn::Error(plotPath + ": cannot open for writing");
-        out << svg;
-        if (!out) return kpn::Error(plotPath + ": write failed");
+        if (auto s = savePlot(a, config.box, platform.name + ": " + how, plotPath); !s) return s;
     }
     if (!csvPath.empty()) {
         std::ofstream out(csvPath, std::ios::trunc);
