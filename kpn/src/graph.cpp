@@ -319,6 +319,14 @@ void Graph::fail(const std::string& message) {
 }
 
 void Graph::cancel() {
+    // Cancelling a graph whose processes have all finished changes nothing:
+    // its outputs are complete, and wait() keeps reporting success.
+    const bool live =
+        !started_.load() || std::any_of(nodes_.begin(), nodes_.end(), [](const auto& n) {
+            const ProcessState st = n->state.load();
+            return st == ProcessState::Idle || st == ProcessState::Running;
+        });
+    if (!live) return;
     cancelled_.store(true);
     for (auto& c : channels_) c->cancel();
 }

@@ -181,6 +181,21 @@ TEST(GraphWiring, StartsOnce) {
     EXPECT_TRUE(g.wait());
 }
 
+TEST(GraphRules, CancelAfterTheLastProcessEndedKeepsSuccess) {
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(3)));
+    Sink* sink = g.add("s", std::make_unique<Sink>()).value();
+    ASSERT_TRUE(g.connect("src.out", "s.in"));
+    ASSERT_TRUE(g.start());
+    for (int i = 0; i < 1000 && sink->seen.load() < 3; ++i) std::this_thread::sleep_for(1ms);
+    for (int i = 0; i < 1000 && g.snapshot().processes[1].state == ProcessState::Running; ++i) {
+        std::this_thread::sleep_for(1ms);
+    }
+    g.cancel();
+    EXPECT_TRUE(g.wait());
+    EXPECT_EQ(sink->got.size(), 3u);
+}
+
 TEST(GraphWiring, DestructorCancelsARunningGraph) {
     const auto t0 = std::chrono::steady_clock::now();
     {
