@@ -15,8 +15,9 @@
 // Lifecycle: build (add, connect) -> start() -> wait(); one run per Graph.
 // An exception leaving any run() cancels every channel, so every thread
 // ends; wait() joins them all and returns "process 'X' threw: <what>".
-// cancel() by the owner makes wait() return an error saying so. The
-// destructor cancels and joins a graph still running.
+// cancel() by the owner makes wait() return an error saying so (unless every
+// process had already finished). The destructor cancels and joins a graph
+// still running.
 //
 // Thread-safety: build, start() and wait() from one owner thread. cancel(),
 // snapshot() and setMapping() may be called from any thread once start()
