@@ -48,10 +48,10 @@ void validate(const std::vector<BAPose>& poses, const std::vector<BAPoint>& poin
         const BAObservation& o = obs[i];
         if (o.pose < 0 || static_cast<size_t>(o.pose) >= poses.size() || o.point < 0 ||
             static_cast<size_t>(o.point) >= points.size()) {
-            throw std::invalid_argument("bundleAdjust: observation " + std::to_string(i) + " refers to pose " +
-                                        std::to_string(o.pose) + " of " + std::to_string(poses.size()) +
-                                        " and point " + std::to_string(o.point) + " of " +
-                                        std::to_string(points.size()));
+            throw std::invalid_argument(
+                "bundleAdjust: observation " + std::to_string(i) + " refers to pose " +
+                std::to_string(o.pose) + " of " + std::to_string(poses.size()) + " and point " +
+                std::to_string(o.point) + " of " + std::to_string(points.size()));
         }
     }
 }
@@ -59,7 +59,8 @@ void validate(const std::vector<BAPose>& poses, const std::vector<BAPoint>& poin
 }  // namespace
 
 BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
-                      const std::vector<BAObservation>& obs, const Eigen::Matrix3d& K, const BAOptions& options) {
+                      const std::vector<BAObservation>& obs, const Eigen::Matrix3d& K,
+                      const BAOptions& options) {
     validate(poses, points, obs);
     BAResult result;
     result.outlierObservation.assign(obs.size(), 0);
@@ -80,7 +81,8 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
 
     detail::SE3Manifold manifold;
     ceres::LossFunctionWrapper loss(
-        options.robust ? new ceres::HuberLoss(std::sqrt(options.huberChi2)) : nullptr, ceres::TAKE_OWNERSHIP);
+        options.robust ? new ceres::HuberLoss(std::sqrt(options.huberChi2)) : nullptr,
+        ceres::TAKE_OWNERSHIP);
     ceres::Problem::Options problemOptions;
     problemOptions.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problemOptions.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -92,8 +94,9 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
     for (size_t i = 0; i < obs.size(); ++i) {
         const auto pi = static_cast<size_t>(obs[i].pose);
         const auto xi = static_cast<size_t>(obs[i].point);
-        problem.AddResidualBlock(new detail::PosePointReprojectionCost(obs[i].uv, obs[i].invSigma2, k, &active[i]),
-                                 &loss, poseParams[pi].data(), pointParams[xi].data());
+        problem.AddResidualBlock(
+            new detail::PosePointReprojectionCost(obs[i].uv, obs[i].invSigma2, k, &active[i]),
+            &loss, poseParams[pi].data(), pointParams[xi].data());
         poseUsed[pi] = pointUsed[xi] = 1;
     }
 
@@ -136,12 +139,15 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
         int nBad = 0;
         for (size_t i = 0; i < obs.size(); ++i) {
             if (!active[i]) continue;
-            const SE3 T = detail::se3FromParams(poseParams[static_cast<size_t>(obs[i].pose)].data());
+            const SE3 T =
+                detail::se3FromParams(poseParams[static_cast<size_t>(obs[i].pose)].data());
             const Eigen::Vector3d Pc =
-                T * Eigen::Map<const Eigen::Vector3d>(pointParams[static_cast<size_t>(obs[i].point)].data());
+                T * Eigen::Map<const Eigen::Vector3d>(
+                        pointParams[static_cast<size_t>(obs[i].point)].data());
             bool bad = !(Pc.z() > 0);
             if (!bad) {
-                const Eigen::Vector2d uv(K(0, 0) * Pc.x() / Pc.z() + K(0, 2), K(1, 1) * Pc.y() / Pc.z() + K(1, 2));
+                const Eigen::Vector2d uv(K(0, 0) * Pc.x() / Pc.z() + K(0, 2),
+                                         K(1, 1) * Pc.y() / Pc.z() + K(1, 2));
                 bad = !((uv - obs[i].uv).squaredNorm() * obs[i].invSigma2 <= options.huberChi2);
             }
             if (bad) {
@@ -175,21 +181,25 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
     } else if (!result.aborted) {
         classify();
     }
-    KPN_LOG_DEBUG("bundle-adjust") << obs.size() << " observations, " << freePoses << " free poses, " << freePoints
-                                   << " free points: " << result.iterations << " iterations, cost "
-                                   << result.initialCost << " -> " << result.finalCost << ", last pass "
-                                   << summary.preprocessor_time_in_seconds * 1e3 << " ms preprocess, "
-                                   << summary.minimizer_time_in_seconds * 1e3 << " ms minimiser ("
-                                   << summary.linear_solver_time_in_seconds * 1e3 << " ms linear solver, "
-                                   << (summary.residual_evaluation_time_in_seconds +
-                                       summary.jacobian_evaluation_time_in_seconds) * 1e3
-                                   << " ms evaluation)";
+    KPN_LOG_DEBUG("bundle-adjust")
+        << obs.size() << " observations, " << freePoses << " free poses, " << freePoints
+        << " free points: " << result.iterations << " iterations, cost " << result.initialCost
+        << " -> " << result.finalCost << ", last pass "
+        << summary.preprocessor_time_in_seconds * 1e3 << " ms preprocess, "
+        << summary.minimizer_time_in_seconds * 1e3 << " ms minimiser ("
+        << summary.linear_solver_time_in_seconds * 1e3 << " ms linear solver, "
+        << (summary.residual_evaluation_time_in_seconds +
+            summary.jacobian_evaluation_time_in_seconds) *
+               1e3
+        << " ms evaluation)";
 
     for (size_t i = 0; i < poses.size(); ++i) {
-        if (poseUsed[i] && !poses[i].fixed) poses[i].Tcw = detail::se3FromParams(poseParams[i].data());
+        if (poseUsed[i] && !poses[i].fixed)
+            poses[i].Tcw = detail::se3FromParams(poseParams[i].data());
     }
     for (size_t i = 0; i < points.size(); ++i) {
-        if (pointUsed[i] && !points[i].fixed) points[i].Xw = Eigen::Map<const Eigen::Vector3d>(pointParams[i].data());
+        if (pointUsed[i] && !points[i].fixed)
+            points[i].Xw = Eigen::Map<const Eigen::Vector3d>(pointParams[i].data());
     }
     return result;
 }

@@ -29,7 +29,8 @@ Sim3 sim3FromParams(const double* p) {
 
 Eigen::Quaterniond expRotation(const Eigen::Vector3d& w) {
     const double theta = w.norm();
-    if (theta < 1e-10) return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
+    if (theta < 1e-10)
+        return Eigen::Quaterniond(1.0, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
     return Eigen::Quaterniond(Eigen::AngleAxisd(theta, w / theta));
 }
 

@@ -20,7 +20,10 @@ constexpr int kNodeSize = 8;
 
 struct Sim3EdgeResidual {
     Sim3EdgeResidual(const Sim3& Sji, double weight)
-        : qji(Sji.rotation()), tji(Sji.translation()), logsji(std::log(Sji.scale())), sqrtWeight(std::sqrt(weight)) {}
+        : qji(Sji.rotation()),
+          tji(Sji.translation()),
+          logsji(std::log(Sji.scale())),
+          sqrtWeight(std::sqrt(weight)) {}
 
     template <typename T>
     bool operator()(const T* ni, const T* nj, T* r) const {
@@ -67,16 +70,18 @@ void validate(const std::vector<PoseGraphNode>& nodes, const std::vector<PoseGra
         const bool inRange = e.i >= 0 && e.j >= 0 && static_cast<size_t>(e.i) < nodes.size() &&
                              static_cast<size_t>(e.j) < nodes.size();
         if (!inRange || e.i == e.j || !(e.weight > 0) || !(e.Sji.scale() > 0)) {
-            throw std::invalid_argument("optimizePoseGraph: edge " + std::to_string(k) + " (" + std::to_string(e.i) +
-                                        " -> " + std::to_string(e.j) + ", weight " + std::to_string(e.weight) +
-                                        ") is invalid for " + std::to_string(nodes.size()) + " nodes");
+            throw std::invalid_argument(
+                "optimizePoseGraph: edge " + std::to_string(k) + " (" + std::to_string(e.i) +
+                " -> " + std::to_string(e.j) + ", weight " + std::to_string(e.weight) +
+                ") is invalid for " + std::to_string(nodes.size()) + " nodes");
         }
     }
 }
 
 }  // namespace
 
-void optimizePoseGraph(std::vector<PoseGraphNode>& nodes, const std::vector<PoseGraphEdge>& edges, int iterations) {
+void optimizePoseGraph(std::vector<PoseGraphNode>& nodes, const std::vector<PoseGraphEdge>& edges,
+                       int iterations) {
     validate(nodes, edges);
     if (edges.empty() || iterations <= 0) return;
 
@@ -88,7 +93,8 @@ void optimizePoseGraph(std::vector<PoseGraphNode>& nodes, const std::vector<Pose
         params[i][7] = std::log(S.scale());
     }
 
-    using NodeManifold = ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<4>>;
+    using NodeManifold =
+        ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<4>>;
     NodeManifold manifold{ceres::EigenQuaternionManifold{}, ceres::EuclideanManifold<4>{}};
     ceres::Problem::Options problemOptions;
     problemOptions.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -120,8 +126,8 @@ void optimizePoseGraph(std::vector<PoseGraphNode>& nodes, const std::vector<Pose
     for (size_t i = 0; i < nodes.size(); ++i) {
         if (!used[i] || nodes[i].fixed) continue;
         const double* p = params[i].data();
-        nodes[i].Scw = Sim3(Eigen::Quaterniond(p[3], p[0], p[1], p[2]), Eigen::Vector3d(p[4], p[5], p[6]),
-                            std::exp(p[7]));
+        nodes[i].Scw = Sim3(Eigen::Quaterniond(p[3], p[0], p[1], p[2]),
+                            Eigen::Vector3d(p[4], p[5], p[6]), std::exp(p[7]));
     }
 }
 

@@ -34,7 +34,8 @@ int optimizePose(SE3& Tcw, const std::vector<PoseObservation>& obs, const Eigen:
 
     // Declared before the problem, which borrows them.
     detail::SE3Manifold manifold;
-    ceres::LossFunctionWrapper loss(new ceres::HuberLoss(std::sqrt(kChi2Mono)), ceres::TAKE_OWNERSHIP);
+    ceres::LossFunctionWrapper loss(new ceres::HuberLoss(std::sqrt(kChi2Mono)),
+                                    ceres::TAKE_OWNERSHIP);
     ceres::Problem::Options problemOptions;
     problemOptions.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problemOptions.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -43,8 +44,8 @@ int optimizePose(SE3& Tcw, const std::vector<PoseObservation>& obs, const Eigen:
     const detail::PinholeK k(K);
     for (size_t i = 0; i < obs.size(); ++i) {
         problem.AddResidualBlock(
-            new detail::PoseReprojectionCost(obs[i].Xw, obs[i].uv, obs[i].invSigma2, k, &active[i]), &loss,
-            pose.data());
+            new detail::PoseReprojectionCost(obs[i].Xw, obs[i].uv, obs[i].invSigma2, k, &active[i]),
+            &loss, pose.data());
     }
     problem.SetManifold(pose.data(), &manifold);
 
@@ -67,7 +68,8 @@ int optimizePose(SE3& Tcw, const std::vector<PoseObservation>& obs, const Eigen:
             const Eigen::Vector3d Pc = T * obs[i].Xw;
             bool bad = !(Pc.z() > 0);
             if (!bad) {
-                const Eigen::Vector2d uv(K(0, 0) * Pc.x() / Pc.z() + K(0, 2), K(1, 1) * Pc.y() / Pc.z() + K(1, 2));
+                const Eigen::Vector2d uv(K(0, 0) * Pc.x() / Pc.z() + K(0, 2),
+                                         K(1, 1) * Pc.y() / Pc.z() + K(1, 2));
                 bad = !((uv - obs[i].uv).squaredNorm() * obs[i].invSigma2 <= kChi2Mono);
             }
             outlier[i] = bad ? 1 : 0;

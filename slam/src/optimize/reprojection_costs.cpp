@@ -24,7 +24,8 @@ void zeroOut(double* residuals, double** jacobians, std::initializer_list<int> s
 }
 
 // d(exp(delta) * P)/d(delta) at 0 for delta = [omega; v]: [-[P]x, I].
-void poseTangentJacobian(const Eigen::Matrix<double, 2, 3>& dPc, const Eigen::Vector3d& Pc, double* out) {
+void poseTangentJacobian(const Eigen::Matrix<double, 2, 3>& dPc, const Eigen::Vector3d& Pc,
+                         double* out) {
     Eigen::Map<RowJ2x7> J(out);
     J.leftCols<3>() = -dPc * skew(Pc);
     J.middleCols<3>(3) = dPc;
@@ -33,8 +34,8 @@ void poseTangentJacobian(const Eigen::Matrix<double, 2, 3>& dPc, const Eigen::Ve
 
 }  // namespace
 
-bool projectWhitened(const PinholeK& k, const Eigen::Vector3d& Pc, const Eigen::Vector2d& uv, double sqrtInfo,
-                     double* residual, Eigen::Matrix<double, 2, 3>* dPc) {
+bool projectWhitened(const PinholeK& k, const Eigen::Vector3d& Pc, const Eigen::Vector2d& uv,
+                     double sqrtInfo, double* residual, Eigen::Matrix<double, 2, 3>* dPc) {
     // Points behind the camera are projected like g2o does (and then
     // classified as outliers by depth); only the camera plane is singular.
     if (std::abs(Pc.z()) < 1e-12) return false;
@@ -49,11 +50,12 @@ bool projectWhitened(const PinholeK& k, const Eigen::Vector3d& Pc, const Eigen::
     return true;
 }
 
-PoseReprojectionCost::PoseReprojectionCost(const Eigen::Vector3d& Xw, const Eigen::Vector2d& uv, double invSigma2,
-                                           const PinholeK& k, const char* active)
+PoseReprojectionCost::PoseReprojectionCost(const Eigen::Vector3d& Xw, const Eigen::Vector2d& uv,
+                                           double invSigma2, const PinholeK& k, const char* active)
     : Xw_(Xw), uv_(uv), sqrtInfo_(std::sqrt(invSigma2)), k_(k), active_(active) {}
 
-bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
+                                    double** jacobians) const {
     const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
     const Eigen::Map<const Eigen::Vector3d> t(parameters[0] + 4);
     const Eigen::Vector3d Pc = q * Xw_ + t;
@@ -66,8 +68,8 @@ bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* res
     return true;
 }
 
-PosePointReprojectionCost::PosePointReprojectionCost(const Eigen::Vector2d& uv, double invSigma2, const PinholeK& k,
-                                                     const char* active)
+PosePointReprojectionCost::PosePointReprojectionCost(const Eigen::Vector2d& uv, double invSigma2,
+                                                     const PinholeK& k, const char* active)
     : uv_(uv), sqrtInfo_(std::sqrt(invSigma2)), k_(k), active_(active) {}
 
 bool PosePointReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
@@ -90,11 +92,12 @@ bool PosePointReprojectionCost::Evaluate(double const* const* parameters, double
     return true;
 }
 
-Sim3ForwardCost::Sim3ForwardCost(const Eigen::Vector3d& X2, const Eigen::Vector2d& uv1, double invSigma2,
-                                 const PinholeK& k1, const char* active)
+Sim3ForwardCost::Sim3ForwardCost(const Eigen::Vector3d& X2, const Eigen::Vector2d& uv1,
+                                 double invSigma2, const PinholeK& k1, const char* active)
     : X2_(X2), uv_(uv1), sqrtInfo_(std::sqrt(invSigma2)), k_(k1), active_(active) {}
 
-bool Sim3ForwardCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool Sim3ForwardCost::Evaluate(double const* const* parameters, double* residuals,
+                               double** jacobians) const {
     const Sim3 S12 = sim3FromParams(parameters[0]);
     const Eigen::Vector3d y = S12 * X2_;
     Eigen::Matrix<double, 2, 3> dPc;
@@ -113,11 +116,12 @@ bool Sim3ForwardCost::Evaluate(double const* const* parameters, double* residual
     return true;
 }
 
-Sim3InverseCost::Sim3InverseCost(const Eigen::Vector3d& X1, const Eigen::Vector2d& uv2, double invSigma2,
-                                 const PinholeK& k2, const char* active)
+Sim3InverseCost::Sim3InverseCost(const Eigen::Vector3d& X1, const Eigen::Vector2d& uv2,
+                                 double invSigma2, const PinholeK& k2, const char* active)
     : X1_(X1), uv_(uv2), sqrtInfo_(std::sqrt(invSigma2)), k_(k2), active_(active) {}
 
-bool Sim3InverseCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool Sim3InverseCost::Evaluate(double const* const* parameters, double* residuals,
+                               double** jacobians) const {
     const Sim3 S12 = sim3FromParams(parameters[0]);
     const Sim3 S21 = S12.inverse();
     const Eigen::Vector3d y = S21 * X1_;
@@ -129,7 +133,8 @@ bool Sim3InverseCost::Evaluate(double const* const* parameters, double* residual
     if (jacobians && jacobians[0]) {
         // y' = S21 * D^-1 X1 and D^-1 X1 = e^-sigma exp(-omega) (X1 - v):
         // dz = [[X1]x, -I, -X1], then dy/dz = R21 / s12 = S21's linear part.
-        const Eigen::Matrix<double, 2, 3> A = dPc * (S21.scale() * S21.rotation().toRotationMatrix());
+        const Eigen::Matrix<double, 2, 3> A =
+            dPc * (S21.scale() * S21.rotation().toRotationMatrix());
         Eigen::Map<RowJ2x8> J(jacobians[0]);
         J.leftCols<3>() = A * skew(X1_);
         J.middleCols<3>(3) = -A;

@@ -16,20 +16,22 @@ namespace slam::detail {
 
 struct PinholeK {
     double fx, fy, cx, cy;
-    explicit PinholeK(const Eigen::Matrix3d& K) : fx(K(0, 0)), fy(K(1, 1)), cx(K(0, 2)), cy(K(1, 2)) {}
+    explicit PinholeK(const Eigen::Matrix3d& K)
+        : fx(K(0, 0)), fy(K(1, 1)), cx(K(0, 2)), cy(K(1, 2)) {}
 };
 
 // Residual and the 2x3 Jacobian with respect to the camera-frame point.
 // Returns false (residual left unset) for a point in the camera plane.
-bool projectWhitened(const PinholeK& k, const Eigen::Vector3d& Pc, const Eigen::Vector2d& uv, double sqrtInfo,
-                     double* residual, Eigen::Matrix<double, 2, 3>* dPc);
+bool projectWhitened(const PinholeK& k, const Eigen::Vector3d& Pc, const Eigen::Vector2d& uv,
+                     double sqrtInfo, double* residual, Eigen::Matrix<double, 2, 3>* dPc);
 
 // Camera pose [7] observing a fixed world point.
 class PoseReprojectionCost final : public ceres::SizedCostFunction<2, kSE3Ambient> {
 public:
     PoseReprojectionCost(const Eigen::Vector3d& Xw, const Eigen::Vector2d& uv, double invSigma2,
                          const PinholeK& k, const char* active);
-    bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+    bool Evaluate(double const* const* parameters, double* residuals,
+                  double** jacobians) const override;
 
 private:
     Eigen::Vector3d Xw_;
@@ -42,8 +44,10 @@ private:
 // Camera pose [7] and world point [3], for bundle adjustment.
 class PosePointReprojectionCost final : public ceres::SizedCostFunction<2, kSE3Ambient, 3> {
 public:
-    PosePointReprojectionCost(const Eigen::Vector2d& uv, double invSigma2, const PinholeK& k, const char* active);
-    bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+    PosePointReprojectionCost(const Eigen::Vector2d& uv, double invSigma2, const PinholeK& k,
+                              const char* active);
+    bool Evaluate(double const* const* parameters, double* residuals,
+                  double** jacobians) const override;
 
 private:
     Eigen::Vector2d uv_;
@@ -55,9 +59,10 @@ private:
 // S12 [8] applied to a camera-2 point, observed in image 1.
 class Sim3ForwardCost final : public ceres::SizedCostFunction<2, kSim3Ambient> {
 public:
-    Sim3ForwardCost(const Eigen::Vector3d& X2, const Eigen::Vector2d& uv1, double invSigma2, const PinholeK& k1,
-                    const char* active);
-    bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+    Sim3ForwardCost(const Eigen::Vector3d& X2, const Eigen::Vector2d& uv1, double invSigma2,
+                    const PinholeK& k1, const char* active);
+    bool Evaluate(double const* const* parameters, double* residuals,
+                  double** jacobians) const override;
 
 private:
     Eigen::Vector3d X2_;
@@ -70,9 +75,10 @@ private:
 // S12^-1 [8] applied to a camera-1 point, observed in image 2.
 class Sim3InverseCost final : public ceres::SizedCostFunction<2, kSim3Ambient> {
 public:
-    Sim3InverseCost(const Eigen::Vector3d& X1, const Eigen::Vector2d& uv2, double invSigma2, const PinholeK& k2,
-                    const char* active);
-    bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+    Sim3InverseCost(const Eigen::Vector3d& X1, const Eigen::Vector2d& uv2, double invSigma2,
+                    const PinholeK& k2, const char* active);
+    bool Evaluate(double const* const* parameters, double* residuals,
+                  double** jacobians) const override;
 
 private:
     Eigen::Vector3d X1_;

@@ -13,8 +13,9 @@
 
 namespace slam {
 
-int optimizeSim3(Sim3& S12, const std::vector<Sim3Correspondence>& matches, const Eigen::Matrix3d& K1,
-                 const Eigen::Matrix3d& K2, std::vector<char>& outlier, const Sim3OptimizeOptions& options) {
+int optimizeSim3(Sim3& S12, const std::vector<Sim3Correspondence>& matches,
+                 const Eigen::Matrix3d& K1, const Eigen::Matrix3d& K2, std::vector<char>& outlier,
+                 const Sim3OptimizeOptions& options) {
     outlier.assign(matches.size(), 0);
     if (matches.empty()) return 0;
 
@@ -31,10 +32,12 @@ int optimizeSim3(Sim3& S12, const std::vector<Sim3Correspondence>& matches, cons
     const detail::PinholeK k1(K1), k2(K2);
     for (size_t i = 0; i < matches.size(); ++i) {
         const Sim3Correspondence& m = matches[i];
-        problem.AddResidualBlock(new detail::Sim3ForwardCost(m.X2, m.uv1, 1.0 / m.sigma2_1, k1, &active[i]), &loss,
-                                 params.data());
-        problem.AddResidualBlock(new detail::Sim3InverseCost(m.X1, m.uv2, 1.0 / m.sigma2_2, k2, &active[i]), &loss,
-                                 params.data());
+        problem.AddResidualBlock(
+            new detail::Sim3ForwardCost(m.X2, m.uv1, 1.0 / m.sigma2_1, k1, &active[i]), &loss,
+            params.data());
+        problem.AddResidualBlock(
+            new detail::Sim3InverseCost(m.X1, m.uv2, 1.0 / m.sigma2_2, k2, &active[i]), &loss,
+            params.data());
     }
     problem.SetManifold(params.data(), &manifold);
 

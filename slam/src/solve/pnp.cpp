@@ -26,11 +26,13 @@ void toRvecTvec(const SE3& T, cv::Mat& rvec, cv::Mat& tvec) {
     cv::Mat Rcv;
     cv::eigen2cv(T.rotationMatrix(), Rcv);
     cv::Rodrigues(Rcv, rvec);
-    tvec = (cv::Mat_<double>(3, 1) << T.translation().x(), T.translation().y(), T.translation().z());
+    tvec =
+        (cv::Mat_<double>(3, 1) << T.translation().x(), T.translation().y(), T.translation().z());
 }
 
 std::vector<int> inliersOf(const SE3& Tcw, const std::vector<Eigen::Vector3d>& world,
-                           const std::vector<Eigen::Vector2d>& px, const Eigen::Matrix3d& K, double th2) {
+                           const std::vector<Eigen::Vector2d>& px, const Eigen::Matrix3d& K,
+                           double th2) {
     std::vector<int> in;
     for (size_t i = 0; i < world.size(); ++i) {
         const Eigen::Vector3d Xc = Tcw * world[i];
@@ -53,7 +55,8 @@ bool solveSubset(const std::vector<Eigen::Vector3d>& world, const std::vector<Ei
         img.emplace_back(px[k].x(), px[k].y());
     }
     cv::Mat rvec, tvec;
-    if (!cv::solvePnP(obj, img, Kcv, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_AP3P)) return false;
+    if (!cv::solvePnP(obj, img, Kcv, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_AP3P))
+        return false;
     if (!cv::checkRange(rvec) || !cv::checkRange(tvec)) return false;
     Tcw = toSE3(rvec, tvec);
     return true;
@@ -61,8 +64,9 @@ bool solveSubset(const std::vector<Eigen::Vector3d>& world, const std::vector<Ei
 
 // LM refinement of all inliers from the RANSAC pose; starting from the
 // minimal solution avoids EPnP's failure modes on few or planar points.
-SE3 refineOnInliers(const std::vector<Eigen::Vector3d>& world, const std::vector<Eigen::Vector2d>& px,
-                    const std::vector<int>& inliers, const cv::Mat& Kcv, const SE3& start) {
+SE3 refineOnInliers(const std::vector<Eigen::Vector3d>& world,
+                    const std::vector<Eigen::Vector2d>& px, const std::vector<int>& inliers,
+                    const cv::Mat& Kcv, const SE3& start) {
     std::vector<cv::Point3d> obj;
     std::vector<cv::Point2d> img;
     for (int i : inliers) {
@@ -80,11 +84,12 @@ SE3 refineOnInliers(const std::vector<Eigen::Vector3d>& world, const std::vector
 }  // namespace
 
 std::optional<PnpResult> solvePnpRansac(const std::vector<Eigen::Vector3d>& world,
-                                        const std::vector<Eigen::Vector2d>& undistPx, const Eigen::Matrix3d& K,
-                                        double reprojThresholdPx, int iterations, double confidence,
-                                        uint64_t seed) {
+                                        const std::vector<Eigen::Vector2d>& undistPx,
+                                        const Eigen::Matrix3d& K, double reprojThresholdPx,
+                                        int iterations, double confidence, uint64_t seed) {
     const size_t n = world.size();
-    if (n < static_cast<size_t>(kMinimalSet) || undistPx.size() != n || reprojThresholdPx <= 0) return std::nullopt;
+    if (n < static_cast<size_t>(kMinimalSet) || undistPx.size() != n || reprojThresholdPx <= 0)
+        return std::nullopt;
     cv::Mat Kcv;
     cv::eigen2cv(K, Kcv);
     const double th2 = reprojThresholdPx * reprojThresholdPx;
@@ -116,7 +121,8 @@ std::optional<PnpResult> solvePnpRansac(const std::vector<Eigen::Vector3d>& worl
         const double denom = std::log(1.0 - std::pow(w, kMinimalSet));
         if (denom < 0) {
             const double bound = std::ceil(logFail / denom);
-            if (bound < static_cast<double>(needed)) needed = std::max(it + 1, static_cast<int>(bound));
+            if (bound < static_cast<double>(needed))
+                needed = std::max(it + 1, static_cast<int>(bound));
         }
     }
     if (bestInliers.size() < static_cast<size_t>(kMinimalSet)) return std::nullopt;

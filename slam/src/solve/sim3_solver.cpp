@@ -25,8 +25,8 @@ Eigen::Matrix3Xd toMatrix(const std::vector<Eigen::Vector3d>& pts) {
 
 }  // namespace
 
-std::optional<Sim3> alignSim3(const std::vector<Eigen::Vector3d>& P1, const std::vector<Eigen::Vector3d>& P2,
-                              bool fixScale) {
+std::optional<Sim3> alignSim3(const std::vector<Eigen::Vector3d>& P1,
+                              const std::vector<Eigen::Vector3d>& P2, bool fixScale) {
     if (P1.size() < static_cast<size_t>(kMinimalSet) || P1.size() != P2.size()) return std::nullopt;
     const Eigen::Matrix3Xd src = toMatrix(P2);
     const Eigen::Matrix3Xd dst = toMatrix(P1);
@@ -47,7 +47,8 @@ std::optional<Sim3> alignSim3(const std::vector<Eigen::Vector3d>& P1, const std:
 Sim3Solver::Sim3Solver(std::vector<Sim3Correspondence> matches, const Eigen::Matrix3d& K1,
                        const Eigen::Matrix3d& K2, const Sim3SolverParams& params)
     : matches_(std::move(matches)), K1_(K1), K2_(K2), params_(params), rng_(params.seed) {
-    const bool feasible = matches_.size() >= static_cast<size_t>(std::max(kMinimalSet, params_.minInliers));
+    const bool feasible =
+        matches_.size() >= static_cast<size_t>(std::max(kMinimalSet, params_.minInliers));
     bound_ = feasible ? std::max(params_.maxIterations, 1) : 0;
 }
 
@@ -105,7 +106,8 @@ std::optional<Sim3Estimate> Sim3Solver::iterate(int n) {
         const double denom = std::log(1.0 - w * w * w);
         if (denom < 0) {
             const double need = std::ceil(std::log(1.0 - params_.probability) / denom);
-            if (need < static_cast<double>(bound_)) bound_ = std::max(iterations_ + 1, static_cast<int>(need));
+            if (need < static_cast<double>(bound_))
+                bound_ = std::max(iterations_ + 1, static_cast<int>(need));
         }
     }
     if (best_ && best_->nInliers >= params_.minInliers) return best_;

@@ -14,8 +14,10 @@ ProjectionMatrix projectionMatrix(const Eigen::Matrix3d& K, const SE3& Tcw) {
     return K * Rt;
 }
 
-std::optional<Eigen::Vector3d> triangulateLinear(const ProjectionMatrix& P1, const ProjectionMatrix& P2,
-                                                 const Eigen::Vector2d& x1, const Eigen::Vector2d& x2) {
+std::optional<Eigen::Vector3d> triangulateLinear(const ProjectionMatrix& P1,
+                                                 const ProjectionMatrix& P2,
+                                                 const Eigen::Vector2d& x1,
+                                                 const Eigen::Vector2d& x2) {
     Eigen::Matrix4d A;
     A.row(0) = x1.x() * P1.row(2) - P1.row(0);
     A.row(1) = x1.y() * P1.row(2) - P1.row(1);
@@ -29,13 +31,15 @@ std::optional<Eigen::Vector3d> triangulateLinear(const ProjectionMatrix& P1, con
     }
     Eigen::JacobiSVD<Eigen::Matrix4d> svd(A, Eigen::ComputeFullV);
     const Eigen::Vector4d X = svd.matrixV().col(3);
-    if (!X.allFinite() || std::abs(X(3)) < 1e-12 * X.head<3>().norm() || X(3) == 0.0) return std::nullopt;
+    if (!X.allFinite() || std::abs(X(3)) < 1e-12 * X.head<3>().norm() || X(3) == 0.0)
+        return std::nullopt;
     Eigen::Vector3d p = X.head<3>() / X(3);
     if (!p.allFinite()) return std::nullopt;
     return p;
 }
 
-double parallaxCosine(const Eigen::Vector3d& X, const Eigen::Vector3d& c1, const Eigen::Vector3d& c2) {
+double parallaxCosine(const Eigen::Vector3d& X, const Eigen::Vector3d& c1,
+                      const Eigen::Vector3d& c2) {
     const Eigen::Vector3d r1 = X - c1;
     const Eigen::Vector3d r2 = X - c2;
     const double n = r1.norm() * r2.norm();
@@ -43,7 +47,8 @@ double parallaxCosine(const Eigen::Vector3d& X, const Eigen::Vector3d& c1, const
     return r1.dot(r2) / n;
 }
 
-double reprojectionError2(const Eigen::Vector3d& Xc, const Eigen::Vector2d& uv, const Eigen::Matrix3d& K) {
+double reprojectionError2(const Eigen::Vector3d& Xc, const Eigen::Vector2d& uv,
+                          const Eigen::Matrix3d& K) {
     if (!(Xc.z() > 0)) return std::numeric_limits<double>::infinity();
     const double invz = 1.0 / Xc.z();
     const double u = K(0, 0) * Xc.x() * invz + K(0, 1) * Xc.y() * invz + K(0, 2);
@@ -53,8 +58,8 @@ double reprojectionError2(const Eigen::Vector3d& Xc, const Eigen::Vector2d& uv, 
     return du * du + dv * dv;
 }
 
-bool reprojectionConsistent(const Eigen::Vector3d& Xc, const Eigen::Vector2d& uv, const Eigen::Matrix3d& K,
-                            double sigma2, double chi2) {
+bool reprojectionConsistent(const Eigen::Vector3d& Xc, const Eigen::Vector2d& uv,
+                            const Eigen::Matrix3d& K, double sigma2, double chi2) {
     return reprojectionError2(Xc, uv, K) < chi2 * sigma2;
 }
 

@@ -67,8 +67,9 @@ std::optional<Selection> selectFromHomography(const std::vector<MotionHypothesis
     const bool unique = secondGood < 0.75 * bestGood;
     const bool enough = bestGood > params.minTriangulated && bestGood > 0.9 * fit.nInliers;
     const bool parallax = best->check.parallaxDeg >= params.minParallaxDeg;
-    KPN_LOG_DEBUG(kLog) << "H: best " << bestGood << " second " << secondGood << " of " << fit.nInliers
-                        << " inliers, parallax " << best->check.parallaxDeg << " deg";
+    KPN_LOG_DEBUG(kLog) << "H: best " << bestGood << " second " << secondGood << " of "
+                        << fit.nInliers << " inliers, parallax " << best->check.parallaxDeg
+                        << " deg";
     if (!unique || !enough || !parallax) return std::nullopt;
     return best;
 }
@@ -76,7 +77,8 @@ std::optional<Selection> selectFromHomography(const std::vector<MotionHypothesis
 std::optional<Selection> selectFromFundamental(const std::vector<MotionHypothesis>& hypotheses,
                                                const std::vector<Eigen::Vector2d>& p1,
                                                const std::vector<Eigen::Vector2d>& p2,
-                                               const detail::ModelFit& fit, const Eigen::Matrix3d& K,
+                                               const detail::ModelFit& fit,
+                                               const Eigen::Matrix3d& K,
                                                const TwoViewParams& params) {
     const double th2 = 4.0 * params.sigma * params.sigma;
     std::vector<MotionCheck> checks;
@@ -108,7 +110,8 @@ struct ModelSearch {
 
 std::optional<ModelSearch> searchModels(const std::vector<cv::Point2f>& undistKps1,
                                         const std::vector<cv::Point2f>& undistKps2,
-                                        const std::vector<int>& matches12, const TwoViewParams& params) {
+                                        const std::vector<int>& matches12,
+                                        const TwoViewParams& params) {
     ModelSearch ms;
     const size_t n1 = std::min(undistKps1.size(), matches12.size());
     for (size_t i = 0; i < n1; ++i) {
@@ -116,15 +119,18 @@ std::optional<ModelSearch> searchModels(const std::vector<cv::Point2f>& undistKp
         if (j < 0 || static_cast<size_t>(j) >= undistKps2.size()) continue;
         ms.index1.push_back(static_cast<int>(i));
         ms.p1.emplace_back(undistKps1[i].x, undistKps1[i].y);
-        ms.p2.emplace_back(undistKps2[static_cast<size_t>(j)].x, undistKps2[static_cast<size_t>(j)].y);
+        ms.p2.emplace_back(undistKps2[static_cast<size_t>(j)].x,
+                           undistKps2[static_cast<size_t>(j)].y);
     }
     if (ms.p1.size() < 8 || !(params.sigma > 0)) return std::nullopt;
 
-    const std::vector<MinimalSet> sets = drawMinimalSets(ms.p1.size(), params.iterations, params.seed);
+    const std::vector<MinimalSet> sets =
+        drawMinimalSets(ms.p1.size(), params.iterations, params.seed);
     // Both searches read only const data and each writes its own result, so
     // running them concurrently cannot change the outcome.
-    auto futureH = std::async(std::launch::async,
-                              [&] { return detail::findHomography(ms.p1, ms.p2, sets, params.sigma); });
+    auto futureH = std::async(std::launch::async, [&] {
+        return detail::findHomography(ms.p1, ms.p2, sets, params.sigma);
+    });
     ms.fitF = detail::findFundamental(ms.p1, ms.p2, sets, params.sigma);
     ms.fitH = futureH.get();
 
@@ -138,15 +144,18 @@ std::optional<ModelSearch> searchModels(const std::vector<cv::Point2f>& undistKp
 
 std::optional<TwoViewModelChoice> selectTwoViewModel(const std::vector<cv::Point2f>& undistKps1,
                                                      const std::vector<cv::Point2f>& undistKps2,
-                                                     const std::vector<int>& matches12, const TwoViewParams& params) {
+                                                     const std::vector<int>& matches12,
+                                                     const TwoViewParams& params) {
     const std::optional<ModelSearch> ms = searchModels(undistKps1, undistKps2, matches12, params);
     if (!ms) return std::nullopt;
-    return TwoViewModelChoice{ms->useH, ms->fitH.score, ms->fitF.score, ms->fitH.nInliers, ms->fitF.nInliers};
+    return TwoViewModelChoice{ms->useH, ms->fitH.score, ms->fitF.score, ms->fitH.nInliers,
+                              ms->fitF.nInliers};
 }
 
 std::optional<TwoViewResult> reconstructTwoView(const std::vector<cv::Point2f>& undistKps1,
                                                 const std::vector<cv::Point2f>& undistKps2,
-                                                const std::vector<int>& matches12, const Eigen::Matrix3d& K,
+                                                const std::vector<int>& matches12,
+                                                const Eigen::Matrix3d& K,
                                                 const TwoViewParams& params) {
     std::optional<ModelSearch> ms = searchModels(undistKps1, undistKps2, matches12, params);
     if (!ms) return std::nullopt;
@@ -155,7 +164,8 @@ std::optional<TwoViewResult> reconstructTwoView(const std::vector<cv::Point2f>& 
 
     std::optional<Selection> sel;
     if (ms->useH) {
-        sel = selectFromHomography(detail::decomposeHomography(ms->fitH.M21, K), p1, p2, ms->fitH, K, params);
+        sel = selectFromHomography(detail::decomposeHomography(ms->fitH.M21, K), p1, p2, ms->fitH,
+                                   K, params);
     } else {
         const Eigen::Matrix3d E21 = K.transpose() * ms->fitF.M21 * K;
         sel = selectFromFundamental(detail::decomposeEssential(E21), p1, p2, ms->fitF, K, params);

@@ -17,7 +17,8 @@ constexpr double kChi2TwoDof = 5.991;
 
 }  // namespace
 
-std::vector<Eigen::Vector2d> normalisePoints(const std::vector<Eigen::Vector2d>& pts, Eigen::Matrix3d& T) {
+std::vector<Eigen::Vector2d> normalisePoints(const std::vector<Eigen::Vector2d>& pts,
+                                             Eigen::Matrix3d& T) {
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (const auto& p : pts) mean += p;
     mean /= static_cast<double>(pts.size());
@@ -33,8 +34,8 @@ std::vector<Eigen::Vector2d> normalisePoints(const std::vector<Eigen::Vector2d>&
     return out;
 }
 
-Eigen::Matrix3d homographyDlt(const std::vector<Eigen::Vector2d>& p1, const std::vector<Eigen::Vector2d>& p2,
-                              std::span<const int> set) {
+Eigen::Matrix3d homographyDlt(const std::vector<Eigen::Vector2d>& p1,
+                              const std::vector<Eigen::Vector2d>& p2, std::span<const int> set) {
     Eigen::MatrixXd A(2 * static_cast<Eigen::Index>(set.size()), 9);
     for (size_t k = 0; k < set.size(); ++k) {
         const Eigen::Vector2d& a = p1[static_cast<size_t>(set[k])];
@@ -51,14 +52,15 @@ Eigen::Matrix3d homographyDlt(const std::vector<Eigen::Vector2d>& p1, const std:
 }
 
 Eigen::Matrix3d fundamentalEightPoint(const std::vector<Eigen::Vector2d>& p1,
-                                      const std::vector<Eigen::Vector2d>& p2, std::span<const int> set) {
+                                      const std::vector<Eigen::Vector2d>& p2,
+                                      std::span<const int> set) {
     Eigen::MatrixXd A(std::max<Eigen::Index>(static_cast<Eigen::Index>(set.size()), 9), 9);
     A.setZero();  // eight rows leave the ninth zero: same null space
     for (size_t k = 0; k < set.size(); ++k) {
         const Eigen::Vector2d& a = p1[static_cast<size_t>(set[k])];
         const Eigen::Vector2d& b = p2[static_cast<size_t>(set[k])];
-        A.row(static_cast<int>(k)) << b.x() * a.x(), b.x() * a.y(), b.x(), b.y() * a.x(), b.y() * a.y(), b.y(),
-            a.x(), a.y(), 1;
+        A.row(static_cast<int>(k)) << b.x() * a.x(), b.x() * a.y(), b.x(), b.y() * a.x(),
+            b.y() * a.y(), b.y(), a.x(), a.y(), 1;
     }
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
     const Eigen::Matrix<double, 9, 1> f = svd.matrixV().col(8);
@@ -72,7 +74,8 @@ Eigen::Matrix3d fundamentalEightPoint(const std::vector<Eigen::Vector2d>& p1,
 }
 
 double scoreHomography(const Eigen::Matrix3d& H21, const std::vector<Eigen::Vector2d>& p1,
-                       const std::vector<Eigen::Vector2d>& p2, double sigma, std::vector<char>& inliers) {
+                       const std::vector<Eigen::Vector2d>& p2, double sigma,
+                       std::vector<char>& inliers) {
     const Eigen::Matrix3d H12 = H21.inverse();
     const double invSigma2 = 1.0 / (sigma * sigma);
     inliers.assign(p1.size(), 0);
@@ -85,15 +88,22 @@ double scoreHomography(const Eigen::Matrix3d& H21, const std::vector<Eigen::Vect
         const double chi2in2 = (x1in2.hnormalized() - p2[i]).squaredNorm() * invSigma2;
         const double chi2in1 = (x2in1.hnormalized() - p1[i]).squaredNorm() * invSigma2;
         // NaN (point mapped to infinity) fails the comparison and counts as outlier.
-        if (chi2in1 <= kChi2TwoDof) score += kChi2TwoDof - chi2in1; else in = false;
-        if (chi2in2 <= kChi2TwoDof) score += kChi2TwoDof - chi2in2; else in = false;
+        if (chi2in1 <= kChi2TwoDof)
+            score += kChi2TwoDof - chi2in1;
+        else
+            in = false;
+        if (chi2in2 <= kChi2TwoDof)
+            score += kChi2TwoDof - chi2in2;
+        else
+            in = false;
         inliers[i] = in ? 1 : 0;
     }
     return score;
 }
 
 double scoreFundamental(const Eigen::Matrix3d& F21, const std::vector<Eigen::Vector2d>& p1,
-                        const std::vector<Eigen::Vector2d>& p2, double sigma, std::vector<char>& inliers) {
+                        const std::vector<Eigen::Vector2d>& p2, double sigma,
+                        std::vector<char>& inliers) {
     const double invSigma2 = 1.0 / (sigma * sigma);
     inliers.assign(p1.size(), 0);
     double score = 0.0;
@@ -110,8 +120,14 @@ double scoreFundamental(const Eigen::Matrix3d& F21, const std::vector<Eigen::Vec
         // Gate with the 1-dof quantile but score with the 2-dof one, so an F
         // inlier earns as much as an H inlier with the same residual and the
         // two scores compare (Mur-Artal et al. 2015, eq. 1).
-        if (chi2in2 <= kChi2OneDof) score += kChi2TwoDof - chi2in2; else in = false;
-        if (chi2in1 <= kChi2OneDof) score += kChi2TwoDof - chi2in1; else in = false;
+        if (chi2in2 <= kChi2OneDof)
+            score += kChi2TwoDof - chi2in2;
+        else
+            in = false;
+        if (chi2in1 <= kChi2OneDof)
+            score += kChi2TwoDof - chi2in1;
+        else
+            in = false;
         inliers[i] = in ? 1 : 0;
     }
     return score;
@@ -129,7 +145,8 @@ ModelFit findModel(const std::vector<Eigen::Vector2d>& p1, const std::vector<Eig
     const std::vector<Eigen::Vector2d> n1 = normalisePoints(p1, T1);
     const std::vector<Eigen::Vector2d> n2 = normalisePoints(p2, T2);
     // H21 = T2^-1 Hn T1 ; F21 = T2^T Fn T1.
-    const Eigen::Matrix3d left = inverseTransposeDenormalise ? T2.transpose() : Eigen::Matrix3d(T2.inverse());
+    const Eigen::Matrix3d left =
+        inverseTransposeDenormalise ? T2.transpose() : Eigen::Matrix3d(T2.inverse());
     ModelFit best;
     best.inliers.assign(p1.size(), 0);
     std::vector<char> inliers;
@@ -164,12 +181,14 @@ ModelFit findModel(const std::vector<Eigen::Vector2d>& p1, const std::vector<Eig
 
 }  // namespace
 
-ModelFit findHomography(const std::vector<Eigen::Vector2d>& p1, const std::vector<Eigen::Vector2d>& p2,
-                        const std::vector<MinimalSet>& sets, double sigma) {
+ModelFit findHomography(const std::vector<Eigen::Vector2d>& p1,
+                        const std::vector<Eigen::Vector2d>& p2, const std::vector<MinimalSet>& sets,
+                        double sigma) {
     return findModel(p1, p2, sets, homographyDlt, scoreHomography, false, sigma);
 }
 
-ModelFit findFundamental(const std::vector<Eigen::Vector2d>& p1, const std::vector<Eigen::Vector2d>& p2,
+ModelFit findFundamental(const std::vector<Eigen::Vector2d>& p1,
+                         const std::vector<Eigen::Vector2d>& p2,
                          const std::vector<MinimalSet>& sets, double sigma) {
     return findModel(p1, p2, sets, fundamentalEightPoint, scoreFundamental, true, sigma);
 }

@@ -31,7 +31,8 @@ double rayError2(const Eigen::Vector3d& Xc, const Eigen::Vector2d& uv, const Eig
 
 }  // namespace
 
-std::vector<MotionHypothesis> decomposeHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& K) {
+std::vector<MotionHypothesis> decomposeHomography(const Eigen::Matrix3d& H21,
+                                                  const Eigen::Matrix3d& K) {
     const Eigen::Matrix3d A = K.inverse() * H21 * K;
     Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Eigen::Matrix3d U = svd.matrixU();

@@ -16,7 +16,8 @@ struct MotionHypothesis {
 // Faugeras-Lustman SVD decomposition of A = K^-1 H21 K: eight (R, t)
 // hypotheses, or none when two singular values coincide (pure rotation or
 // a degenerate H), in which case the motion is not recoverable from H.
-std::vector<MotionHypothesis> decomposeHomography(const Eigen::Matrix3d& H21, const Eigen::Matrix3d& K);
+std::vector<MotionHypothesis> decomposeHomography(const Eigen::Matrix3d& H21,
+                                                  const Eigen::Matrix3d& K);
 
 // The four (R, +-t) solutions of E21 = [t]x R.
 std::vector<MotionHypothesis> decomposeEssential(const Eigen::Matrix3d& E21);

@@ -47,14 +47,17 @@ BAScene makeScene(uint64_t seed, int nPoses, int nPoints, double outlierRatio) {
         xi.head<3>() *= 0.01;  // ~0.6 degrees
         xi.tail<3>() *= 0.05;  // 5 cm
         const bool fixed = i < 2;
-        s.poses.push_back({fixed ? s.truePoses[static_cast<size_t>(i)] : SE3::exp(xi) * s.truePoses[static_cast<size_t>(i)], fixed});
+        s.poses.push_back({fixed ? s.truePoses[static_cast<size_t>(i)]
+                                 : SE3::exp(xi) * s.truePoses[static_cast<size_t>(i)],
+                           fixed});
     }
     for (const auto& X : s.truePoints)
         s.points.push_back({X + 0.15 * Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), false});
 
     for (int j = 0; j < nPoints; ++j) {
         for (int i = 0; i < nPoses; ++i) {
-            const Eigen::Vector3d Xc = s.truePoses[static_cast<size_t>(i)] * s.truePoints[static_cast<size_t>(j)];
+            const Eigen::Vector3d Xc =
+                s.truePoses[static_cast<size_t>(i)] * s.truePoints[static_cast<size_t>(j)];
             if (Xc.z() <= 0) continue;
             Eigen::Vector2d uv = test::project(K, Xc);
             if (!test::inImage(uv)) continue;
@@ -71,13 +74,15 @@ BAScene makeScene(uint64_t seed, int nPoses, int nPoints, double outlierRatio) {
     return s;
 }
 
-double inlierChi2(const BAScene& s, const std::vector<BAPose>& poses, const std::vector<BAPoint>& points) {
+double inlierChi2(const BAScene& s, const std::vector<BAPose>& poses,
+                  const std::vector<BAPoint>& points) {
     const Eigen::Matrix3d K = test::intrinsics();
     double sum = 0;
     for (size_t k = 0; k < s.obs.size(); ++k) {
         if (s.injected[k]) continue;
         const auto& o = s.obs[k];
-        const Eigen::Vector3d Xc = poses[static_cast<size_t>(o.pose)].Tcw * points[static_cast<size_t>(o.point)].Xw;
+        const Eigen::Vector3d Xc =
+            poses[static_cast<size_t>(o.pose)].Tcw * points[static_cast<size_t>(o.point)].Xw;
         sum += (test::project(K, Xc) - o.uv).squaredNorm() * o.invSigma2;
     }
     return sum;
@@ -88,7 +93,8 @@ TEST(BundleAdjuster, ConvergesAndFlagsOutliers) {
     ASSERT_GT(s.obs.size(), 12000u);
     ASSERT_LT(s.obs.size(), 18000u);
     double pointErrBefore = 0;
-    for (size_t j = 0; j < s.points.size(); ++j) pointErrBefore += (s.points[j].Xw - s.truePoints[j]).norm();
+    for (size_t j = 0; j < s.points.size(); ++j)
+        pointErrBefore += (s.points[j].Xw - s.truePoints[j]).norm();
     const double chi2Before = inlierChi2(s, s.poses, s.points);
     const BAResult r = bundleAdjust(s.poses, s.points, s.obs, test::intrinsics(), BAOptions{});
     EXPECT_FALSE(r.aborted);
@@ -99,13 +105,16 @@ TEST(BundleAdjuster, ConvergesAndFlagsOutliers) {
     EXPECT_LT(chi2After / static_cast<double>(s.obs.size()), 2.5);
 
     for (size_t i = 0; i < s.poses.size(); ++i) {
-        EXPECT_LT(test::rotationErrorDeg(s.poses[i].Tcw.rotationMatrix(), s.truePoses[i].rotationMatrix()), 0.05)
+        EXPECT_LT(test::rotationErrorDeg(s.poses[i].Tcw.rotationMatrix(),
+                                         s.truePoses[i].rotationMatrix()),
+                  0.05)
             << "pose " << i;
         EXPECT_LT((s.poses[i].Tcw.centre() - s.truePoses[i].centre()).norm(), 0.01) << "pose " << i;
     }
     EXPECT_EQ(s.poses[0].Tcw.translation(), s.truePoses[0].translation());  // fixed stays put
     double pointErr = 0;
-    for (size_t j = 0; j < s.points.size(); ++j) pointErr += (s.points[j].Xw - s.truePoints[j]).norm();
+    for (size_t j = 0; j < s.points.size(); ++j)
+        pointErr += (s.points[j].Xw - s.truePoints[j]).norm();
     // Far points keep a depth error of about z^2 / (f b) * sigma ~ 5 cm: the
     // noise floor, not a convergence failure.
     EXPECT_LT(pointErr, 0.5 * pointErrBefore);
@@ -127,10 +136,15 @@ TEST(BundleAdjuster, DeterministicBitForBit) {
     EXPECT_EQ(ra.outlierObservation, rb.outlierObservation);
     EXPECT_EQ(ra.finalCost, rb.finalCost);
     for (size_t i = 0; i < a.poses.size(); ++i) {
-        EXPECT_EQ(std::memcmp(a.poses[i].Tcw.translation().data(), b.poses[i].Tcw.translation().data(), 24), 0);
-        EXPECT_EQ(std::memcmp(a.poses[i].Tcw.rotation().coeffs().data(), b.poses[i].Tcw.rotation().coeffs().data(), 32), 0);
+        EXPECT_EQ(std::memcmp(a.poses[i].Tcw.translation().data(),
+                              b.poses[i].Tcw.translation().data(), 24),
+                  0);
+        EXPECT_EQ(std::memcmp(a.poses[i].Tcw.rotation().coeffs().data(),
+                              b.poses[i].Tcw.rotation().coeffs().data(), 32),
+                  0);
     }
-    for (size_t j = 0; j < a.points.size(); ++j) EXPECT_EQ(std::memcmp(a.points[j].Xw.data(), b.points[j].Xw.data(), 24), 0);
+    for (size_t j = 0; j < a.points.size(); ++j)
+        EXPECT_EQ(std::memcmp(a.points[j].Xw.data(), b.points[j].Xw.data(), 24), 0);
 }
 
 TEST(BundleAdjuster, CancelStopsWithoutTouchingTheMap) {
@@ -141,7 +155,8 @@ TEST(BundleAdjuster, CancelStopsWithoutTouchingTheMap) {
     options.cancel = &cancel;
     const BAResult r = bundleAdjust(s.poses, s.points, s.obs, test::intrinsics(), options);
     EXPECT_TRUE(r.aborted);
-    for (size_t i = 0; i < s.poses.size(); ++i) EXPECT_EQ(s.poses[i].Tcw.translation(), before[i].Tcw.translation());
+    for (size_t i = 0; i < s.poses.size(); ++i)
+        EXPECT_EQ(s.poses[i].Tcw.translation(), before[i].Tcw.translation());
     // Not raised: the same flag pointer runs to completion.
     cancel = false;
     const BAResult full = bundleAdjust(s.poses, s.points, s.obs, test::intrinsics(), options);
@@ -157,7 +172,8 @@ TEST(BundleAdjuster, FixedPointsStayAndBadIndexThrows) {
     EXPECT_EQ(s.points[5].Xw, p5);
     std::vector<BAObservation> bad = s.obs;
     bad[3].point = 100000;
-    EXPECT_THROW(bundleAdjust(s.poses, s.points, bad, test::intrinsics(), BAOptions{}), std::invalid_argument);
+    EXPECT_THROW(bundleAdjust(s.poses, s.points, bad, test::intrinsics(), BAOptions{}),
+                 std::invalid_argument);
 }
 
 TEST(BundleAdjuster, TimingPrintout) {
@@ -167,10 +183,11 @@ TEST(BundleAdjuster, TimingPrintout) {
     const double c0 = test::threadCpuMs();
     const BAResult r = bundleAdjust(s.poses, s.points, s.obs, test::intrinsics(), BAOptions{});
     const double cpu = test::threadCpuMs() - c0;
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "[timing] bundleAdjust, " << s.poses.size() << " keyframes, " << s.points.size() << " points, "
-              << s.obs.size() << " observations: " << ms << " ms wall, " << cpu << " ms thread CPU ("
-              << r.iterations << " iterations)\n";
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "[timing] bundleAdjust, " << s.poses.size() << " keyframes, " << s.points.size()
+              << " points, " << s.obs.size() << " observations: " << ms << " ms wall, " << cpu
+              << " ms thread CPU (" << r.iterations << " iterations)\n";
     kpn::log::setLevel(kpn::log::Level::Info);
     SUCCEED();
 }

@@ -14,8 +14,9 @@ using detail::PinholeK;
 
 // Numerical d r(Plus(x, delta)) / d delta at 0 against J_ambient * PlusJacobian.
 template <int Ambient>
-void checkJacobian(const ceres::CostFunction& cost, const ceres::Manifold& manifold, std::array<double, Ambient> x,
-                   std::vector<double*> others, int block, double tol) {
+void checkJacobian(const ceres::CostFunction& cost, const ceres::Manifold& manifold,
+                   std::array<double, Ambient> x, std::vector<double*> others, int block,
+                   double tol) {
     std::vector<double*> params = others;
     params.insert(params.begin() + block, x.data());
     const int tangent = manifold.TangentSize();
@@ -29,7 +30,8 @@ void checkJacobian(const ceres::CostFunction& cost, const ceres::Manifold& manif
         double analytic[2] = {0, 0};
         for (int a = 0; a < Ambient; ++a) {
             for (int row = 0; row < 2; ++row)
-                analytic[row] += Jamb[static_cast<size_t>(row * Ambient + a)] * plusJ[static_cast<size_t>(a * tangent + k)];
+                analytic[row] += Jamb[static_cast<size_t>(row * Ambient + a)] *
+                                 plusJ[static_cast<size_t>(a * tangent + k)];
         }
         const double h = 1e-6;
         std::vector<double> delta(static_cast<size_t>(tangent), 0.0);
@@ -45,7 +47,8 @@ void checkJacobian(const ceres::CostFunction& cost, const ceres::Manifold& manif
         cost.Evaluate(params.data(), rm, nullptr);
         params[static_cast<size_t>(block)] = x.data();
         for (int row = 0; row < 2; ++row)
-            EXPECT_NEAR(analytic[row], (rp[row] - rm[row]) / (2 * h), tol) << "tangent " << k << " row " << row;
+            EXPECT_NEAR(analytic[row], (rp[row] - rm[row]) / (2 * h), tol)
+                << "tangent " << k << " row " << row;
     }
 }
 
@@ -59,7 +62,8 @@ TEST(LieManifolds, SE3PlusMinusRoundTrip) {
     m.Minus(y.data(), x.data(), d);
     for (int i = 0; i < 6; ++i) EXPECT_NEAR(d[i], delta[i], 1e-12);
     m.Plus(x.data(), d, back.data());
-    for (int i = 0; i < 7; ++i) EXPECT_NEAR(back[static_cast<size_t>(i)], y[static_cast<size_t>(i)], 1e-12);
+    for (int i = 0; i < 7; ++i)
+        EXPECT_NEAR(back[static_cast<size_t>(i)], y[static_cast<size_t>(i)], 1e-12);
 }
 
 TEST(LieManifolds, Sim3PlusMinusRoundTripAndFixedScale) {
@@ -111,7 +115,8 @@ TEST(LieManifolds, ReprojectionJacobiansMatchNumerical) {
         double* pm[2] = {pose.data(), Xm.data()};
         baCost.Evaluate(pp, rp, nullptr);
         baCost.Evaluate(pm, rm, nullptr);
-        for (int row = 0; row < 2; ++row) EXPECT_NEAR(Jpoint[row * 3 + c], (rp[row] - rm[row]) / (2 * h), 1e-5);
+        for (int row = 0; row < 2; ++row)
+            EXPECT_NEAR(Jpoint[row * 3 + c], (rp[row] - rm[row]) / (2 * h), 1e-5);
     }
 
     std::array<double, 8> sim{};
@@ -129,7 +134,8 @@ TEST(LieManifolds, ReprojectionJacobiansMatchNumerical) {
 TEST(LieManifolds, InactiveCostIsZero) {
     const char inactive = 0;
     const PinholeK k(test::intrinsics());
-    detail::PoseReprojectionCost cost(Eigen::Vector3d(0, 0, 3), Eigen::Vector2d(10, 10), 1.0, k, &inactive);
+    detail::PoseReprojectionCost cost(Eigen::Vector3d(0, 0, 3), Eigen::Vector2d(10, 10), 1.0, k,
+                                      &inactive);
     std::array<double, 7> pose{0, 0, 0, 1, 0, 0, 0};
     double r[2] = {1, 1}, J[14];
     std::fill(J, J + 14, 1.0);

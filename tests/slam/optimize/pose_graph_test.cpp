@@ -9,7 +9,9 @@
 namespace slam {
 namespace {
 
-Eigen::Vector3d centreOf(const Sim3& Scw) { return Scw.inverse().translation(); }
+Eigen::Vector3d centreOf(const Sim3& Scw) {
+    return Scw.inverse().translation();
+}
 
 struct Loop {
     std::vector<Sim3> truth;
@@ -32,17 +34,21 @@ Loop makeLoop(uint64_t seed, int n) {
                       Eigen::Vector3d(5 * std::cos(a), 0.1 * std::sin(3 * a), 5 * std::sin(a)));
         L.truth.push_back(Sim3(Twc.inverse()));
     }
-    auto relative = [&](int i, int j) { return L.truth[static_cast<size_t>(j)] * L.truth[static_cast<size_t>(i)].inverse(); };
+    auto relative = [&](int i, int j) {
+        return L.truth[static_cast<size_t>(j)] * L.truth[static_cast<size_t>(i)].inverse();
+    };
     auto noisy = [&](const Sim3& S, double sigma) {
         const Eigen::Vector3d w(noise(rng), noise(rng), noise(rng));
         const Eigen::Vector3d t(noise(rng), noise(rng), noise(rng));
-        return Sim3(Eigen::Quaterniond(Eigen::AngleAxisd(sigma * w.norm(), w.normalized())) * S.rotation(),
-                    S.translation() + sigma * t, S.scale() * std::exp(sigma * noise(rng)));
+        return Sim3(
+            Eigen::Quaterniond(Eigen::AngleAxisd(sigma * w.norm(), w.normalized())) * S.rotation(),
+            S.translation() + sigma * t, S.scale() * std::exp(sigma * noise(rng)));
     };
 
     L.nodes.push_back({L.truth[0], true});
-    const Sim3 drift(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * M_PI / 180, Eigen::Vector3d::UnitY())),
-                     Eigen::Vector3d::Zero(), 1.02);
+    const Sim3 drift(
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * M_PI / 180, Eigen::Vector3d::UnitY())),
+        Eigen::Vector3d::Zero(), 1.02);
     for (int i = 1; i < n; ++i) {
         const Sim3 odo = noisy(relative(i - 1, i), 1e-3);
         L.edges.push_back({i - 1, i, odo, 1.0});
@@ -99,7 +105,9 @@ TEST(PoseGraph, DeterministicAndValidated) {
     optimizePoseGraph(a.nodes, a.edges, 10);
     optimizePoseGraph(b.nodes, b.edges, 10);
     for (size_t i = 0; i < a.nodes.size(); ++i) {
-        EXPECT_EQ(std::memcmp(a.nodes[i].Scw.translation().data(), b.nodes[i].Scw.translation().data(), 24), 0);
+        EXPECT_EQ(std::memcmp(a.nodes[i].Scw.translation().data(),
+                              b.nodes[i].Scw.translation().data(), 24),
+                  0);
         EXPECT_EQ(a.nodes[i].Scw.scale(), b.nodes[i].Scw.scale());
     }
     std::vector<PoseGraphEdge> bad = a.edges;

@@ -29,7 +29,8 @@ PoseScene makeScene(uint64_t seed, int n, double outlierRatio) {
         // Pyramid levels 0..3 with scale factor 1.2: sigma2 = 1.44^level.
         const int level = static_cast<int>(unit(rng) * 4);
         const double sigma2 = std::pow(1.44, level);
-        Eigen::Vector2d uv = test::project(K, Xc) + std::sqrt(sigma2) * Eigen::Vector2d(noise(rng), noise(rng));
+        Eigen::Vector2d uv =
+            test::project(K, Xc) + std::sqrt(sigma2) * Eigen::Vector2d(noise(rng), noise(rng));
         const bool out = unit(rng) < outlierRatio;
         if (out) {
             const double a = angle(rng);
@@ -91,7 +92,9 @@ TEST(PoseOptimizer, DeterministicBitForBit) {
     std::vector<char> oa, ob;
     optimizePose(a, s.obs, test::intrinsics(), oa);
     optimizePose(b, s.obs, test::intrinsics(), ob);
-    EXPECT_EQ(std::memcmp(a.rotation().coeffs().data(), b.rotation().coeffs().data(), 4 * sizeof(double)), 0);
+    EXPECT_EQ(
+        std::memcmp(a.rotation().coeffs().data(), b.rotation().coeffs().data(), 4 * sizeof(double)),
+        0);
     EXPECT_EQ(std::memcmp(a.translation().data(), b.translation().data(), 3 * sizeof(double)), 0);
     EXPECT_EQ(oa, ob);
 }
@@ -106,7 +109,9 @@ TEST(PoseOptimizer, TimingPrintout) {
         std::vector<char> outlier;
         optimizePose(T, s.obs, test::intrinsics(), outlier);
     }
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / kRuns;
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+        kRuns;
     const double cpu = (test::threadCpuMs() - c0) / kRuns;
     std::cout << "[timing] optimizePose, 300 observations: " << ms << " ms wall, " << cpu
               << " ms thread CPU per call\n";

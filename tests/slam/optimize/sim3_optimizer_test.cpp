@@ -9,11 +9,12 @@
 namespace slam {
 namespace {
 
-const Sim3 kS12(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
+const Sim3 kS12(Eigen::Quaterniond(Eigen::AngleAxisd(0.3,
+                                                     Eigen::Vector3d(0.2, 1, 0.1).normalized())),
                 Eigen::Vector3d(0.5, -0.1, 0.3), 1.6);
 
-std::vector<Sim3Correspondence> makeMatches(uint64_t seed, int n, double outlierRatio, const Sim3& S12,
-                                            std::vector<char>& outlier) {
+std::vector<Sim3Correspondence> makeMatches(uint64_t seed, int n, double outlierRatio,
+                                            const Sim3& S12, std::vector<char>& outlier) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> noise(0, 1);
     std::uniform_real_distribution<double> unit(0, 1), angle(0, 2 * M_PI);
@@ -39,7 +40,8 @@ std::vector<Sim3Correspondence> makeMatches(uint64_t seed, int n, double outlier
 }
 
 Sim3 perturbed(const Sim3& S) {
-    return Sim3(Eigen::Quaterniond(Eigen::AngleAxisd(0.02, Eigen::Vector3d(1, 0, 1).normalized())) * S.rotation(),
+    return Sim3(Eigen::Quaterniond(Eigen::AngleAxisd(0.02, Eigen::Vector3d(1, 0, 1).normalized())) *
+                    S.rotation(),
                 S.translation() + Eigen::Vector3d(0.05, -0.03, 0.04), S.scale() * 1.05);
 }
 
@@ -50,7 +52,9 @@ TEST(Sim3Optimizer, RefinesPerturbedSimilarityAndFlagsOutliers) {
     std::vector<char> outlier;
     const int nIn = optimizeSim3(S, m, test::intrinsics(), test::intrinsics(), outlier);
     EXPECT_NEAR(S.scale(), kS12.scale(), 0.005);
-    EXPECT_LT(test::rotationErrorDeg(S.rotation().toRotationMatrix(), kS12.rotation().toRotationMatrix()), 0.05);
+    EXPECT_LT(
+        test::rotationErrorDeg(S.rotation().toRotationMatrix(), kS12.rotation().toRotationMatrix()),
+        0.05);
     EXPECT_LT((S.translation() - kS12.translation()).norm(), 0.01);
     int caught = 0, falseAlarm = 0, nInjected = 0;
     for (size_t i = 0; i < m.size(); ++i) {
@@ -70,7 +74,8 @@ TEST(Sim3Optimizer, FixedScaleKeepsScale) {
     std::vector<char> outlier;
     Sim3OptimizeOptions o;
     o.fixScale = true;
-    EXPECT_GE(optimizeSim3(S, m, test::intrinsics(), test::intrinsics(), outlier, o), 0.85 * static_cast<double>(m.size()));
+    EXPECT_GE(optimizeSim3(S, m, test::intrinsics(), test::intrinsics(), outlier, o),
+              0.85 * static_cast<double>(m.size()));
     EXPECT_EQ(S.scale(), 1.0);
     EXPECT_LT((S.translation() - rigid.translation()).norm(), 0.01);
 }

@@ -39,7 +39,8 @@ TEST(Epipolar, DistanceIsPerpendicularPixels) {
 TEST(Epipolar, EpipoleIsTheOtherCentre) {
     const Eigen::Matrix3d K = test::intrinsics();
     const SE3 T1w;
-    const SE3 T2w(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 2));  // camera 2 behind camera 1
+    const SE3 T2w(Eigen::Matrix3d::Identity(),
+                  Eigen::Vector3d(0, 0, 2));  // camera 2 behind camera 1
     Eigen::Vector2d e;
     ASSERT_TRUE(epipoleInView2(T1w, T2w, K, e));
     EXPECT_NEAR((e - Eigen::Vector2d(320, 240)).norm(), 0.0, 1e-9);

@@ -29,8 +29,9 @@ PnpScene makeScene(uint64_t seed, int n, double outlierRatio, double noisePx) {
         s.world.push_back(Twc * Xc);
         const bool out = unit(rng) < outlierRatio;
         s.outlier.push_back(out ? 1 : 0);
-        s.px.push_back(out ? Eigen::Vector2d(u(rng), v(rng))
-                           : Eigen::Vector2d(test::project(K, Xc) + Eigen::Vector2d(noise(rng), noise(rng))));
+        s.px.push_back(
+            out ? Eigen::Vector2d(u(rng), v(rng))
+                : Eigen::Vector2d(test::project(K, Xc) + Eigen::Vector2d(noise(rng), noise(rng))));
     }
     return s;
 }
@@ -54,8 +55,12 @@ TEST(Pnp, DeterministicForASeedAndCorrectForOthers) {
     const auto a = solvePnpRansac(s.world, s.px, test::intrinsics(), 4.0, 200, 0.99, 5);
     const auto b = solvePnpRansac(s.world, s.px, test::intrinsics(), 4.0, 200, 0.99, 5);
     ASSERT_TRUE(a && b);
-    EXPECT_EQ(std::memcmp(a->Tcw.rotation().coeffs().data(), b->Tcw.rotation().coeffs().data(), 4 * sizeof(double)), 0);
-    EXPECT_EQ(std::memcmp(a->Tcw.translation().data(), b->Tcw.translation().data(), 3 * sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(a->Tcw.rotation().coeffs().data(), b->Tcw.rotation().coeffs().data(),
+                          4 * sizeof(double)),
+              0);
+    EXPECT_EQ(
+        std::memcmp(a->Tcw.translation().data(), b->Tcw.translation().data(), 3 * sizeof(double)),
+        0);
     EXPECT_EQ(a->inliers, b->inliers);
     for (uint64_t seed = 100; seed < 105; ++seed) {
         const auto c = solvePnpRansac(s.world, s.px, test::intrinsics(), 4.0, 200, 0.99, seed);

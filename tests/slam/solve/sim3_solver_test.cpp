@@ -13,7 +13,8 @@ const Sim3 kS12(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 
                 Eigen::Vector3d(0.3, -0.2, 0.5), 1.8);
 
 double sim3Error(const Sim3& a, const Sim3& b) {
-    return test::rotationErrorDeg(a.rotation().toRotationMatrix(), b.rotation().toRotationMatrix()) +
+    return test::rotationErrorDeg(a.rotation().toRotationMatrix(),
+                                  b.rotation().toRotationMatrix()) +
            (a.translation() - b.translation()).norm() + std::abs(std::log(a.scale() / b.scale()));
 }
 
@@ -27,7 +28,9 @@ TEST(Sim3ClosedForm, RecoversScaleRotationTranslation) {
     const auto S = alignSim3(P1, P2, false);
     ASSERT_TRUE(S);
     EXPECT_NEAR(S->scale(), 1.8, 1e-10);
-    EXPECT_LT(test::rotationErrorDeg(S->rotation().toRotationMatrix(), kS12.rotation().toRotationMatrix()), 1e-8);
+    EXPECT_LT(test::rotationErrorDeg(S->rotation().toRotationMatrix(),
+                                     kS12.rotation().toRotationMatrix()),
+              1e-8);
     EXPECT_LT((S->translation() - kS12.translation()).norm(), 1e-10);
 
     // Three points are enough.
@@ -60,7 +63,8 @@ TEST(Sim3ClosedForm, RejectsCollinearAndTooFew) {
     EXPECT_FALSE(alignSim3({{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}, {{0, 0, 1}, {1, 0, 1}}, false));
 }
 
-std::vector<Sim3Correspondence> makeMatches(uint64_t seed, int n, double outlierRatio, std::vector<char>& outlier) {
+std::vector<Sim3Correspondence> makeMatches(uint64_t seed, int n, double outlierRatio,
+                                            std::vector<char>& outlier) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> noise(0, 0.7);
     std::uniform_real_distribution<double> unit(0, 1);
@@ -94,7 +98,9 @@ TEST(Sim3Ransac, FindsSimilarityAmongOutliers) {
     const auto r = solveSim3Ransac(m, test::intrinsics(), test::intrinsics(), p);
     ASSERT_TRUE(r);
     EXPECT_NEAR(r->S12.scale(), 1.8, 0.02);
-    EXPECT_LT(test::rotationErrorDeg(r->S12.rotation().toRotationMatrix(), kS12.rotation().toRotationMatrix()), 0.5);
+    EXPECT_LT(test::rotationErrorDeg(r->S12.rotation().toRotationMatrix(),
+                                     kS12.rotation().toRotationMatrix()),
+              0.5);
     int trueIn = 0, falseIn = 0;
     for (size_t i = 0; i < m.size(); ++i)
         if (r->inliers[i]) (outlier[i] ? falseIn : trueIn)++;
@@ -116,7 +122,9 @@ TEST(Sim3Ransac, IncrementalIterationAndDeterminism) {
     }
     const auto rb = solveSim3Ransac(m, test::intrinsics(), test::intrinsics(), p);
     ASSERT_TRUE(ra && rb);
-    EXPECT_EQ(std::memcmp(ra->S12.translation().data(), rb->S12.translation().data(), 3 * sizeof(double)), 0);
+    EXPECT_EQ(
+        std::memcmp(ra->S12.translation().data(), rb->S12.translation().data(), 3 * sizeof(double)),
+        0);
     EXPECT_EQ(ra->S12.scale(), rb->S12.scale());
     EXPECT_EQ(ra->inliers, rb->inliers);
 }

@@ -31,7 +31,8 @@ inline bool inImage(const Eigen::Vector2d& uv) {
 
 // Points seen by the identity camera: pixel uniform over the image, depth in
 // [zmin, zmax].
-inline std::vector<Eigen::Vector3d> pointsInView(std::mt19937_64& rng, int n, double zmin, double zmax) {
+inline std::vector<Eigen::Vector3d> pointsInView(std::mt19937_64& rng, int n, double zmin,
+                                                 double zmax) {
     std::uniform_real_distribution<double> u(0, 640), v(0, 480), z(zmin, zmax);
     const Eigen::Matrix3d Kinv = intrinsics().inverse();
     std::vector<Eigen::Vector3d> pts;
@@ -67,8 +68,8 @@ struct TwoViews {
     std::vector<char> outlier;           // per frame-1 feature
 };
 
-inline TwoViews makeTwoViews(std::mt19937_64& rng, const std::vector<Eigen::Vector3d>& points, const SE3& T21,
-                             double noisePx, double outlierRatio) {
+inline TwoViews makeTwoViews(std::mt19937_64& rng, const std::vector<Eigen::Vector3d>& points,
+                             const SE3& T21, double noisePx, double outlierRatio) {
     const Eigen::Matrix3d K = intrinsics();
     std::normal_distribution<double> noise(0.0, noisePx);
     std::uniform_real_distribution<double> unit(0.0, 1.0), u(0, 640), v(0, 480);
@@ -81,8 +82,10 @@ inline TwoViews makeTwoViews(std::mt19937_64& rng, const std::vector<Eigen::Vect
         if (!inImage(a) || !inImage(b)) continue;
         const bool out = unit(rng) < outlierRatio;
         if (out) b = Eigen::Vector2d(u(rng), v(rng));
-        tv.kps1.emplace_back(static_cast<float>(a.x() + noise(rng)), static_cast<float>(a.y() + noise(rng)));
-        tv.kps2.emplace_back(static_cast<float>(b.x() + noise(rng)), static_cast<float>(b.y() + noise(rng)));
+        tv.kps1.emplace_back(static_cast<float>(a.x() + noise(rng)),
+                             static_cast<float>(a.y() + noise(rng)));
+        tv.kps2.emplace_back(static_cast<float>(b.x() + noise(rng)),
+                             static_cast<float>(b.y() + noise(rng)));
         tv.matches12.push_back(static_cast<int>(tv.kps2.size()) - 1);
         tv.truth.push_back(X);
         tv.outlier.push_back(out ? 1 : 0);

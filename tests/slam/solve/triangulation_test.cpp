@@ -39,7 +39,8 @@ TEST(Triangulation, NoisyAccuracyFollowsDepthOverBaseline) {
     int n = 0;
     for (const Eigen::Vector3d& X : test::pointsInView(rng, 300, 3, 5)) {
         const Eigen::Vector2d a = test::project(K, X) + Eigen::Vector2d(noise(rng), noise(rng));
-        const Eigen::Vector2d b = test::project(K, T2w * X) + Eigen::Vector2d(noise(rng), noise(rng));
+        const Eigen::Vector2d b =
+            test::project(K, T2w * X) + Eigen::Vector2d(noise(rng), noise(rng));
         auto Xt = triangulateLinear(P1, P2, a, b);
         ASSERT_TRUE(Xt);
         sum += (*Xt - X).norm();

@@ -8,7 +8,8 @@
 namespace slam {
 namespace {
 
-bool containsMotion(const std::vector<detail::MotionHypothesis>& hs, const SE3& T21, double tolDeg) {
+bool containsMotion(const std::vector<detail::MotionHypothesis>& hs, const SE3& T21,
+                    double tolDeg) {
     for (const auto& h : hs) {
         if (test::rotationErrorDeg(h.R21, T21.rotationMatrix()) < tolDeg &&
             test::angleDeg(h.t21, T21.translation()) < tolDeg)
@@ -22,8 +23,8 @@ TEST(TwoViewDecomposition, HomographyYieldsTheTrueMotionAmongEight) {
     const SE3 T21 = test::pose(0.1, -0.2, 0.05, Eigen::Vector3d(0.4, -0.3, 0.2));
     const Eigen::Vector3d n = Eigen::Vector3d(0.1, -0.3, 1).normalized();
     const double d = 4.0;  // plane n . X1 = d
-    const Eigen::Matrix3d H21 =
-        K * (T21.rotationMatrix() + T21.translation() * n.transpose() / d) * K.inverse() * 3.7;  // any scale
+    const Eigen::Matrix3d H21 = K * (T21.rotationMatrix() + T21.translation() * n.transpose() / d) *
+                                K.inverse() * 3.7;  // any scale
     const auto hs = detail::decomposeHomography(H21, K);
     ASSERT_EQ(hs.size(), 8u);
     EXPECT_TRUE(containsMotion(hs, T21, 1e-6));

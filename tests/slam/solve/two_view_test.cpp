@@ -38,7 +38,8 @@ TEST(TwoView, GeneralSceneUsesFundamentalAndRecoversMotion) {
     const auto points = test::pointsInView(rng, 400, 3, 12);
     const SE3 T21 = test::pose(0.02, -0.06, 0.01, Eigen::Vector3d(-0.8, 0.1, 0.1));
     const test::TwoViews tv = test::makeTwoViews(rng, points, T21, 0.5, 0.1);
-    const auto r = reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{});
+    const auto r =
+        reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{});
     ASSERT_TRUE(r);
     EXPECT_FALSE(r->usedHomography);
     EXPECT_LT(r->scoreH / (r->scoreH + r->scoreF), 0.40);
@@ -63,7 +64,8 @@ TEST(TwoView, PlanarSceneUsesHomographyAndRecoversMotion) {
     }
     const SE3 T21 = test::pose(-0.03, 0.05, 0.02, Eigen::Vector3d(-0.6, 0.05, -0.1));
     const test::TwoViews tv = test::makeTwoViews(rng, points, T21, 0.5, 0.1);
-    const auto r = reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{});
+    const auto r =
+        reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{});
     ASSERT_TRUE(r);
     EXPECT_TRUE(r->usedHomography);
     EXPECT_GT(r->scoreH / (r->scoreH + r->scoreF), 0.40);
@@ -87,7 +89,8 @@ TEST(TwoView, LowParallaxSceneSelectsHomography) {
     EXPECT_TRUE(choice->usedHomography);
     EXPECT_GT(choice->inliersH, 300);
     // ... and the reconstruction refuses the tiny parallax.
-    EXPECT_FALSE(reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{}));
+    EXPECT_FALSE(
+        reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{}));
 }
 
 TEST(TwoView, PureRotationFails) {
@@ -99,7 +102,8 @@ TEST(TwoView, PureRotationFails) {
         const auto choice = selectTwoViewModel(tv.kps1, tv.kps2, tv.matches12, TwoViewParams{});
         ASSERT_TRUE(choice);
         EXPECT_TRUE(choice->usedHomography);
-        EXPECT_FALSE(reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{}))
+        EXPECT_FALSE(
+            reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{}))
             << "seed " << seed;
     }
 }
@@ -109,11 +113,13 @@ TEST(TwoView, TooFewMatchesOrBadInputFail) {
     const auto points = test::pointsInView(rng, 7, 3, 12);
     const SE3 T21 = test::pose(0.0, -0.06, 0.0, Eigen::Vector3d(-0.8, 0.1, 0.1));
     test::TwoViews tv = test::makeTwoViews(rng, points, T21, 0.5, 0.0);
-    EXPECT_FALSE(reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{}));
+    EXPECT_FALSE(
+        reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{}));
     // Enough matches but fewer than minTriangulated can ever give.
     const auto more = test::pointsInView(rng, 40, 3, 12);
     tv = test::makeTwoViews(rng, more, T21, 0.5, 0.0);
-    EXPECT_FALSE(reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{}));
+    EXPECT_FALSE(
+        reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{}));
     // Out-of-range match indices are ignored, not dereferenced.
     std::vector<int> bad(tv.matches12.size(), 100000);
     EXPECT_FALSE(reconstructTwoView(tv.kps1, tv.kps2, bad, test::intrinsics(), TwoViewParams{}));
@@ -129,10 +135,16 @@ TEST(TwoView, DeterministicBitForBit) {
     const auto a = reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), params);
     const auto b = reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), params);
     ASSERT_TRUE(a && b);
-    EXPECT_EQ(std::memcmp(a->T21.rotation().coeffs().data(), b->T21.rotation().coeffs().data(), 4 * sizeof(double)), 0);
-    EXPECT_EQ(std::memcmp(a->T21.translation().data(), b->T21.translation().data(), 3 * sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(a->T21.rotation().coeffs().data(), b->T21.rotation().coeffs().data(),
+                          4 * sizeof(double)),
+              0);
+    EXPECT_EQ(
+        std::memcmp(a->T21.translation().data(), b->T21.translation().data(), 3 * sizeof(double)),
+        0);
     ASSERT_EQ(a->points.size(), b->points.size());
-    EXPECT_EQ(std::memcmp(a->points.data(), b->points.data(), a->points.size() * sizeof(Eigen::Vector3d)), 0);
+    EXPECT_EQ(
+        std::memcmp(a->points.data(), b->points.data(), a->points.size() * sizeof(Eigen::Vector3d)),
+        0);
     EXPECT_EQ(a->triangulated, b->triangulated);
     EXPECT_EQ(a->scoreH, b->scoreH);
     EXPECT_EQ(a->scoreF, b->scoreF);

@@ -44,16 +44,17 @@ struct BAOptions {
 
 struct BAResult {
     std::vector<char> outlierObservation;  // per observation, after the final pass
-    double initialCost = 0.0;  // Ceres cost (0.5 sum rho(chi2)) at the start
-    double finalCost = 0.0;    // Ceres cost at the end of the last pass (inliers only after a refine)
-    int iterations = 0;        // over both passes
-    bool aborted = false;      // stopped by `cancel`
+    double initialCost = 0.0;              // Ceres cost (0.5 sum rho(chi2)) at the start
+    double finalCost = 0.0;  // Ceres cost at the end of the last pass (inliers only after a refine)
+    int iterations = 0;      // over both passes
+    bool aborted = false;    // stopped by `cancel`
 };
 
 // Updates the non-fixed poses and points in place. Poses and points that no
 // observation refers to are left untouched. An observation with an index out
 // of range is a programming error: std::invalid_argument naming it.
 BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
-                      const std::vector<BAObservation>& obs, const Eigen::Matrix3d& K, const BAOptions& options);
+                      const std::vector<BAObservation>& obs, const Eigen::Matrix3d& K,
+                      const BAOptions& options);
 
 }  // namespace slam

@@ -28,7 +28,8 @@ struct Sim3OptimizeOptions {
 // rest. `outlier` (resized to the matches) reports the final
 // classification. Returns the number of inliers; returns 0 and leaves S12
 // unchanged when fewer than minInliers survive the first pass.
-int optimizeSim3(Sim3& S12, const std::vector<Sim3Correspondence>& matches, const Eigen::Matrix3d& K1,
-                 const Eigen::Matrix3d& K2, std::vector<char>& outlier, const Sim3OptimizeOptions& options = {});
+int optimizeSim3(Sim3& S12, const std::vector<Sim3Correspondence>& matches,
+                 const Eigen::Matrix3d& K1, const Eigen::Matrix3d& K2, std::vector<char>& outlier,
+                 const Sim3OptimizeOptions& options = {});
 
 }  // namespace slam

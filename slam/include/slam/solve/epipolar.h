@@ -15,12 +15,14 @@ Eigen::Matrix3d fundamentalFromPoses(const SE3& T1w, const SE3& T2w, const Eigen
 
 // Squared distance (pixels^2) of x2 to the epipolar line x1^T F12 in view 2.
 // Infinite for a degenerate line (x1 at the epipole).
-double epipolarDistance2(const Eigen::Matrix3d& F12, const Eigen::Vector2d& x1, const Eigen::Vector2d& x2);
+double epipolarDistance2(const Eigen::Matrix3d& F12, const Eigen::Vector2d& x1,
+                         const Eigen::Vector2d& x2);
 
 // Epipole of camera 1 seen in view 2 (pixels), i.e. K2 * (T21 * c1) / z.
 // The caller rejects matches whose view-2 keypoint lies too close to it,
 // where the line gives no constraint. z <= 0 (centre behind view 2) is
 // reported through the return flag.
-bool epipoleInView2(const SE3& T1w, const SE3& T2w, const Eigen::Matrix3d& K2, Eigen::Vector2d& epipole);
+bool epipoleInView2(const SE3& T1w, const SE3& T2w, const Eigen::Matrix3d& K2,
+                    Eigen::Vector2d& epipole);
 
 }  // namespace slam

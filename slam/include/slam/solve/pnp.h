@@ -26,8 +26,8 @@ struct PnpResult {
 // 4 correspondences, mismatched sizes, or when no set yields at least 4
 // inliers within reprojThresholdPx.
 std::optional<PnpResult> solvePnpRansac(const std::vector<Eigen::Vector3d>& world,
-                                        const std::vector<Eigen::Vector2d>& undistPx, const Eigen::Matrix3d& K,
-                                        double reprojThresholdPx, int iterations, double confidence,
-                                        uint64_t seed);
+                                        const std::vector<Eigen::Vector2d>& undistPx,
+                                        const Eigen::Matrix3d& K, double reprojThresholdPx,
+                                        int iterations, double confidence, uint64_t seed);
 
 }  // namespace slam

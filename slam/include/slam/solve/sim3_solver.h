@@ -20,8 +20,8 @@ namespace slam {
 // S12 with P1[i] ~ S12 * P2[i] in the least-squares sense. nullopt for fewer
 // than 3 points, mismatched sizes or (nearly) collinear points, where the
 // rotation is not determined.
-std::optional<Sim3> alignSim3(const std::vector<Eigen::Vector3d>& P1, const std::vector<Eigen::Vector3d>& P2,
-                              bool fixScale);
+std::optional<Sim3> alignSim3(const std::vector<Eigen::Vector3d>& P1,
+                              const std::vector<Eigen::Vector3d>& P2, bool fixScale);
 
 // One matched map point: its coordinates in camera 1 and camera 2 (each
 // keyframe's own estimate), the observing keypoints (undistorted pixels) and
@@ -49,8 +49,8 @@ struct Sim3Estimate {
 
 class Sim3Solver {
 public:
-    Sim3Solver(std::vector<Sim3Correspondence> matches, const Eigen::Matrix3d& K1, const Eigen::Matrix3d& K2,
-               const Sim3SolverParams& params);
+    Sim3Solver(std::vector<Sim3Correspondence> matches, const Eigen::Matrix3d& K1,
+               const Eigen::Matrix3d& K2, const Sim3SolverParams& params);
 
     // Runs up to `n` more RANSAC iterations (loop closing interleaves several
     // candidates a few iterations at a time). Returns the best estimate so far

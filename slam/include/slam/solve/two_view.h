@@ -22,8 +22,8 @@
 namespace slam {
 
 struct TwoViewParams {
-    double sigma = 1.0;          // keypoint noise (pixels) for the chi-square tests
-    int iterations = 200;        // RANSAC minimal sets
+    double sigma = 1.0;    // keypoint noise (pixels) for the chi-square tests
+    int iterations = 200;  // RANSAC minimal sets
     double minParallaxDeg = 1.0;
     int minTriangulated = 50;
     uint64_t seed = 0;
@@ -49,13 +49,15 @@ struct TwoViewModelChoice {
 };
 std::optional<TwoViewModelChoice> selectTwoViewModel(const std::vector<cv::Point2f>& undistKps1,
                                                      const std::vector<cv::Point2f>& undistKps2,
-                                                     const std::vector<int>& matches12, const TwoViewParams& params);
+                                                     const std::vector<int>& matches12,
+                                                     const TwoViewParams& params);
 
 // undistKps1/2: undistorted pixel positions of the features of each frame;
 // matches12[i] is the frame-2 feature matched to frame-1 feature i, or -1.
 std::optional<TwoViewResult> reconstructTwoView(const std::vector<cv::Point2f>& undistKps1,
                                                 const std::vector<cv::Point2f>& undistKps2,
-                                                const std::vector<int>& matches12, const Eigen::Matrix3d& K,
+                                                const std::vector<int>& matches12,
+                                                const Eigen::Matrix3d& K,
                                                 const TwoViewParams& params);
 
 }  // namespace slam
