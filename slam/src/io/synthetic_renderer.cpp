@@ -33,17 +33,21 @@ SyntheticRenderer::SyntheticRenderer(const SyntheticScene& scene, const CameraIn
             rays_[2 * k] = static_cast<float>((static_cast<double>(px[k].x) - camera.cx) / camera.fx);
             rays_[2 * k + 1] = static_cast<float>((static_cast<double>(px[k].y) - camera.cy) / camera.fy);
         }
-        return;
+    } else {
+        PinholeCamera cam = PinholeCamera::create(camera).value();
+        std::vector<cv::Point2f> und;
+        // Strong barrel distortion needs more than OpenCV's default 5 iterations.
+        cv::undistortPoints(px, und, cam.K(), cam.distCoeffs(), cv::noArray(), cv::noArray(),
+                            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-9));
+        for (size_t k = 0; k < n; ++k) {
+            rays_[2 * k] = und[k].x;
+            rays_[2 * k + 1] = und[k].y;
+        }
     }
-    PinholeCamera cam = PinholeCamera::create(camera).value();
-    std::vector<cv::Point2f> und;
-    // Strong barrel distortion needs more than OpenCV's default 5 iterations.
-    cv::undistortPoints(px, und, cam.K(), cam.distCoeffs(), cv::noArray(), cv::noArray(),
-                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-9));
-    for (size_t k = 0; k < n; ++k) {
-        rays_[2 * k] = und[k].x;
-        rays_[2 * k + 1] = und[k].y;
-    }
+    double widest = 0.0;
+    for (size_t k = 0; k < n; ++k)
+        widest = std::max(widest, static_cast<double>(rays_[2 * k] * rays_[2 * k] + rays_[2 * k + 1] * rays_[2 * k + 1]));
+    halfFov_ = std::atan(std::sqrt(widest)) + 1e-3;
 }
 
 cv::Mat SyntheticRenderer::render(const SE3& Twc, float gain, float noiseSigma, uint64_t noiseSeed) const {
@@ -51,6 +55,8 @@ cv::Mat SyntheticRenderer::render(const SE3& Twc, float gain, float noiseSigma, 
     const Eigen::Matrix3d R = Twc.rotationMatrix();
     const Eigen::Vector3d o = Twc.translation();
     const float pixel = static_cast<float>(1.0 / std::min(camera_.fx, camera_.fy));
+    // Only boxes in the view cone can be hit; the others cost nothing then.
+    const uint64_t boxes = scene_.visibleBoxes(o, R.col(2), halfFov_);
     auto raysOf = [&](int v) {
         return rays_.data() + static_cast<size_t>(v) * static_cast<size_t>(w) * 2 * kRaysPerPixel;
     };
@@ -61,13 +67,15 @@ cv::Mat SyntheticRenderer::render(const SE3& Twc, float gain, float noiseSigma, 
 
     // Pass 1: the centre ray of every pixel.
     std::vector<SyntheticScene::Hit> centre(static_cast<size_t>(w) * static_cast<size_t>(h));
+    std::vector<int16_t> ids(centre.size());  // surface per pixel, compact for the edge test
     cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
         for (int v = rows.start; v < rows.end; ++v) {
             const float* ray = raysOf(v) + 8;
             SyntheticScene::Hit* out = centre.data() + static_cast<size_t>(v) * static_cast<size_t>(w);
             for (int u = 0; u < w; ++u, ray += 2 * kRaysPerPixel) {
-                const auto hit = scene_.castRay(o, R * Eigen::Vector3d(ray[0], ray[1], 1.0));
+                const auto hit = scene_.castRay(o, R * Eigen::Vector3d(ray[0], ray[1], 1.0), boxes);
                 out[u] = hit ? *hit : SyntheticScene::Hit{};
+                ids[static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u)] = static_cast<int16_t>(out[u].surface);
             }
         }
     });
@@ -87,19 +95,18 @@ cv::Mat SyntheticRenderer::render(const SE3& Twc, float gain, float noiseSigma, 
             const SyntheticScene::Hit* row = centre.data() + static_cast<size_t>(v) * static_cast<size_t>(w);
             for (int u = 0; u < w; ++u, ray += 2 * kRaysPerPixel) {
                 const int id = row[u].surface;
+                const int u0 = std::max(u - 1, 0), u1 = std::min(u + 1, w - 1);
                 bool edge = false;
-                for (int dv = -1; dv <= 1 && !edge; ++dv) {
-                    const int vv = std::clamp(v + dv, 0, h - 1);
-                    const SyntheticScene::Hit* nr = centre.data() + static_cast<size_t>(vv) * static_cast<size_t>(w);
-                    for (int du = -1; du <= 1; ++du)
-                        if (nr[std::clamp(u + du, 0, w - 1)].surface != id) edge = true;
+                for (int vv = std::max(v - 1, 0); vv <= std::min(v + 1, h - 1) && !edge; ++vv) {
+                    const int16_t* nr = ids.data() + static_cast<size_t>(vv) * static_cast<size_t>(w);
+                    for (int uu = u0; uu <= u1; ++uu) edge |= nr[uu] != id;
                 }
                 float value = 0.0f;
                 if (!edge) {
                     value = id >= 0 ? shade(row[u], ray + 8, pixel) : 0.0f;
                 } else {
                     for (int s = 0; s < 4; ++s) {
-                        const auto hit = scene_.castRay(o, R * Eigen::Vector3d(ray[2 * s], ray[2 * s + 1], 1.0));
+                        const auto hit = scene_.castRay(o, R * Eigen::Vector3d(ray[2 * s], ray[2 * s + 1], 1.0), boxes);
                         if (hit) value += 0.25f * shade(*hit, ray + 2 * s, 0.5f * pixel);
                     }
                 }

@@ -1,6 +1,7 @@
 #include "slam/io/synthetic_scene.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -33,6 +34,7 @@ inline Eigen::Vector2d faceSize(int axis, const Eigen::Vector3d& size) {
 SyntheticScene::SyntheticScene(const Eigen::Vector3d& roomSize, std::vector<SceneBox> boxes,
                                uint64_t seed, double texel)
     : room_(roomSize), boxes_(std::move(boxes)) {
+    assert(boxes_.size() <= 64 && "box masks are 64 bits");
     uint64_t surface = 0;
     auto add = [&](const Eigen::Vector2d& size) {
         textures_.push_back(std::make_unique<detail::ProceduralTexture>(detail::ProceduralTexture::paint(
@@ -75,7 +77,7 @@ SyntheticScene SyntheticScene::room(uint64_t seed) {
 }
 
 std::optional<SyntheticScene::Hit> SyntheticScene::castRay(const Eigen::Vector3d& o,
-                                                           const Eigen::Vector3d& d) const {
+                                                           const Eigen::Vector3d& d, uint64_t boxMask) const {
     constexpr double inf = std::numeric_limits<double>::infinity();
     Hit best;
     best.distance = inf;
@@ -92,6 +94,7 @@ std::optional<SyntheticScene::Hit> SyntheticScene::castRay(const Eigen::Vector3d
     }
     Eigen::Vector3d local = Eigen::Vector3d::Zero();
     for (size_t bi = 0; bi < boxes_.size(); ++bi) {
+        if (!(boxMask >> bi & 1u)) continue;
         const SceneBox& b = boxes_[bi];
         const Eigen::Vector3d r = o - b.centre;
         // Bounding sphere: skip when the ray's line passes outside it.
@@ -141,6 +144,22 @@ std::optional<SyntheticScene::Hit> SyntheticScene::castRay(const Eigen::Vector3d
 
 float SyntheticScene::shade(const Hit& hit, float footprint) const {
     return textures_[static_cast<size_t>(hit.surface)]->sample(hit.u, hit.v, footprint);
+}
+
+uint64_t SyntheticScene::visibleBoxes(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis,
+                                      double halfAngle) const {
+    uint64_t mask = 0;
+    for (size_t i = 0; i < boxes_.size(); ++i) {
+        const Eigen::Vector3d r = boxes_[i].centre - origin;
+        const double dist = r.norm(), radius = std::sqrt(cache_[i].radius2);
+        if (dist <= radius) {
+            mask |= 1ull << i;
+            continue;
+        }
+        const double angle = std::acos(std::clamp(r.dot(axis) / dist, -1.0, 1.0));
+        if (angle <= halfAngle + std::asin(radius / dist)) mask |= 1ull << i;
+    }
+    return mask;
 }
 
 bool SyntheticScene::isFree(const Eigen::Vector3d& p, double margin) const {

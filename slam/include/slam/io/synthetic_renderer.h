@@ -41,6 +41,7 @@ private:
     // Undistorted normalised (x, y) of each sample: per pixel 4 samples, then
     // the pixel centre; 10 floats per pixel, row-major.
     std::vector<float> rays_;
+    double halfFov_ = 0.0;  // widest angle of any ray from the optical axis
 };
 
 }  // namespace slam

@@ -33,8 +33,8 @@ public:
         float cosine = 1.0f;       // |cos| between the ray and the surface normal
     };
 
-    // Room of roomSize metres with the given boxes; textures of `texel`
-    // metres painted from `seed`.
+    // Room of roomSize metres with the given boxes (at most 64); textures of
+    // `texel` metres painted from `seed`.
     SyntheticScene(const Eigen::Vector3d& roomSize, std::vector<SceneBox> boxes, uint64_t seed,
                    double texel = 0.006);
     // The "room" scene: 10 x 8 x 3.5 m with seven boxes (four in the corners,
@@ -51,8 +51,13 @@ public:
     size_t surfaceCount() const { return textures_.size(); }
 
     // First surface hit by origin + s * direction, s > 0 (always some wall
-    // when the origin is inside the room and outside every box).
-    std::optional<Hit> castRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+    // when the origin is inside the room and outside every box). Only the
+    // boxes whose bit is set in boxMask are tested (see visibleBoxes()).
+    std::optional<Hit> castRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                               uint64_t boxMask = ~0ull) const;
+    // Boxes that may be seen from `origin` within `halfAngle` (rad) of the
+    // unit `axis`: a conservative cone test on their bounding spheres.
+    uint64_t visibleBoxes(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, double halfAngle) const;
     // Intensity 0..255 of a hit, filtered for a footprint in metres.
     float shade(const Hit& hit, float footprint) const;
     // Whether a point is inside the room and outside every box by `margin`.
