@@ -10,6 +10,7 @@
 #   KPNSLAM_CROSS_ARCHES   architectures to build (default "armhf aarch64")
 #   KPNSLAM_JOBS           parallel jobs (default nproc)
 #   KPNSLAM_CROSS_PACKAGE  1: also build the .deb for each architecture
+#   KPNSLAM_CROSS_CMAKE_ARGS  extra -D options for the configure step
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${KPNSLAM_JOBS:-$(nproc)}
@@ -30,12 +31,15 @@ launcher=()
 if command -v ccache >/dev/null; then
     export CCACHE_DIR=${CCACHE_DIR:-${KPNSLAM_CACHE:-/var/cache/kpnslam}/ccache}
     export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-4G}
+    # Paths relative to the clone, so a clone in another folder still hits.
+    export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
     launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 
 for arch in $arches; do
     stage "$arch sysroot" scripts/sysroot.sh "$arch" >/dev/null
-    stage "$arch configure" cmake --preset "$arch" "${launcher[@]}" >/dev/null
+    # shellcheck disable=SC2086 # KPNSLAM_CROSS_CMAKE_ARGS is a list of -D options
+    stage "$arch configure" cmake --preset "$arch" "${launcher[@]}" ${KPNSLAM_CROSS_CMAKE_ARGS:-} >/dev/null
     stage "$arch build" cmake --build --preset "$arch" -j "$jobs"
     stage "$arch ctest under qemu-user" ctest --preset "$arch" -j "$jobs"
     if [ "${KPNSLAM_CROSS_PACKAGE:-0}" = 1 ]; then
