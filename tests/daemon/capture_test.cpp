@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fake_v4l2_device.h"
+#include "libcamera_source.h"
 #include "frame_pump.h"
 #include "newest_frame_slot.h"
 #include "passthrough_backend.h"
@@ -234,6 +235,23 @@ TEST(FramePump, LiveSourceFasterThanTheBackendDropsOlderFrames) {
     EXPECT_LT(bs.latencyS, 0.2);
     // The last frame of the recording always gets through.
     EXPECT_DOUBLE_EQ(backend.processedTimestamps().back(), 100.0 + 79.0 / 200.0);
+}
+
+TEST(LibcameraSource, NoCameraOrBadFormatIsAClearError) {
+    LibcameraConfig bad;
+    bad.formats = {"RGB888"};
+    LibcameraSource b(bad);
+    auto st = b.start();
+    ASSERT_FALSE(st);
+    EXPECT_EQ(st.error().message, "libcamera: format 'RGB888' not supported (expected R8, YUV420 or NV12)");
+
+    LibcameraSource src(LibcameraConfig{});
+    auto r = src.start();
+    if (r) GTEST_SKIP() << "a camera is attached to this machine";
+    EXPECT_TRUE(r.error().message == "libcamera: no camera found" ||
+                r.error().message.rfind("libcamera: CameraManager::start failed", 0) == 0)
+        << r.error().message;
+    EXPECT_EQ(src.read(1).status, ReadStatus::EndOfStream);
 }
 
 }  // namespace

@@ -328,5 +328,55 @@ TEST(SlamdEndToEnd, RefusedSysfsWriteKeepsRunningOnTheLastGoodProfile) {
     EXPECT_EQ(waitExit(pid, 20000), 0);
 }
 
+TEST(SlamdEndToEnd, WatchdogOnlyWhileThePipelineMakesProgress) {
+    TempDir t;
+    writeAslSequence(t);
+    writeFakeSysfs(t);
+    const std::string conf = writeConfig(t);
+    NotifySocket notify(t / "notify.sock");
+    // Each frame takes 1.5 s in the backend: between two results nothing
+    // progresses although a frame is outstanding, so WATCHDOG=1 is withheld.
+    const pid_t pid = spawnSlamd({"--config", conf, "--rate", "0", "--set", "daemon.passthrough_work_ms=1500"},
+                                 {"NOTIFY_SOCKET=" + (t / "notify.sock"), "WATCHDOG_USEC=200000"}, t / "slamd.log");
+    ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    EXPECT_EQ(notify.count("WATCHDOG=1"), 0);
+    EXPECT_TRUE(notify.waitFor("WATCHDOG=1", 4000));  // the first frame came out
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(waitExit(pid, 20000), 0);
+}
+
+TEST(SlamdEndToEnd, SighupReloadsTheGovernorSettings) {
+    TempDir t;
+    writeAslSequence(t);
+    writeFakeSysfs(t);
+    const std::string conf = writeConfig(t);
+    NotifySocket notify(t / "notify.sock");
+    const pid_t pid = spawnSlamd({"--config", conf}, {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "slamd.log");
+    ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
+    const std::string sock = t / "slamd.sock";
+    EXPECT_EQ(json::parse(slamctl(sock, "--json flight-time").out)["result"]["required_flight_time_s"], 60.0);
+    std::string text = TempDir::read(conf);
+    text.replace(text.find("required_flight_time_s = 60"), 27, "required_flight_time_s = 300");
+    t.write("slamd.conf", text);
+    ASSERT_EQ(::kill(pid, SIGHUP), 0);
+    EXPECT_TRUE(notify.waitFor("RELOADING=1", 5000));
+    double ft = 0;
+    for (int i = 0; i < 100 && ft != 300.0; ++i) {
+        ft = json::parse(slamctl(sock, "--json flight-time").out)["result"]["required_flight_time_s"];
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_EQ(ft, 300.0);
+    // A broken file on SIGHUP is refused; the daemon keeps running.
+    t.write("slamd.conf", text + "[governor]\nbogus = 1\n");
+    ASSERT_EQ(::kill(pid, SIGHUP), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_EQ(slamctl(sock, "status").rc, 0);
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(waitExit(pid, 20000), 0);
+    EXPECT_NE(TempDir::read(t / "slamd.log").find("reload refused, keeping the running configuration"),
+              std::string::npos);
+}
+
 }  // namespace
 }  // namespace slamd
