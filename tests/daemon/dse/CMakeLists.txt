@@ -4,7 +4,7 @@
 if(TARGET slam_dse_core)
     kpnslam_add_test(test_dse_unit
         SOURCES flight_time_test.cpp pareto_test.cpp model_test.cpp calibration_test.cpp
-                profile_file_test.cpp plot_test.cpp
+                profile_file_test.cpp plot_test.cpp cli_options_test.cpp
         LIBS slam_dse_core
         LABELS unit)
     kpnslam_add_test(test_dse_measure
