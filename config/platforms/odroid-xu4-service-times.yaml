@@ -8,7 +8,12 @@
 #    4.9 fps, so LI + T = 1000 / 4.9 = 204.1 ms and LI = 63.3 ms.
 #  - LM, LC, keyframe_ratio: the paper gives no per-stage figure; these are
 #    plausible starting values (ORB-SLAM2 inserts a keyframe every few frames
-#    on EuRoC) and LM is a calibration parameter in odroid-xu4-dse.yaml.
+#    on EuRoC).
+# The shipped calibration (odroid-xu4-dse.yaml) frees T, LI and LM: map1's and
+# stock's frame rates cannot be matched together with map3's by CPU capacity
+# (docs/dse.md), so it fits them to the map3 points and reports map1/stock as
+# residuals; `slam-dse predict` prints the fitted values (T 61.4, LI 52.4,
+# LM 307.1 ms per keyframe).
 # Replace this file with slam-bench's output once it exists.
 version: 1
 source: derived-from-paper

@@ -21,7 +21,8 @@
 #  - mem_fraction: the share of a process's reference time that does not
 #    scale with core frequency. No published figure: a calibration parameter.
 # Values marked (fit) are the starting points of the calibration in
-# odroid-xu4-dse.yaml; `slam-dse calibrate` prints the fitted values.
+# odroid-xu4-dse.yaml; `slam-dse predict` fits them and prints the fitted values
+# with every residual (docs/dse.md).
 version: 1
 name: odroid-xu4
 static_power_w: 3.9           # (fit)
@@ -33,7 +34,7 @@ core_types:
     dyn_scale: 2.04             # (fit)
     dvfs_volts: {800: 0.925, 1000: 0.975, 1200: 1.050, 1400: 1.0625, 1600: 1.125, 1800: 1.200, 2000: 1.3125}
   a7:
-    capacity: 539               # (fit)
+    capacity: 539               # kept fixed by the shipped fit (docs/dse.md)
     mem_fraction: 0.2           # (fit)
     dyn_coeff_uw_per_mhz_v2: 90
     dyn_scale: 1.0              # (fit)
