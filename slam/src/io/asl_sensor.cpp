@@ -16,7 +16,9 @@ kpn::Error keyError(const std::string& path, const std::string& key, const std::
     return kpn::Error(path + ": key '" + key + "': " + what);
 }
 
-std::string scalar(const YAML::Node& n) { return n && n.IsScalar() ? n.Scalar() : std::string(); }
+std::string scalar(const YAML::Node& n) {
+    return n && n.IsScalar() ? n.Scalar() : std::string();
+}
 
 kpn::Result<std::vector<double>> numbers(const YAML::Node& root, const std::string& path,
                                          const std::string& key, size_t minCount, size_t maxCount) {
@@ -120,18 +122,24 @@ kpn::Status writeAslCameraSensor(const std::string& path, const AslCameraSensor&
     if (!f) return kpn::Error(path + ": cannot open for writing");
     const Eigen::Matrix4d T = s.T_BS.matrix();
     const CameraIntrinsics& c = s.camera;
-    std::fprintf(f, "%%YAML:1.0\n# General sensor definitions.\nsensor_type: camera\ncomment: %s\n\n",
+    std::fprintf(f,
+                 "%%YAML:1.0\n# General sensor definitions.\nsensor_type: camera\ncomment: %s\n\n",
                  comment.c_str());
-    std::fprintf(f, "# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [");
+    std::fprintf(
+        f, "# Sensor extrinsics wrt. the body-frame.\nT_BS:\n  cols: 4\n  rows: 4\n  data: [");
     for (int r = 0; r < 4; ++r)
         for (int col = 0; col < 4; ++col)
-            std::fprintf(f, "%.17g%s", T(r, col), r == 3 && col == 3 ? "]\n" : (col == 3 ? ",\n         " : ", "));
-    std::fprintf(f, "\n# Camera specific definitions.\nrate_hz: %.17g\nresolution: [%d, %d]\n", c.fps,
-                 c.width, c.height);
-    std::fprintf(f, "camera_model: pinhole\nintrinsics: [%.17g, %.17g, %.17g, %.17g] #fu, fv, cu, cv\n",
-                 c.fx, c.fy, c.cx, c.cy);
-    std::fprintf(f, "distortion_model: radial-tangential\ndistortion_coefficients: [%.17g, %.17g, %.17g, %.17g",
-                 c.distortion[0], c.distortion[1], c.distortion[2], c.distortion[3]);
+            std::fprintf(f, "%.17g%s", T(r, col),
+                         r == 3 && col == 3 ? "]\n" : (col == 3 ? ",\n         " : ", "));
+    std::fprintf(f, "\n# Camera specific definitions.\nrate_hz: %.17g\nresolution: [%d, %d]\n",
+                 c.fps, c.width, c.height);
+    std::fprintf(
+        f, "camera_model: pinhole\nintrinsics: [%.17g, %.17g, %.17g, %.17g] #fu, fv, cu, cv\n",
+        c.fx, c.fy, c.cx, c.cy);
+    std::fprintf(
+        f,
+        "distortion_model: radial-tangential\ndistortion_coefficients: [%.17g, %.17g, %.17g, %.17g",
+        c.distortion[0], c.distortion[1], c.distortion[2], c.distortion[3]);
     if (c.distortion[4] != 0.0) std::fprintf(f, ", %.17g", c.distortion[4]);
     std::fprintf(f, "]\n");
     const bool ok = std::ferror(f) == 0;
@@ -151,7 +159,8 @@ kpn::Result<Trajectory> readAslGroundTruth(const std::string& path) {
         if (!ns) return ns.error();
         if (r > 0 && *ns <= previous)
             return table->error(r, "timestamp " + std::to_string(*ns) +
-                                       " is not after the previous row's " + std::to_string(previous));
+                                       " is not after the previous row's " +
+                                       std::to_string(previous));
         previous = *ns;
         double v[7];
         for (size_t c = 0; c < 7; ++c) {
@@ -174,8 +183,9 @@ kpn::Status writeAslGroundTruth(const std::string& path, const std::vector<int64
                           std::to_string(Twb.size()) + " poses");
     std::FILE* f = std::fopen(path.c_str(), "w");
     if (!f) return kpn::Error(path + ": cannot open for writing");
-    std::fprintf(f, "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], "
-                    "q_RS_y [], q_RS_z []\n");
+    std::fprintf(f,
+                 "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], "
+                 "q_RS_y [], q_RS_z []\n");
     for (size_t i = 0; i < Twb.size(); ++i) {
         const auto& p = Twb[i].translation();
         const auto& q = Twb[i].rotation();

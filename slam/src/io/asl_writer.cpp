@@ -12,10 +12,11 @@ namespace slam {
 
 namespace fs = std::filesystem;
 
-kpn::Status writeAslSequence(const Sequence& seq, const std::string& root, size_t first, size_t count) {
+kpn::Status writeAslSequence(const Sequence& seq, const std::string& root, size_t first,
+                             size_t count) {
     if (first >= seq.size())
-        return kpn::Error(seq.name() + ": first frame " + std::to_string(first) + " beyond the last (" +
-                          std::to_string(seq.size()) + " frames)");
+        return kpn::Error(seq.name() + ": first frame " + std::to_string(first) +
+                          " beyond the last (" + std::to_string(seq.size()) + " frames)");
     const size_t end = count == 0 ? seq.size() : std::min(seq.size(), first + count);
     const fs::path cam0 = fs::path(root) / "mav0" / "cam0";
     std::error_code ec;

@@ -15,9 +15,11 @@ namespace {
 std::optional<Eigen::Vector3d> referenceAt(const Trajectory& gt, const std::vector<double>& stamps,
                                            double t, const AteOptions& o) {
     const size_t n = gt.size();
-    const size_t j = static_cast<size_t>(std::lower_bound(stamps.begin(), stamps.end(), t) - stamps.begin());
+    const size_t j =
+        static_cast<size_t>(std::lower_bound(stamps.begin(), stamps.end(), t) - stamps.begin());
     size_t nearest = j;
-    if (j == n || (j > 0 && std::abs(stamps[j - 1] - t) <= std::abs(stamps[j] - t))) nearest = j - 1;
+    if (j == n || (j > 0 && std::abs(stamps[j - 1] - t) <= std::abs(stamps[j] - t)))
+        nearest = j - 1;
     const StampedPose* g0 = nullptr;
     const StampedPose* g1 = nullptr;
     double a = 0.0;
@@ -29,7 +31,8 @@ std::optional<Eigen::Vector3d> referenceAt(const Trajectory& gt, const std::vect
         g0 = &gt[j - 1];
         g1 = &gt[j];
         if (g1->timestamp - g0->timestamp > o.maxDt) return std::nullopt;
-        a = g1->timestamp > g0->timestamp ? (t - g0->timestamp) / (g1->timestamp - g0->timestamp) : 0.0;
+        a = g1->timestamp > g0->timestamp ? (t - g0->timestamp) / (g1->timestamp - g0->timestamp)
+                                          : 0.0;
     }
     Eigen::Vector3d p = g0->Twc.translation() * (1 - a) + g1->Twc.translation() * a;
     if (o.sensorOffset) p += (a < 0.5 ? g0 : g1)->Twc.rotationMatrix() * *o.sensorOffset;
@@ -42,7 +45,8 @@ kpn::Result<Sim3> alignUmeyama(const std::vector<Eigen::Vector3d>& from,
                                const std::vector<Eigen::Vector3d>& to, bool withScale) {
     if (from.size() != to.size()) return kpn::Error("alignment: point lists differ in length");
     const size_t n = from.size();
-    if (n < 3) return kpn::Error("alignment: needs at least 3 point pairs, got " + std::to_string(n));
+    if (n < 3)
+        return kpn::Error("alignment: needs at least 3 point pairs, got " + std::to_string(n));
     Eigen::Vector3d mx = Eigen::Vector3d::Zero(), my = Eigen::Vector3d::Zero();
     for (size_t i = 0; i < n; ++i) {
         mx += from[i];
@@ -70,11 +74,13 @@ kpn::Result<Sim3> alignUmeyama(const std::vector<Eigen::Vector3d>& from,
 }
 
 kpn::Result<AteResult> computeAte(const Trajectory& estimate, const Trajectory& groundTruth,
-                                  const AteOptions& options, const std::vector<double>& frameTimes) {
+                                  const AteOptions& options,
+                                  const std::vector<double>& frameTimes) {
     if (groundTruth.empty()) return kpn::Error("ATE: ground truth is empty");
     Trajectory gt = groundTruth;
-    std::stable_sort(gt.begin(), gt.end(),
-                     [](const StampedPose& a, const StampedPose& b) { return a.timestamp < b.timestamp; });
+    std::stable_sort(gt.begin(), gt.end(), [](const StampedPose& a, const StampedPose& b) {
+        return a.timestamp < b.timestamp;
+    });
     std::vector<double> stamps;
     for (const StampedPose& p : gt) stamps.push_back(p.timestamp);
 
@@ -119,10 +125,13 @@ kpn::Result<AteResult> computeAte(const Trajectory& estimate, const Trajectory& 
     for (double t : frameTimes.empty() ? stamps : frameTimes) {
         if (!frameTimes.empty() && !referenceAt(gt, stamps, t, options)) continue;
         ++r.referenceFrames;
-        auto it = std::lower_bound(matchedTimes.begin(), matchedTimes.end(), t - options.exactTolerance);
+        auto it =
+            std::lower_bound(matchedTimes.begin(), matchedTimes.end(), t - options.exactTolerance);
         if (it != matchedTimes.end() && *it <= t + options.exactTolerance) ++r.coveredFrames;
     }
-    r.coverage = r.referenceFrames ? static_cast<double>(r.coveredFrames) / static_cast<double>(r.referenceFrames) : 0.0;
+    r.coverage = r.referenceFrames
+                     ? static_cast<double>(r.coveredFrames) / static_cast<double>(r.referenceFrames)
+                     : 0.0;
     return r;
 }
 

@@ -8,7 +8,8 @@ namespace slam::detail {
 
 kpn::Result<cv::Mat> readGrayImage(const std::string& path, int width, int height) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) return kpn::Error(path + ": image file missing");
+    if (!std::filesystem::is_regular_file(path, ec))
+        return kpn::Error(path + ": image file missing");
     cv::Mat img;
     try {
         img = cv::imread(path, cv::IMREAD_GRAYSCALE);

@@ -102,13 +102,14 @@ kpn::Result<std::unique_ptr<KittiSequence>> KittiSequence::open(const std::strin
     if (first.empty()) return kpn::Error(seq->files_[0] + ": cannot decode image");
     seq->camera_.width = first.cols;
     seq->camera_.height = first.rows;
-    seq->camera_.fps = static_cast<double>(seq->stamps_.size() - 1) /
-                       (seq->stamps_.back() - seq->stamps_.front());
+    seq->camera_.fps =
+        static_cast<double>(seq->stamps_.size() - 1) / (seq->stamps_.back() - seq->stamps_.front());
     if (auto cam = PinholeCamera::create(seq->camera_); !cam)
         return cam.error().context((d / "calib.txt").string());
 
-    for (const fs::path& poses : {d.parent_path().parent_path() / "poses" / (d.filename().string() + ".txt"),
-                                  d / "poses.txt"}) {
+    for (const fs::path& poses :
+         {d.parent_path().parent_path() / "poses" / (d.filename().string() + ".txt"),
+          d / "poses.txt"}) {
         if (!fs::is_regular_file(poses, ec)) continue;
         auto gt = readPoses(poses.string(), seq->stamps_);
         if (!gt) return gt.error();

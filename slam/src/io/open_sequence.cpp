@@ -16,7 +16,8 @@ kpn::Result<std::unique_ptr<Sequence>> openSequence(const std::string& path) {
         if (!r) return r.error();
         return std::unique_ptr<Sequence>(std::move(*r));
     };
-    if (path.rfind(kSynthetic, 0) == 0) return up(SyntheticSequence::open(path.substr(kSynthetic.size())));
+    if (path.rfind(kSynthetic, 0) == 0)
+        return up(SyntheticSequence::open(path.substr(kSynthetic.size())));
     std::error_code ec;
     const fs::path p(path);
     if (!fs::exists(p, ec)) return kpn::Error(path + ": no such file or directory");
@@ -24,9 +25,10 @@ kpn::Result<std::unique_ptr<Sequence>> openSequence(const std::string& path) {
         return up(EurocSequence::open(path));
     if (fs::is_directory(p / "image_0", ec) && fs::exists(p / "times.txt", ec))
         return up(KittiSequence::open(path));
-    return kpn::Error(path + ": not a recognised sequence (expected an EuRoC/ASL folder with "
-                             "mav0/cam0/data.csv, a KITTI odometry folder with image_0/ and "
-                             "times.txt, or synthetic:<scene>)");
+    return kpn::Error(path +
+                      ": not a recognised sequence (expected an EuRoC/ASL folder with "
+                      "mav0/cam0/data.csv, a KITTI odometry folder with image_0/ and "
+                      "times.txt, or synthetic:<scene>)");
 }
 
 }  // namespace slam

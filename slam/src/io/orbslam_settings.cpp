@@ -28,7 +28,8 @@ public:
         if (!n.isReal() && !n.isInt()) return error(key, "expected a number");
         const double v = static_cast<double>(n);
         if (!std::isfinite(v) || v < lo || v > hi)
-            return error(key, "expected a value in [" + fmt(lo) + ", " + fmt(hi) + "], found " + fmt(v));
+            return error(key,
+                         "expected a value in [" + fmt(lo) + ", " + fmt(hi) + "], found " + fmt(v));
         return std::optional<double>(v);
     }
 
@@ -50,19 +51,18 @@ private:
     const std::string& path_;
 };
 
-const std::set<std::string> kCameraKeys = {"Camera.fx", "Camera.fy", "Camera.cx", "Camera.cy",
-                                           "Camera.k1", "Camera.k2", "Camera.p1", "Camera.p2",
-                                           "Camera.k3", "Camera.fps", "Camera.width",
-                                           "Camera.height", "Camera.RGB", "Camera.bf",
-                                           "Camera.type"};
+const std::set<std::string> kCameraKeys = {
+    "Camera.fx",    "Camera.fy",     "Camera.cx",  "Camera.cy", "Camera.k1",
+    "Camera.k2",    "Camera.p1",     "Camera.p2",  "Camera.k3", "Camera.fps",
+    "Camera.width", "Camera.height", "Camera.RGB", "Camera.bf", "Camera.type"};
 const std::set<std::string> kOrbKeys = {"ORBextractor.nFeatures", "ORBextractor.scaleFactor",
                                         "ORBextractor.nLevels", "ORBextractor.iniThFAST",
                                         "ORBextractor.minThFAST"};
 
 }  // namespace
 
-kpn::Result<OrbSlamSettings> readOrbSlamSettings(const std::string& path,
-                                                 const std::optional<CameraIntrinsics>& sequenceCamera) {
+kpn::Result<OrbSlamSettings> readOrbSlamSettings(
+    const std::string& path, const std::optional<CameraIntrinsics>& sequenceCamera) {
     cv::FileStorage fs;
     try {
         if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML))
@@ -90,12 +90,18 @@ kpn::Result<OrbSlamSettings> readOrbSlamSettings(const std::string& path,
     };
     double width = 0, height = 0, rgb = 1;
     const Field fields[] = {
-        {"Camera.fx", &c.fx, 1e-3, 1e6, true},         {"Camera.fy", &c.fy, 1e-3, 1e6, true},
-        {"Camera.cx", &c.cx, 0, 1e6, true},            {"Camera.cy", &c.cy, 0, 1e6, true},
-        {"Camera.k1", &c.distortion[0], -10, 10, true}, {"Camera.k2", &c.distortion[1], -10, 10, true},
-        {"Camera.p1", &c.distortion[2], -1, 1, true},   {"Camera.p2", &c.distortion[3], -1, 1, true},
-        {"Camera.k3", &c.distortion[4], -10, 10, false}, {"Camera.fps", &c.fps, 0.1, 1000, true},
-        {"Camera.width", &width, 1, 100000, false},     {"Camera.height", &height, 1, 100000, false},
+        {"Camera.fx", &c.fx, 1e-3, 1e6, true},
+        {"Camera.fy", &c.fy, 1e-3, 1e6, true},
+        {"Camera.cx", &c.cx, 0, 1e6, true},
+        {"Camera.cy", &c.cy, 0, 1e6, true},
+        {"Camera.k1", &c.distortion[0], -10, 10, true},
+        {"Camera.k2", &c.distortion[1], -10, 10, true},
+        {"Camera.p1", &c.distortion[2], -1, 1, true},
+        {"Camera.p2", &c.distortion[3], -1, 1, true},
+        {"Camera.k3", &c.distortion[4], -10, 10, false},
+        {"Camera.fps", &c.fps, 0.1, 1000, true},
+        {"Camera.width", &width, 1, 100000, false},
+        {"Camera.height", &height, 1, 100000, false},
         {"Camera.RGB", &rgb, 0, 1, false},
     };
     for (const Field& f : fields) {
@@ -106,7 +112,8 @@ kpn::Result<OrbSlamSettings> readOrbSlamSettings(const std::string& path,
     if (rgb != 0 && rgb != 1) return r.error("Camera.RGB", "expected 0 or 1");
     s.rgb = rgb == 1;
     if (width != std::floor(width) || height != std::floor(height))
-        return r.error(width != std::floor(width) ? "Camera.width" : "Camera.height", "expected an integer");
+        return r.error(width != std::floor(width) ? "Camera.width" : "Camera.height",
+                       "expected an integer");
     if (width > 0 && height > 0) {
         c.width = static_cast<int>(width);
         c.height = static_cast<int>(height);
@@ -119,8 +126,10 @@ kpn::Result<OrbSlamSettings> readOrbSlamSettings(const std::string& path,
     } else {
         return r.error("Camera.width", "missing, and no sequence to take the image size from");
     }
-    if (!(c.cx < c.width)) return r.error("Camera.cx", "must lie inside the image width " + std::to_string(c.width));
-    if (!(c.cy < c.height)) return r.error("Camera.cy", "must lie inside the image height " + std::to_string(c.height));
+    if (!(c.cx < c.width))
+        return r.error("Camera.cx", "must lie inside the image width " + std::to_string(c.width));
+    if (!(c.cy < c.height))
+        return r.error("Camera.cy", "must lie inside the image height " + std::to_string(c.height));
 
     auto nFeatures = r.integer("ORBextractor.nFeatures", 1, 100000);
     if (!nFeatures) return nFeatures.error();
@@ -133,7 +142,8 @@ kpn::Result<OrbSlamSettings> readOrbSlamSettings(const std::string& path,
     auto min = r.integer("ORBextractor.minThFAST", 1, 255);
     if (!min) return min.error();
     if (*min > *ini)
-        return r.error("ORBextractor.minThFAST", "must not exceed ORBextractor.iniThFAST (" + std::to_string(*ini) + ")");
+        return r.error("ORBextractor.minThFAST",
+                       "must not exceed ORBextractor.iniThFAST (" + std::to_string(*ini) + ")");
     s.orb.nFeatures = *nFeatures;
     s.orb.scaleFactor = static_cast<float>(**scale);
     s.orb.nLevels = *nLevels;

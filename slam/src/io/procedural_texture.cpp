@@ -17,7 +17,8 @@ void addSmoothNoise(cv::Mat& img, double cellTexels, double amplitude, SplitMix&
     const int gh = std::max(2, static_cast<int>(std::ceil(img.rows / cellTexels)) + 1);
     cv::Mat grid(gh, gw, CV_32F);
     for (int y = 0; y < gh; ++y)
-        for (int x = 0; x < gw; ++x) grid.at<float>(y, x) = static_cast<float>(rng.uniform(-amplitude, amplitude));
+        for (int x = 0; x < gw; ++x)
+            grid.at<float>(y, x) = static_cast<float>(rng.uniform(-amplitude, amplitude));
     cv::Mat big;
     cv::resize(grid, big, img.size(), 0, 0, cv::INTER_CUBIC);
     img += big;
@@ -35,13 +36,16 @@ double gray(SplitMix& rng) {
 void paintShapes(cv::Mat& img, double texel, SplitMix& rng) {
     const double area = img.cols * texel * img.rows * texel;
     auto px = [texel](double metres) { return metres / texel; };
-    auto count = [&](double perSquareMetre) { return static_cast<int>(std::lround(area * perSquareMetre)); };
+    auto count = [&](double perSquareMetre) {
+        return static_cast<int>(std::lround(area * perSquareMetre));
+    };
     auto randomRect = [&](double minM, double maxM, bool rotated) {
         const double w = px(rng.uniform(minM, maxM)), h = px(rng.uniform(minM, maxM));
         const double cx = rng.uniform(0, img.cols), cy = rng.uniform(0, img.rows);
         const double level = gray(rng);
         if (!rotated) {
-            cv::rectangle(img, cv::Point(static_cast<int>(cx - w / 2), static_cast<int>(cy - h / 2)),
+            cv::rectangle(img,
+                          cv::Point(static_cast<int>(cx - w / 2), static_cast<int>(cy - h / 2)),
                           cv::Point(static_cast<int>(cx + w / 2), static_cast<int>(cy + h / 2)),
                           cv::Scalar(level), cv::FILLED);
             return;
@@ -52,7 +56,9 @@ void paintShapes(cv::Mat& img, double texel, SplitMix& rng) {
         cv::Point2f c[4];
         rr.points(c);
         std::vector<cv::Point> pts;
-        for (const auto& p : c) pts.emplace_back(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+        for (const auto& p : c)
+            pts.emplace_back(static_cast<int>(std::lround(p.x)),
+                             static_cast<int>(std::lround(p.y)));
         cv::fillConvexPoly(img, pts, cv::Scalar(level), cv::LINE_AA);
     };
     // Large to small, so small detail stays visible on top.
@@ -60,8 +66,10 @@ void paintShapes(cv::Mat& img, double texel, SplitMix& rng) {
     for (int i = count(15); i > 0; --i) randomRect(0.08, 0.25, rng.uniform() < 0.3);
     for (int i = count(18); i > 0; --i) {
         const cv::Point c(rng.integer(0, img.cols), rng.integer(0, img.rows));
-        const cv::Size axes(static_cast<int>(px(rng.uniform(0.02, 0.1))), static_cast<int>(px(rng.uniform(0.02, 0.1))));
-        cv::ellipse(img, c, axes, rng.uniform(0, 180), 0, 360, cv::Scalar(gray(rng)), cv::FILLED, cv::LINE_AA);
+        const cv::Size axes(static_cast<int>(px(rng.uniform(0.02, 0.1))),
+                            static_cast<int>(px(rng.uniform(0.02, 0.1))));
+        cv::ellipse(img, c, axes, rng.uniform(0, 180), 0, 360, cv::Scalar(gray(rng)), cv::FILLED,
+                    cv::LINE_AA);
     }
     for (int i = count(3); i > 0; --i) {
         const int n = rng.integer(3, 6);
@@ -70,16 +78,19 @@ void paintShapes(cv::Mat& img, double texel, SplitMix& rng) {
         const double a = gray(rng), b = 255.0 - a;
         for (int yy = 0; yy < n; ++yy)
             for (int xx = 0; xx < n; ++xx)
-                cv::rectangle(img, cv::Point(static_cast<int>(x0 + xx * s), static_cast<int>(y0 + yy * s)),
-                              cv::Point(static_cast<int>(x0 + (xx + 1) * s) - 1, static_cast<int>(y0 + (yy + 1) * s) - 1),
-                              cv::Scalar((xx + yy) % 2 ? a : b), cv::FILLED);
+                cv::rectangle(
+                    img, cv::Point(static_cast<int>(x0 + xx * s), static_cast<int>(y0 + yy * s)),
+                    cv::Point(static_cast<int>(x0 + (xx + 1) * s) - 1,
+                              static_cast<int>(y0 + (yy + 1) * s) - 1),
+                    cv::Scalar((xx + yy) % 2 ? a : b), cv::FILLED);
     }
     for (int i = count(45); i > 0; --i) randomRect(0.015, 0.08, rng.uniform() < 0.2);
 }
 
 }  // namespace
 
-ProceduralTexture ProceduralTexture::paint(double widthM, double heightM, double texel, uint64_t seed) {
+ProceduralTexture ProceduralTexture::paint(double widthM, double heightM, double texel,
+                                           uint64_t seed) {
     SplitMix rng(seed);
     const int w = std::max(8, static_cast<int>(std::ceil(widthM / texel)));
     const int h = std::max(8, static_cast<int>(std::ceil(heightM / texel)));

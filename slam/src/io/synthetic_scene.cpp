@@ -16,7 +16,8 @@ namespace {
 
 // Texture coordinates of a point on the face normal to `axis`: the two other
 // coordinates, measured from the face's corner.
-inline void faceUv(int axis, const Eigen::Vector3d& p, const Eigen::Vector3d& lo, float& u, float& v) {
+inline void faceUv(int axis, const Eigen::Vector3d& p, const Eigen::Vector3d& lo, float& u,
+                   float& v) {
     const int a = axis == 0 ? 1 : 0;
     const int b = axis == 2 ? 1 : 2;
     u = static_cast<float>(p[a] - lo[a]);
@@ -37,8 +38,9 @@ SyntheticScene::SyntheticScene(const Eigen::Vector3d& roomSize, std::vector<Scen
     assert(boxes_.size() <= 64 && "box masks are 64 bits");
     uint64_t surface = 0;
     auto add = [&](const Eigen::Vector2d& size) {
-        textures_.push_back(std::make_unique<detail::ProceduralTexture>(detail::ProceduralTexture::paint(
-            size.x(), size.y(), texel, detail::mixSeed(seed, surface++))));
+        textures_.push_back(
+            std::make_unique<detail::ProceduralTexture>(detail::ProceduralTexture::paint(
+                size.x(), size.y(), texel, detail::mixSeed(seed, surface++))));
     };
     // Room faces 2k (at 0) and 2k+1 (at roomSize[k]) for axis k.
     for (int axis = 0; axis < 3; ++axis) {
@@ -77,7 +79,8 @@ SyntheticScene SyntheticScene::room(uint64_t seed) {
 }
 
 std::optional<SyntheticScene::Hit> SyntheticScene::castRay(const Eigen::Vector3d& o,
-                                                           const Eigen::Vector3d& d, uint64_t boxMask) const {
+                                                           const Eigen::Vector3d& d,
+                                                           uint64_t boxMask) const {
     constexpr double inf = std::numeric_limits<double>::infinity();
     Hit best;
     best.distance = inf;

@@ -28,7 +28,8 @@ kpn::Result<SyntheticOptions> parseSyntheticSpec(const std::string& spec) {
     const size_t q = spec.find('?');
     o.scene = spec.substr(0, q);
     if (o.scene != "room_loop" && o.scene != "room_short")
-        return specError(spec, "unknown scene '" + o.scene + "' (expected room_loop or room_short)");
+        return specError(spec,
+                         "unknown scene '" + o.scene + "' (expected room_loop or room_short)");
     if (q == std::string::npos) return o;
     size_t start = q + 1;
     while (start <= spec.size()) {
@@ -37,10 +38,12 @@ kpn::Result<SyntheticOptions> parseSyntheticSpec(const std::string& spec) {
         start = amp + 1;
         if (item.empty()) continue;
         const size_t eq = item.find('=');
-        if (eq == std::string::npos) return specError(spec, "expected key=value, found '" + item + "'");
+        if (eq == std::string::npos)
+            return specError(spec, "expected key=value, found '" + item + "'");
         const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
         auto bad = [&](const std::string& expected) {
-            return specError(spec, "key '" + key + "': expected " + expected + ", found '" + value + "'");
+            return specError(spec,
+                             "key '" + key + "': expected " + expected + ", found '" + value + "'");
         };
         if (key == "seed") {
             if (!parseNumber(value, o.seed)) return bad("an unsigned integer");
@@ -50,9 +53,11 @@ kpn::Result<SyntheticOptions> parseSyntheticSpec(const std::string& spec) {
             if (value != "0" && value != "1") return bad("0 or 1");
             o.distort = value == "1";
         } else if (key == "noise") {
-            if (!parseNumber(value, o.noise) || !(o.noise >= 0 && o.noise <= 50)) return bad("a number in [0, 50]");
+            if (!parseNumber(value, o.noise) || !(o.noise >= 0 && o.noise <= 50))
+                return bad("a number in [0, 50]");
         } else if (key == "light") {
-            if (!parseNumber(value, o.light) || !(o.light >= 0 && o.light < 1)) return bad("a number in [0, 1)");
+            if (!parseNumber(value, o.light) || !(o.light >= 0 && o.light < 1))
+                return bad("a number in [0, 1)");
         } else if (key == "blank") {
             const size_t dash = value.find('-');
             if (dash == std::string::npos || !parseNumber(value.substr(0, dash), o.blankFirst) ||
@@ -80,12 +85,15 @@ CameraIntrinsics SyntheticSequence::defaultCamera(bool distort) {
     return c;
 }
 
-kpn::Result<std::unique_ptr<SyntheticSequence>> SyntheticSequence::create(const SyntheticOptions& o) {
+kpn::Result<std::unique_ptr<SyntheticSequence>> SyntheticSequence::create(
+    const SyntheticOptions& o) {
     size_t frames = o.scene == "room_short" ? 200 : 600;
     if (o.scene != "room_loop" && o.scene != "room_short")
-        return kpn::Error("synthetic scene '" + o.scene + "': unknown (expected room_loop or room_short)");
+        return kpn::Error("synthetic scene '" + o.scene +
+                          "': unknown (expected room_loop or room_short)");
     if (o.frames > 0) frames = o.frames;
-    if (frames > 100000) return kpn::Error("synthetic scene '" + o.scene + "': at most 100000 frames");
+    if (frames > 100000)
+        return kpn::Error("synthetic scene '" + o.scene + "': at most 100000 frames");
     return std::unique_ptr<SyntheticSequence>(
         new SyntheticSequence(o, SyntheticScene::room(o.seed), SyntheticTrajectory(), frames));
 }
@@ -126,11 +134,14 @@ kpn::Result<cv::Mat> SyntheticSequence::image(size_t i) const {
         return cv::Mat(camera_.height, camera_.width, CV_8UC1, cv::Scalar(0));
     // A slow gain wave (period 10 s) and a slower one (37 s) for the light.
     const double t = static_cast<double>(i) / camera_.fps;
-    const float gain = 1.0f + options_.light * static_cast<float>(0.6 * std::sin(2 * M_PI * t / 10.0) +
-                                                                  0.4 * std::sin(2 * M_PI * t / 37.0 + 1.0));
+    const float gain =
+        1.0f + options_.light * static_cast<float>(0.6 * std::sin(2 * M_PI * t / 10.0) +
+                                                   0.4 * std::sin(2 * M_PI * t / 37.0 + 1.0));
     return renderer_.render(Twc(i), gain, options_.noise, detail::mixSeed(options_.seed, i));
 }
 
-cv::Mat SyntheticSequence::depth(size_t i) const { return renderer_.depth(Twc(i)); }
+cv::Mat SyntheticSequence::depth(size_t i) const {
+    return renderer_.depth(Twc(i));
+}
 
 }  // namespace slam

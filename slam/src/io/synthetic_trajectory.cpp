@@ -29,8 +29,9 @@ SE3 SyntheticTrajectory::Twc(double t) const {
     level.col(1) = Eigen::Vector3d(0.0, 0.0, -1.0);
     level.col(2) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
     // Pitch about the camera's x (positive tilts z up), then roll about z.
-    const Eigen::Matrix3d R = level * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()).toRotationMatrix() *
-                              Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        level * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+        Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     return SE3(R, position(t));
 }
 

@@ -75,8 +75,8 @@ kpn::Error TextTable::error(size_t row, const std::string& what) const {
 kpn::Status TextTable::expectFields(size_t row, size_t count, bool atLeast) const {
     const size_t n = rows_[row].fields.size();
     if (n == count || (atLeast && n > count)) return kpn::Status::success();
-    return error(row, "expected " + std::string(atLeast ? "at least " : "") + std::to_string(count) +
-                          " fields, found " + std::to_string(n));
+    return error(row, "expected " + std::string(atLeast ? "at least " : "") +
+                          std::to_string(count) + " fields, found " + std::to_string(n));
 }
 
 kpn::Result<double> TextTable::number(size_t row, size_t column) const {
@@ -87,8 +87,8 @@ kpn::Result<double> TextTable::number(size_t row, size_t column) const {
     const char* begin = (!f.empty() && f[0] == '+') ? f.data() + 1 : f.data();
     auto [ptr, ec] = std::from_chars(begin, end, v);
     if (f.empty() || ec != std::errc() || ptr != end || !std::isfinite(v))
-        return error(row, "field " + std::to_string(column + 1) + ": expected a number, found '" + f +
-                              "'");
+        return error(
+            row, "field " + std::to_string(column + 1) + ": expected a number, found '" + f + "'");
     return v;
 }
 

@@ -36,7 +36,8 @@ std::string label(double v, double step) {
 
 }  // namespace
 
-cv::Mat drawTrajectoryPlot(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eigen::Vector3d>& est,
+cv::Mat drawTrajectoryPlot(const std::vector<Eigen::Vector3d>& gt,
+                           const std::vector<Eigen::Vector3d>& est,
                            const TrajectoryPlotOptions& o) {
     cv::Mat img(o.height, o.width, CV_8UC3, cv::Scalar(255, 255, 255));
     const std::vector<Eigen::Vector3d>& ref = gt.empty() ? est : gt;
@@ -67,7 +68,8 @@ cv::Mat drawTrajectoryPlot(const std::vector<Eigen::Vector3d>& gt, const std::ve
     const int left = 70, right = 20, top = 45, bottom = 55;
     const double plotW = o.width - left - right, plotH = o.height - top - bottom;
     // Equal aspect, a margin of 4% on the tighter side.
-    const double scale = 0.92 * std::min(plotW / std::max(x1 - x0, 1e-3), plotH / std::max(y1 - y0, 1e-3));
+    const double scale =
+        0.92 * std::min(plotW / std::max(x1 - x0, 1e-3), plotH / std::max(y1 - y0, 1e-3));
     const double cxw = 0.5 * (x0 + x1), cyw = 0.5 * (y0 + y1);
     auto toPixel = [&](double x, double y) {
         return cv::Point(static_cast<int>(std::lround(left + plotW / 2 + (x - cxw) * scale)),
@@ -81,7 +83,8 @@ cv::Mat drawTrajectoryPlot(const std::vector<Eigen::Vector3d>& gt, const std::ve
     for (double x = std::ceil(wx0 / step) * step; x <= wx1; x += step) {
         const cv::Point a = toPixel(x, wy0), b = toPixel(x, wy1);
         cv::line(img, a, b, kGrid, 1);
-        cv::putText(img, label(x, step), {a.x - 12, o.height - bottom + 18}, font, 0.4, kText, 1, cv::LINE_AA);
+        cv::putText(img, label(x, step), {a.x - 12, o.height - bottom + 18}, font, 0.4, kText, 1,
+                    cv::LINE_AA);
     }
     for (double y = std::ceil(wy0 / step) * step; y <= wy1; y += step) {
         const cv::Point a = toPixel(wx0, y), b = toPixel(wx1, y);
@@ -90,12 +93,15 @@ cv::Mat drawTrajectoryPlot(const std::vector<Eigen::Vector3d>& gt, const std::ve
     }
     cv::rectangle(img, {left, top}, {o.width - right, o.height - bottom}, kText, 1);
     const char* names = "xyz";
-    cv::putText(img, std::string(1, names[ha]) + " [m]", {left + static_cast<int>(plotW / 2) - 15, o.height - 10},
-                font, 0.5, kText, 1, cv::LINE_AA);
-    cv::putText(img, std::string(1, names[va]) + " [m]", {8, top - 6}, font, 0.5, kText, 1, cv::LINE_AA);
+    cv::putText(img, std::string(1, names[ha]) + " [m]",
+                {left + static_cast<int>(plotW / 2) - 15, o.height - 10}, font, 0.5, kText, 1,
+                cv::LINE_AA);
+    cv::putText(img, std::string(1, names[va]) + " [m]", {8, top - 6}, font, 0.5, kText, 1,
+                cv::LINE_AA);
     if (!o.title.empty()) cv::putText(img, o.title, {left, 28}, font, 0.6, kText, 1, cv::LINE_AA);
 
-    auto polyline = [&](const std::vector<Eigen::Vector3d>& pts, const cv::Scalar& colour, int thickness) {
+    auto polyline = [&](const std::vector<Eigen::Vector3d>& pts, const cv::Scalar& colour,
+                        int thickness) {
         std::vector<cv::Point> px;
         for (const auto& p : pts) px.push_back(toPixel(p[ha], p[va]));
         if (px.size() >= 2) cv::polylines(img, px, false, colour, thickness, cv::LINE_AA);
@@ -107,8 +113,9 @@ cv::Mat drawTrajectoryPlot(const std::vector<Eigen::Vector3d>& gt, const std::ve
     // Legend in the top margin, right-aligned, clear of the data; scale bar
     // bottom right inside the frame.
     int lx = o.width - right - 430;
-    for (const auto& [name, colour, shown] : {std::tuple{"ground truth", kGroundTruth, !gt.empty()},
-                                             std::tuple{"estimate (aligned)", kEstimate, !est.empty()}}) {
+    for (const auto& [name, colour, shown] :
+         {std::tuple{"ground truth", kGroundTruth, !gt.empty()},
+          std::tuple{"estimate (aligned)", kEstimate, !est.empty()}}) {
         if (!shown) continue;
         cv::line(img, {lx, 24}, {lx + 25, 24}, colour, 2, cv::LINE_AA);
         cv::putText(img, name, {lx + 30, 28}, font, 0.45, kText, 1, cv::LINE_AA);
@@ -123,7 +130,8 @@ cv::Mat drawTrajectoryPlot(const std::vector<Eigen::Vector3d>& gt, const std::ve
 }
 
 kpn::Status writeTrajectoryPlot(const std::string& pngPath, const std::vector<Eigen::Vector3d>& gt,
-                                const std::vector<Eigen::Vector3d>& est, const TrajectoryPlotOptions& o) {
+                                const std::vector<Eigen::Vector3d>& est,
+                                const TrajectoryPlotOptions& o) {
     if (gt.empty() && est.empty()) return kpn::Error(pngPath + ": nothing to plot");
     const cv::Mat img = drawTrajectoryPlot(gt, est, o);
     bool ok = false;

@@ -68,8 +68,9 @@ kpn::Result<Trajectory> readReferenceTrajectory(const std::string& path) {
         if (q.norm() < 1e-6) return table->error(r, "quaternion qx qy qz qw is zero");
         out.push_back({v[0], SE3(q, Eigen::Vector3d(v[1], v[2], v[3]))});
     }
-    std::stable_sort(out.begin(), out.end(),
-                     [](const StampedPose& a, const StampedPose& b) { return a.timestamp < b.timestamp; });
+    std::stable_sort(out.begin(), out.end(), [](const StampedPose& a, const StampedPose& b) {
+        return a.timestamp < b.timestamp;
+    });
     for (size_t i = 1; i < out.size(); ++i)
         if (out[i].timestamp == out[i - 1].timestamp)
             return kpn::Error(path + ": two poses at time " + std::to_string(out[i].timestamp));

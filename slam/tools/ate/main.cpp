@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
             if (a == "--max-dt") {
                 char* end = nullptr;
                 options.maxDt = std::strtod(v, &end);
-                if (*end != '\0' || !(options.maxDt > 0)) return fail(kpn::Error("--max-dt: expected seconds > 0"));
+                if (*end != '\0' || !(options.maxDt > 0))
+                    return fail(kpn::Error("--max-dt: expected seconds > 0"));
             } else {
                 (a == "--cam" ? cam : a == "--save" ? save : plot) = v;
             }
@@ -67,7 +68,8 @@ int main(int argc, char** argv) {
     if (positional.size() != 2) return usage();
 
     std::error_code ec;
-    if (!std::filesystem::exists(positional[0], ec) || std::filesystem::file_size(positional[0], ec) == 0) {
+    if (!std::filesystem::exists(positional[0], ec) ||
+        std::filesystem::file_size(positional[0], ec) == 0) {
         std::printf("no estimated poses (%s missing or empty)\n", positional[0].c_str());
         return 1;
     }
@@ -80,7 +82,8 @@ int main(int argc, char** argv) {
     if (gtPath.rfind("synthetic:", 0) == 0 || std::filesystem::is_directory(gtPath, ec)) {
         auto seq = slam::openSequence(gtPath);
         if (!seq) return fail(seq.error());
-        if (!(*seq)->groundTruth()) return fail(kpn::Error(gtPath + ": the sequence has no ground truth"));
+        if (!(*seq)->groundTruth())
+            return fail(kpn::Error(gtPath + ": the sequence has no ground truth"));
         groundTruth = *(*seq)->groundTruth();
         for (size_t i = 0; i < (*seq)->size(); ++i) frames.push_back((*seq)->timestamp(i));
     } else {
@@ -96,19 +99,21 @@ int main(int argc, char** argv) {
 
     auto r = slam::computeAte(*estimate, groundTruth, options, frames);
     if (!r) return fail(r.error());
-    std::printf("matched %zu/%zu poses  span %.1fs  (GT path length over matched %.2f m)\n", r->matched,
-                r->estimated, r->span, r->pathLength);
-    std::printf("alignment: %s  scale %.6f\n", options.withScale ? "Sim3" : "SE3", r->alignment.scale());
-    std::printf("ATE RMSE %.4f m  mean %.4f  median %.4f  max %.4f\n", r->rmse, r->mean, r->median, r->max);
-    std::printf("coverage %.1f%% (%zu of %zu ground-truth frames)\n", 100.0 * r->coverage, r->coveredFrames,
-                r->referenceFrames);
+    std::printf("matched %zu/%zu poses  span %.1fs  (GT path length over matched %.2f m)\n",
+                r->matched, r->estimated, r->span, r->pathLength);
+    std::printf("alignment: %s  scale %.6f\n", options.withScale ? "Sim3" : "SE3",
+                r->alignment.scale());
+    std::printf("ATE RMSE %.4f m  mean %.4f  median %.4f  max %.4f\n", r->rmse, r->mean, r->median,
+                r->max);
+    std::printf("coverage %.1f%% (%zu of %zu ground-truth frames)\n", 100.0 * r->coverage,
+                r->coveredFrames, r->referenceFrames);
 
     if (!save.empty()) {
         std::FILE* f = std::fopen(save.c_str(), "w");
         if (!f) return fail(kpn::Error(save + ": cannot open for writing"));
         for (size_t i = 0; i < r->matched; ++i)
-            std::fprintf(f, "%.6f %.6f %.6f %.6f\n", r->times[i], r->aligned[i].x(), r->aligned[i].y(),
-                         r->aligned[i].z());
+            std::fprintf(f, "%.6f %.6f %.6f %.6f\n", r->times[i], r->aligned[i].x(),
+                         r->aligned[i].y(), r->aligned[i].z());
         if (std::fclose(f) != 0) return fail(kpn::Error(save + ": write error"));
     }
     if (!plot.empty()) {
@@ -116,13 +121,15 @@ int main(int argc, char** argv) {
         const auto [t0, t1] = std::minmax_element(r->times.begin(), r->times.end());
         std::vector<Eigen::Vector3d> gtPositions;
         for (const auto& p : groundTruth)
-            if (p.timestamp >= *t0 && p.timestamp <= *t1) gtPositions.push_back(p.Twc.translation());
+            if (p.timestamp >= *t0 && p.timestamp <= *t1)
+                gtPositions.push_back(p.Twc.translation());
         slam::TrajectoryPlotOptions po;
         char title[128];
         std::snprintf(title, sizeof title, "ATE RMSE %.3f m (%s), %zu poses", r->rmse,
                       options.withScale ? "Sim3" : "SE3", r->matched);
         po.title = title;
-        if (auto st = slam::writeTrajectoryPlot(plot, gtPositions, r->aligned, po); !st) return fail(st.error());
+        if (auto st = slam::writeTrajectoryPlot(plot, gtPositions, r->aligned, po); !st)
+            return fail(st.error());
     }
     return 0;
 }

@@ -15,8 +15,10 @@
 namespace {
 
 int usage() {
-    std::fprintf(stderr, "usage: slam-synth SCENE OUTDIR [--first N] [--count N]\n"
-                         "  SCENE: room_loop | room_short [?seed=N&frames=N&distort=0|1&noise=S&light=A&blank=A-B]\n");
+    std::fprintf(stderr,
+                 "usage: slam-synth SCENE OUTDIR [--first N] [--count N]\n"
+                 "  SCENE: room_loop | room_short "
+                 "[?seed=N&frames=N&distort=0|1&noise=S&light=A&blank=A-B]\n");
     return 2;
 }
 
@@ -36,7 +38,8 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--first" || a == "--count") {
-            if (i + 1 >= argc || !parseCount(argv[++i], a == "--first" ? first : count)) return usage();
+            if (i + 1 >= argc || !parseCount(argv[++i], a == "--first" ? first : count))
+                return usage();
         } else if (a.rfind("--", 0) == 0 || a == "-h") {
             return usage();
         } else if (scene.empty()) {

@@ -21,20 +21,23 @@ struct ScriptResult {
     std::vector<std::array<double, 4>> aligned;  // t x y z from --save
 };
 
-std::string ateScript() { return test::dataDir() + "/../tools/ate.py"; }
+std::string ateScript() {
+    return test::dataDir() + "/../tools/ate.py";
+}
 
 ScriptResult runScript(const std::string& args, const test::TempDir& d) {
     ScriptResult r;
     const std::string out = d / "script.out", saved = d / "aligned.txt";
-    const std::string cmd = "python3 " + ateScript() + " " + args + " --save " + saved + " > " + out + " 2>&1";
+    const std::string cmd =
+        "python3 " + ateScript() + " " + args + " --save " + saved + " > " + out + " 2>&1";
     if (std::system(cmd.c_str()) != 0) return r;
     std::ifstream in(out);
     std::string line;
     while (std::getline(in, line)) {
         std::sscanf(line.c_str(), "matched %d/%d", &r.matched, &r.estimated);
         std::sscanf(line.c_str(), "alignment: %*s scale %lf", &r.scale);
-        std::sscanf(line.c_str(), "ATE RMSE %lf m  mean %lf  median %lf  max %lf", &r.rmse, &r.mean, &r.median,
-                    &r.max);
+        std::sscanf(line.c_str(), "ATE RMSE %lf m  mean %lf  median %lf  max %lf", &r.rmse, &r.mean,
+                    &r.median, &r.max);
     }
     std::ifstream al(saved);
     std::array<double, 4> v{};
@@ -44,11 +47,13 @@ ScriptResult runScript(const std::string& args, const test::TempDir& d) {
 
 // A plausible monocular estimate: the reference positions at the given
 // stamps, in another frame and scale, with centimetre noise.
-Trajectory makeEstimate(const Trajectory& reference, const std::vector<double>& stamps, uint64_t seed) {
+Trajectory makeEstimate(const Trajectory& reference, const std::vector<double>& stamps,
+                        uint64_t seed) {
     std::mt19937_64 rng(seed);
     auto noise = [&] { return 0.04 * (static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5); };
-    const Sim3 S(Eigen::Quaterniond(Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, 1, -0.2).normalized())),
-                 Eigen::Vector3d(-3, 7, 0.5), 0.31);
+    const Sim3 S(
+        Eigen::Quaterniond(Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, 1, -0.2).normalized())),
+        Eigen::Vector3d(-3, 7, 0.5), 0.31);
     Trajectory est;
     size_t j = 0;
     for (double t : stamps) {
@@ -68,7 +73,8 @@ void compare(const std::string& estPath, const std::string& gtPath, const AteOpt
     auto mine = computeAte(*est, *gt, o);
     ASSERT_TRUE(mine.ok()) << mine.error().message;
     const ScriptResult ref = runScript(estPath + " " + gtPath + " " + extraArgs, d);
-    ASSERT_GT(ref.matched, 0) << "ate.py failed on " << estPath << " " << gtPath << " " << extraArgs;
+    ASSERT_GT(ref.matched, 0) << "ate.py failed on " << estPath << " " << gtPath << " "
+                              << extraArgs;
     EXPECT_EQ(static_cast<int>(mine->matched), ref.matched);
     EXPECT_EQ(static_cast<int>(mine->estimated), ref.estimated);
     // The script prints scale with 6 decimals and errors with 4.
@@ -94,8 +100,10 @@ void compare(const std::string& estPath, const std::string& gtPath, const AteOpt
 class AteReference : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (!std::filesystem::exists(ateScript())) GTEST_SKIP() << "reference script not found at " << ateScript();
-        if (std::system("python3 -c 'pass' > /dev/null 2>&1") != 0) GTEST_SKIP() << "python3 not available";
+        if (!std::filesystem::exists(ateScript()))
+            GTEST_SKIP() << "reference script not found at " << ateScript();
+        if (std::system("python3 -c 'pass' > /dev/null 2>&1") != 0)
+            GTEST_SKIP() << "python3 not available";
     }
 };
 

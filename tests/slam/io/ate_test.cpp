@@ -9,7 +9,9 @@ namespace {
 
 std::vector<Eigen::Vector3d> cloud(size_t n, uint64_t seed) {
     std::mt19937_64 rng(seed);  // fixed by the standard, unlike the distributions
-    auto u = [&](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+    auto u = [&](double lo, double hi) {
+        return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    };
     std::vector<Eigen::Vector3d> p;
     for (size_t i = 0; i < n; ++i) {
         const double x = u(-3, 3), y = u(-2, 2), z = u(0, 1);
@@ -19,8 +21,9 @@ std::vector<Eigen::Vector3d> cloud(size_t n, uint64_t seed) {
 }
 
 TEST(Umeyama, RecoversAKnownSim3) {
-    const Sim3 truth(Eigen::Quaterniond(Eigen::AngleAxisd(2.1, Eigen::Vector3d(1, -2, 0.5).normalized())),
-                     Eigen::Vector3d(4, -1, 2.5), 0.37);
+    const Sim3 truth(
+        Eigen::Quaterniond(Eigen::AngleAxisd(2.1, Eigen::Vector3d(1, -2, 0.5).normalized())),
+        Eigen::Vector3d(4, -1, 2.5), 0.37);
     const auto from = cloud(40, 1);
     std::vector<Eigen::Vector3d> to;
     for (const auto& p : from) to.push_back(truth * p);
@@ -32,7 +35,8 @@ TEST(Umeyama, RecoversAKnownSim3) {
 }
 
 TEST(Umeyama, RigidOptionKeepsUnitScale) {
-    const SE3 truth(Eigen::Quaterniond(Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(1, 2, 3));
+    const SE3 truth(Eigen::Quaterniond(Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitZ())),
+                    Eigen::Vector3d(1, 2, 3));
     const auto from = cloud(10, 2);
     std::vector<Eigen::Vector3d> to;
     for (const auto& p : from) to.push_back(truth * p);
@@ -53,18 +57,21 @@ Trajectory circle(size_t n, double dt, double t0 = 100.0) {
     Trajectory t;
     for (size_t i = 0; i < n; ++i) {
         const double a = 0.05 * static_cast<double>(i);
-        t.push_back({t0 + dt * static_cast<double>(i), SE3(Eigen::Quaterniond::Identity(),
-                                                            Eigen::Vector3d(2 * std::cos(a), std::sin(a), 0.1 * a))});
+        t.push_back({t0 + dt * static_cast<double>(i),
+                     SE3(Eigen::Quaterniond::Identity(),
+                         Eigen::Vector3d(2 * std::cos(a), std::sin(a), 0.1 * a))});
     }
     return t;
 }
 
 TEST(Ate, SimilarityTransformedEstimateHasZeroError) {
     const Trajectory gt = circle(200, 0.05);
-    const Sim3 S(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY())), Eigen::Vector3d(1, 0, -2), 3.0);
+    const Sim3 S(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY())),
+                 Eigen::Vector3d(1, 0, -2), 3.0);
     Trajectory est;
     for (size_t i = 0; i < gt.size(); i += 2)
-        est.push_back({gt[i].timestamp, SE3(Eigen::Quaterniond::Identity(), S * gt[i].Twc.translation())});
+        est.push_back(
+            {gt[i].timestamp, SE3(Eigen::Quaterniond::Identity(), S * gt[i].Twc.translation())});
     auto r = computeAte(est, gt, AteOptions{});
     ASSERT_TRUE(r.ok()) << r.error().message;
     EXPECT_EQ(r->matched, 100u);

@@ -40,7 +40,9 @@ inline std::string dataDir() {
     return std::string(KPNSLAM_SOURCE_DIR) + "/../shared/data";
 }
 
-inline std::string sourceDir() { return KPNSLAM_SOURCE_DIR; }
+inline std::string sourceDir() {
+    return KPNSLAM_SOURCE_DIR;
+}
 
 inline bool contains(const std::string& s, const std::string& part) {
     return s.find(part) != std::string::npos;
@@ -49,9 +51,9 @@ inline bool contains(const std::string& s, const std::string& part) {
 }  // namespace slam::test
 
 // Skips the test when a shared-data folder is absent.
-#define KPNSLAM_REQUIRE_DATA(dir)                                                              \
-    do {                                                                                       \
-        if (!std::filesystem::exists(dir))                                                     \
-            GTEST_SKIP() << "shared data not found at " << (dir)                               \
-                         << " (set KPNSLAM_DATA to the folder holding the real sequences)";    \
+#define KPNSLAM_REQUIRE_DATA(dir)                                                           \
+    do {                                                                                    \
+        if (!std::filesystem::exists(dir))                                                  \
+            GTEST_SKIP() << "shared data not found at " << (dir)                            \
+                         << " (set KPNSLAM_DATA to the folder holding the real sequences)"; \
     } while (0)

@@ -11,7 +11,9 @@ using test::contains;
 using test::TempDir;
 using test::writeFile;
 
-std::string config(const std::string& name) { return test::sourceDir() + "/config/camera/" + name; }
+std::string config(const std::string& name) {
+    return test::sourceDir() + "/config/camera/" + name;
+}
 
 TEST(OrbSlamSettings, ReadsTheShippedEurocFile) {
     auto s = readOrbSlamSettings(config("euroc.yaml"));
@@ -88,15 +90,16 @@ TEST(OrbSlamSettings, ErrorsNameFileAndKey) {
         std::string from, to, key;
     };
     const Case cases[] = {
-        {"Camera.fy: 457.296\n", "", "Camera.fy"},                                   // missing
-        {"Camera.fx: 458.654", "Camera.fx: -458.654", "Camera.fx"},                 // range
+        {"Camera.fy: 457.296\n", "", "Camera.fy"},                   // missing
+        {"Camera.fx: 458.654", "Camera.fx: -458.654", "Camera.fx"},  // range
         {"ORBextractor.nLevels: 8", "ORBextractor.nLevels: 0", "ORBextractor.nLevels"},
         {"ORBextractor.nFeatures: 1000", "ORBextractor.nFeatures: 10.5", "ORBextractor.nFeatures"},
-        {"ORBextractor.scaleFactor: 1.2", "ORBextractor.scaleFactor: 1.0", "ORBextractor.scaleFactor"},
+        {"ORBextractor.scaleFactor: 1.2", "ORBextractor.scaleFactor: 1.0",
+         "ORBextractor.scaleFactor"},
         {"ORBextractor.minThFAST: 7", "ORBextractor.minThFAST: 30", "ORBextractor.minThFAST"},
         {"Camera.fps: 20.0", "Camera.fps: fast", "Camera.fps"},
-        {"Camera.RGB: 1", "Camera.RGB: 1\nCamera.fxx: 3", "Camera.fxx"},            // typo
-        {"Camera.cx: 367.215", "Camera.cx: 900.0", "Camera.cx"},                    // outside the image
+        {"Camera.RGB: 1", "Camera.RGB: 1\nCamera.fxx: 3", "Camera.fxx"},  // typo
+        {"Camera.cx: 367.215", "Camera.cx: 900.0", "Camera.cx"},          // outside the image
     };
     for (const Case& c : cases) {
         std::string text = kNoSize;

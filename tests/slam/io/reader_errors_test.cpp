@@ -49,7 +49,8 @@ TEST(EurocReader, ReadsAWellFormedFolder) {
     TempDir d;
     makeAsl(d, kGoodCsv);
     writeFile(d / "mav0/state_groundtruth_estimate0/data.csv",
-              "#t,px,py,pz,qw,qx,qy,qz\n100,1,2,3,1,0,0,0\n200,1.5,2,3,0.7071067811865476,0,0,0.7071067811865476\n");
+              "#t,px,py,pz,qw,qx,qy,qz\n100,1,2,3,1,0,0,0\n200,1.5,2,3,0.7071067811865476,0,0,0."
+              "7071067811865476\n");
     auto seq = EurocSequence::open(d.path().string());
     ASSERT_TRUE(seq.ok()) << seq.error().message;
     EXPECT_EQ((*seq)->size(), 3u);
@@ -65,7 +66,8 @@ TEST(EurocReader, ReadsAWellFormedFolder) {
     // Camera ground truth = body pose * T_BS.
     ASSERT_TRUE((*seq)->groundTruth().has_value());
     const SE3& second = (*(*seq)->groundTruth())[1].Twc;
-    EXPECT_NEAR((second.translation() - Eigen::Vector3d(1.5 - 0.2, 2 + 0.1, 3.3)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((second.translation() - Eigen::Vector3d(1.5 - 0.2, 2 + 0.1, 3.3)).norm(), 0.0,
+                1e-12);
     EXPECT_FALSE((*seq)->image(3).ok());
 }
 
@@ -155,7 +157,8 @@ TEST(EurocReader, BadCalibrationNamesTheKey) {
 TEST(EurocReader, BadGroundTruthRowNamesLine) {
     TempDir d;
     makeAsl(d, kGoodCsv);
-    writeFile(d / "mav0/state_groundtruth_estimate0/data.csv", "#t\n100,1,2,3,1,0,0,0\n200,1,2,3,1,0,0\n");
+    writeFile(d / "mav0/state_groundtruth_estimate0/data.csv",
+              "#t\n100,1,2,3,1,0,0,0\n200,1,2,3,1,0,0\n");
     auto seq = EurocSequence::open(d.path().string());
     ASSERT_FALSE(seq.ok());
     EXPECT_TRUE(contains(seq.error().message, "state_groundtruth_estimate0/data.csv:3"))
@@ -168,8 +171,10 @@ void makeKitti(const TempDir& d, const std::string& calib, size_t images = 3) {
     writeFile(seq + "/calib.txt", calib);
     std::filesystem::create_directories(seq + "/image_0");
     for (size_t i = 0; i < images; ++i)
-        cv::imwrite(seq + "/image_0/00000" + std::to_string(i) + ".png", cv::Mat(40, 60, CV_8UC1, cv::Scalar(1)));
-    writeFile(d / "poses/05.txt", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 1 0 1 0 0 0 0 1 0\n1 0 0 2 0 1 0 0 0 0 1 0\n");
+        cv::imwrite(seq + "/image_0/00000" + std::to_string(i) + ".png",
+                    cv::Mat(40, 60, CV_8UC1, cv::Scalar(1)));
+    writeFile(d / "poses/05.txt",
+              "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 1 0 1 0 0 0 0 1 0\n1 0 0 2 0 1 0 0 0 0 1 0\n");
 }
 
 const char* kCalib = "P0: 50 0 30 0 0 50 20 0 0 0 1 0\nP1: 50 0 30 -20 0 50 20 0 0 0 1 0\n";

@@ -38,7 +38,8 @@ cv::Mat toFloat(const cv::Mat& img) {
 // Bilinearly sampled size x size patch of a CV_32F image centred at c.
 cv::Mat patch(const cv::Mat& img, const cv::Point2d& c, int size) {
     cv::Mat out;
-    cv::getRectSubPix(img, {size, size}, cv::Point2f(static_cast<float>(c.x), static_cast<float>(c.y)), out);
+    cv::getRectSubPix(img, {size, size},
+                      cv::Point2f(static_cast<float>(c.x), static_cast<float>(c.y)), out);
     return out;
 }
 
@@ -52,7 +53,8 @@ TEST(SyntheticSequence, SameSeedGivesIdenticalImages) {
         ASSERT_EQ(ia.type(), CV_8UC1);
         ASSERT_EQ(ia.size(), cv::Size(752, 480));
         EXPECT_EQ(cv::norm(ia, ib, cv::NORM_INF), 0.0) << "frame " << i;
-        EXPECT_GT(cv::norm(ia, ic, cv::NORM_L1) / static_cast<double>(ia.total()), 10.0) << "frame " << i;
+        EXPECT_GT(cv::norm(ia, ic, cv::NORM_L1) / static_cast<double>(ia.total()), 10.0)
+            << "frame " << i;
     }
 }
 
@@ -88,7 +90,8 @@ Reprojection reproject(const SyntheticSequence& s, size_t i, size_t j, const SE3
             const Eigen::Vector2d q = cam.project(pj);
             if (q.x() < 12 || q.y() < 12 || q.x() > 752 - 12 || q.y() > 480 - 12) continue;
             // Skip points hidden in frame j (depth there is nearer).
-            const float zj = dj.at<float>(static_cast<int>(q.y() + 0.5), static_cast<int>(q.x() + 0.5));
+            const float zj =
+                dj.at<float>(static_cast<int>(q.y() + 0.5), static_cast<int>(q.x() + 0.5));
             if (std::abs(static_cast<double>(zj) - pj.z()) > 0.05) continue;
             const cv::Mat a = patch(ii, {static_cast<double>(u), static_cast<double>(v)}, 11);
             cv::Scalar mean, sd;
@@ -127,7 +130,8 @@ TEST(SyntheticSequence, RenderedTextureMovesWithTheGroundTruthPoses) {
     const size_t i = 30, j = 32;  // 0.1 s and about 7 cm apart
     const Reprojection r = reproject(*s, i, j, s->Twc(j).inverse() * s->Twc(i));
     ASSERT_GT(r.tested, 200);
-    EXPECT_GT(static_cast<double>(r.consistent) / r.tested, 0.9) << r.consistent << " of " << r.tested;
+    EXPECT_GT(static_cast<double>(r.consistent) / r.tested, 0.9)
+        << r.consistent << " of " << r.tested;
     // No bias: a half-pixel-centre or pose-convention slip shows here.
     EXPECT_LT(std::abs(r.meanShiftX), 0.1);
     EXPECT_LT(std::abs(r.meanShiftY), 0.1);
@@ -159,7 +163,8 @@ TEST(SyntheticSequence, FliesASmoothClosedLoopLikeADrone) {
         const double speed = (gt[k].Twc.translation() - gt[k - 1].Twc.translation()).norm() / dt;
         minSpeed = std::min(minSpeed, speed);
         maxSpeed = std::max(maxSpeed, speed);
-        maxTurn = std::max(maxTurn, gt[k].Twc.rotation().angularDistance(gt[k - 1].Twc.rotation()) / dt);
+        maxTurn =
+            std::max(maxTurn, gt[k].Twc.rotation().angularDistance(gt[k - 1].Twc.rotation()) / dt);
         EXPECT_TRUE(s->scene().isFree(gt[k].Twc.translation(), 0.5)) << "frame " << k;
     }
     EXPECT_GT(minSpeed, 0.5);
@@ -175,7 +180,9 @@ TEST(SyntheticSequence, FliesASmoothClosedLoopLikeADrone) {
     auto shortSeq = open("room_short");
     ASSERT_TRUE(shortSeq);
     ASSERT_EQ(shortSeq->size(), 200u);
-    EXPECT_LT(((*shortSeq->groundTruth())[199].Twc.translation() - gt[199].Twc.translation()).norm(), 1e-12);
+    EXPECT_LT(
+        ((*shortSeq->groundTruth())[199].Twc.translation() - gt[199].Twc.translation()).norm(),
+        1e-12);
 }
 
 TEST(SyntheticSequence, BlanksTheRequestedFrames) {
@@ -187,6 +194,30 @@ TEST(SyntheticSequence, BlanksTheRequestedFrames) {
     EXPECT_GT(cv::countNonZero(s->image(8).value()), 300000);
 }
 
+TEST(SyntheticSequence, NoiseAndLightOptionsDoWhatTheySay) {
+    auto clean = open("room_short?frames=60");
+    auto noisy = open("room_short?frames=60&noise=2");
+    auto lit = open("room_short?frames=60&light=0.2");
+    ASSERT_TRUE(clean && noisy && lit);
+    cv::Mat c = toFloat(clean->image(10).value()), n = toFloat(noisy->image(10).value());
+    cv::Scalar mean, sd;
+    cv::meanStdDev(n - c, mean, sd);
+    EXPECT_NEAR(mean[0], 0.0, 0.05);
+    EXPECT_NEAR(sd[0], 2.0, 0.2);  // rounding to 8 bits adds about 0.3 in quadrature
+    // The light option scales intensities by a slowly varying gain.
+    std::vector<double> ratios;
+    for (size_t i : {0u, 25u, 50u}) {
+        const double a = cv::mean(clean->image(i).value())[0],
+                     b = cv::mean(lit->image(i).value())[0];
+        ratios.push_back(b / a);
+        EXPECT_GT(b / a, 0.75);
+        EXPECT_LT(b / a, 1.25);
+    }
+    EXPECT_GT(*std::max_element(ratios.begin(), ratios.end()) -
+                  *std::min_element(ratios.begin(), ratios.end()),
+              0.05);
+}
+
 TEST(SyntheticSequence, DistortedImagesMatchTheUndistortedViewThroughTheCameraModel) {
     auto plain = open("room_short?frames=2");
     auto distorted = open("room_short?frames=2&distort=1");
@@ -196,7 +227,8 @@ TEST(SyntheticSequence, DistortedImagesMatchTheUndistortedViewThroughTheCameraMo
     const cv::Mat a = toFloat(distorted->image(1).value()), b = toFloat(plain->image(1).value());
     std::vector<cv::Point2f> px;
     for (int v = 60; v < 420; v += 30)
-        for (int u = 60; u < 700; u += 30) px.emplace_back(static_cast<float>(u), static_cast<float>(v));
+        for (int u = 60; u < 700; u += 30)
+            px.emplace_back(static_cast<float>(u), static_cast<float>(v));
     const auto und = cam.undistortPoints(px);
     std::vector<double> scores;
     for (size_t k = 0; k < px.size(); ++k) {
@@ -214,7 +246,8 @@ TEST(SyntheticSequence, DistortedImagesMatchTheUndistortedViewThroughTheCameraMo
 
 TEST(SyntheticSequence, SpecErrorsNameTheKey) {
     EXPECT_TRUE(parseSyntheticSpec("room_loop").ok());
-    auto o = parseSyntheticSpec("room_short?seed=42&frames=30&noise=1.5&light=0.1&blank=3-9&distort=1");
+    auto o =
+        parseSyntheticSpec("room_short?seed=42&frames=30&noise=1.5&light=0.1&blank=3-9&distort=1");
     ASSERT_TRUE(o.ok()) << o.error().message;
     EXPECT_EQ(o->seed, 42u);
     EXPECT_EQ(o->frames, 30u);
@@ -222,12 +255,14 @@ TEST(SyntheticSequence, SpecErrorsNameTheKey) {
     EXPECT_EQ(o->blankFirst, 3);
     EXPECT_EQ(o->blankLast, 9);
     EXPECT_TRUE(o->distort);
-    for (const char* bad : {"room_loop?seed=x", "room_loop?sed=3", "room_loop?blank=9-3", "room_loop?frames=1",
-                            "room_loop?seed", "hall?seed=1", "room_loop?light=2"}) {
+    for (const char* bad :
+         {"room_loop?seed=x", "room_loop?sed=3", "room_loop?blank=9-3", "room_loop?frames=1",
+          "room_loop?seed", "hall?seed=1", "room_loop?light=2"}) {
         auto r = parseSyntheticSpec(bad);
         EXPECT_FALSE(r.ok()) << bad;
     }
-    EXPECT_NE(parseSyntheticSpec("room_loop?sed=3").error().message.find("'sed'"), std::string::npos);
+    EXPECT_NE(parseSyntheticSpec("room_loop?sed=3").error().message.find("'sed'"),
+              std::string::npos);
     auto viaFactory = openSequence("synthetic:room_short?seed=3&frames=5");
     ASSERT_TRUE(viaFactory.ok());
     EXPECT_EQ((*viaFactory)->size(), 5u);

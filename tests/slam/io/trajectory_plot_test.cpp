@@ -13,7 +13,9 @@ int countColour(const cv::Mat& img, const cv::Vec3b& c, int tol) {
     for (int y = 0; y < img.rows; ++y)
         for (int x = 0; x < img.cols; ++x) {
             const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
-            if (std::abs(p[0] - c[0]) <= tol && std::abs(p[1] - c[1]) <= tol && std::abs(p[2] - c[2]) <= tol) ++n;
+            if (std::abs(p[0] - c[0]) <= tol && std::abs(p[1] - c[1]) <= tol &&
+                std::abs(p[2] - c[2]) <= tol)
+                ++n;
         }
     return n;
 }

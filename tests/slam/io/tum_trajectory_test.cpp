@@ -14,7 +14,8 @@ Trajectory spiral(size_t n) {
     Trajectory t;
     for (size_t i = 0; i < n; ++i) {
         const double a = 0.1 * static_cast<double>(i);
-        const Eigen::Quaterniond q(Eigen::AngleAxisd(a, Eigen::Vector3d(0.2, -0.5, 1.0).normalized()));
+        const Eigen::Quaterniond q(
+            Eigen::AngleAxisd(a, Eigen::Vector3d(0.2, -0.5, 1.0).normalized()));
         t.push_back({1403638538.577829376 + 0.05 * static_cast<double>(i),
                      SE3(q, Eigen::Vector3d(3 * std::cos(a), 2 * std::sin(a), 0.01 * a - 5e-7))});
     }
@@ -63,7 +64,8 @@ TEST(TumTrajectory, BadLinesNameFileAndLine) {
 
 TEST(ReferenceTrajectory, ReadsAslCsvAndUnsortedTum) {
     TempDir d;
-    writeFile(d / "gt.csv", "#t,p,q\n1403638519492829440,1,2,3,1,0,0,0\n1403638519497829376,1,2,4,1,0,0,0\n");
+    writeFile(d / "gt.csv",
+              "#t,p,q\n1403638519492829440,1,2,3,1,0,0,0\n1403638519497829376,1,2,4,1,0,0,0\n");
     auto asl = readReferenceTrajectory(d / "gt.csv");
     ASSERT_TRUE(asl.ok()) << asl.error().message;
     ASSERT_EQ(asl->size(), 2u);

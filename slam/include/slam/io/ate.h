@@ -25,20 +25,20 @@ struct AteOptions {
 };
 
 struct AteResult {
-    size_t estimated = 0;  // poses in the estimate
-    size_t matched = 0;    // of those, associated with ground truth
+    size_t estimated = 0;                            // poses in the estimate
+    size_t matched = 0;                              // of those, associated with ground truth
     double rmse = 0, mean = 0, median = 0, max = 0;  // m, after alignment
-    double span = 0;          // s, last minus first matched stamp
-    double pathLength = 0;    // m, ground-truth path over the matched stamps
-    Sim3 alignment;           // maps the estimate's world into the ground truth's
+    double span = 0;                                 // s, last minus first matched stamp
+    double pathLength = 0;                           // m, ground-truth path over the matched stamps
+    Sim3 alignment;  // maps the estimate's world into the ground truth's
     // Frames with ground truth, and those the estimate has a pose for.
     size_t referenceFrames = 0, coveredFrames = 0;
-    double coverage = 0;      // coveredFrames / referenceFrames
+    double coverage = 0;  // coveredFrames / referenceFrames
 
-    std::vector<double> times;                // per matched pose
-    std::vector<Eigen::Vector3d> aligned;     // alignment * estimated position
-    std::vector<Eigen::Vector3d> reference;   // associated ground-truth position
-    std::vector<double> errors;               // |aligned - reference|
+    std::vector<double> times;               // per matched pose
+    std::vector<Eigen::Vector3d> aligned;    // alignment * estimated position
+    std::vector<Eigen::Vector3d> reference;  // associated ground-truth position
+    std::vector<double> errors;              // |aligned - reference|
 };
 
 // Least-squares `to ~= S * from` (Umeyama 1991); needs >= 3 points that are

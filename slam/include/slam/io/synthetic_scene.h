@@ -57,7 +57,8 @@ public:
                                uint64_t boxMask = ~0ull) const;
     // Boxes that may be seen from `origin` within `halfAngle` (rad) of the
     // unit `axis`: a conservative cone test on their bounding spheres.
-    uint64_t visibleBoxes(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, double halfAngle) const;
+    uint64_t visibleBoxes(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis,
+                          double halfAngle) const;
     // Intensity 0..255 of a hit, filtered for a footprint in metres.
     float shade(const Hit& hit, float footprint) const;
     // Whether a point is inside the room and outside every box by `margin`.
@@ -72,7 +73,8 @@ private:
         double c, s, radius2;
     };
     std::vector<BoxCache> cache_;
-    std::vector<std::unique_ptr<detail::ProceduralTexture>> textures_;  // 6 room faces, then 5 per box
+    std::vector<std::unique_ptr<detail::ProceduralTexture>>
+        textures_;  // 6 room faces, then 5 per box
 };
 
 }  // namespace slam

@@ -26,10 +26,10 @@ namespace slam {
 struct SyntheticOptions {
     std::string scene = "room_loop";
     uint64_t seed = 1;
-    size_t frames = 0;        // 0: the scene's own length
+    size_t frames = 0;  // 0: the scene's own length
     bool distort = false;
-    float noise = 0.0f;       // gray levels (sigma)
-    float light = 0.0f;       // relative amplitude of the global gain change
+    float noise = 0.0f;                    // gray levels (sigma)
+    float light = 0.0f;                    // relative amplitude of the global gain change
     long blankFirst = -1, blankLast = -1;  // inclusive; -1: none
 };
 

@@ -13,15 +13,15 @@
 namespace slam {
 
 struct LoopParams {
-    Eigen::Vector2d centre{5.0, 4.0};  // m, world xy
-    double radiusX = 3.2, radiusY = 2.2;  // m
-    double height = 1.4, heightBob = 0.2;  // m
-    double period = 22.0;        // s for one loop
-    double speedVariation = 0.15;  // relative, of the phase rate
-    double yawOffset = -0.87;    // rad from the flight direction (negative: outward)
-    double yawSwing = 0.15;      // rad, slow swing about that offset
+    Eigen::Vector2d centre{5.0, 4.0};         // m, world xy
+    double radiusX = 3.2, radiusY = 2.2;      // m
+    double height = 1.4, heightBob = 0.2;     // m
+    double period = 22.0;                     // s for one loop
+    double speedVariation = 0.15;             // relative, of the phase rate
+    double yawOffset = -0.87;                 // rad from the flight direction (negative: outward)
+    double yawSwing = 0.15;                   // rad, slow swing about that offset
     double pitch = -0.12, pitchSwing = 0.05;  // rad (negative: looking down)
-    double rollSwing = 0.04;     // rad
+    double rollSwing = 0.04;                  // rad
 };
 
 class SyntheticTrajectory {

@@ -22,8 +22,7 @@ using Trajectory = std::vector<StampedPose>;
 // (for EuRoC's ~1.4e9 s, doubles lie 0.24 us apart; exact ns stay available
 // through Sequence::timestampNs).
 inline double nanosecondsToSeconds(int64_t ns) {
-    return static_cast<double>(ns / 1'000'000'000) +
-           static_cast<double>(ns % 1'000'000'000) * 1e-9;
+    return static_cast<double>(ns / 1'000'000'000) + static_cast<double>(ns % 1'000'000'000) * 1e-9;
 }
 
 }  // namespace slam
