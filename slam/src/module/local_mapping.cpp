@@ -134,8 +134,8 @@ int LocalMapping::createNewPoints(const KeyFramePtr& kf) {
         const double medianDepth = kf2->sceneMedianDepth();
         if (medianDepth <= 0 || baseline / medianDepth < 0.01) continue;
         const SE3 T2 = kf2->pose();
-        const Eigen::Matrix3d F12 = fundamental21(T1, T2, K);
-        const auto pairs = matching::searchForTriangulation(*kf, *kf2, F12);
+        const Eigen::Matrix3d F21 = fundamental21(T1, T2, K);
+        const auto pairs = matching::searchForTriangulation(*kf, *kf2, F21);
         for (const auto& [i1, i2] : pairs) {
             if (kf->mapPoint(i1) || kf2->mapPoint(i2)) continue;
             const auto& kp1 = kf->keysUn()[static_cast<size_t>(i1)];

@@ -6,41 +6,9 @@
 
 #include "slam/camera/pinhole_camera.h"
 #include "slam/match/descriptor.h"
+#include "slam/match/orb_matcher.h"
 
 namespace slam::matching {
-
-void RotationHistogram::add(float angleDiffDeg, int matchIndex) {
-    float rot = angleDiffDeg;
-    while (rot < 0.f) rot += 360.f;
-    while (rot >= 360.f) rot -= 360.f;
-    int bin = static_cast<int>(std::lround(rot * (1.0f / 360.f) * kBins));
-    if (bin == kBins) bin = 0;
-    bins_[bin].push_back(matchIndex);
-}
-
-std::vector<int> RotationHistogram::rejected() const {
-    int m1 = -1, m2 = -1, m3 = -1;
-    size_t c1 = 0, c2 = 0, c3 = 0;
-    for (int i = 0; i < kBins; ++i) {
-        const size_t s = bins_[i].size();
-        if (s > c1) {
-            c3 = c2; m3 = m2; c2 = c1; m2 = m1; c1 = s; m1 = i;
-        } else if (s > c2) {
-            c3 = c2; m3 = m2; c2 = s; m2 = i;
-        } else if (s > c3) {
-            c3 = s; m3 = i;
-        }
-    }
-    // Secondary bins only count when they are not much weaker than the main one.
-    if (static_cast<double>(c2) < 0.1 * static_cast<double>(c1)) { m2 = -1; m3 = -1; }
-    else if (static_cast<double>(c3) < 0.1 * static_cast<double>(c1)) m3 = -1;
-    std::vector<int> out;
-    for (int i = 0; i < kBins; ++i) {
-        if (i == m1 || i == m2 || i == m3) continue;
-        out.insert(out.end(), bins_[i].begin(), bins_[i].end());
-    }
-    return out;
-}
 
 namespace {
 
@@ -201,57 +169,21 @@ int fuse(const KeyFramePtr& kf, const std::vector<MapPointPtr>& points, double t
 }
 
 std::vector<std::pair<int, int>> searchForTriangulation(const KeyFrame& kf1, const KeyFrame& kf2,
-                                                        const Eigen::Matrix3d& F12) {
-    // Epipole of camera 1 in image 2, to skip matches too close to it.
-    const Eigen::Vector3d C1 = kf1.centre();
-    const Eigen::Vector2d ep = kf2.camera().project(kf2.pose() * C1);
-    const auto& levels = kf1.levels();
-    std::vector<int> free2;
-    for (int j = 0; j < kf2.numFeatures(); ++j)
-        if (!kf2.mapPoint(j) || kf2.mapPoint(j)->isBad()) free2.push_back(j);
-    std::vector<int> matched2(static_cast<size_t>(kf2.numFeatures()), -1);
-    std::vector<int> dist2(static_cast<size_t>(kf2.numFeatures()), 256);
-    RotationHistogram hist;
-    std::vector<int> match12(static_cast<size_t>(kf1.numFeatures()), -1);
-    for (int i = 0; i < kf1.numFeatures(); ++i) {
-        if (kf1.mapPoint(i) && !kf1.mapPoint(i)->isBad()) continue;
-        const auto& kp1 = kf1.keysUn()[static_cast<size_t>(i)];
-        const Eigen::Vector3d x1(kp1.pt.x, kp1.pt.y, 1.0);
-        const Eigen::Vector3d l = F12 * x1;  // epipolar line in image 2
-        const double ln = l.x() * l.x() + l.y() * l.y();
-        if (ln < 1e-12) continue;
-        const uint8_t* d1 = kf1.descriptor(i);
-        int best = kThLow + 1, bestIdx = -1;
-        for (int j : free2) {
-            const auto& kp2 = kf2.keysUn()[static_cast<size_t>(j)];
-            const double num = l.x() * static_cast<double>(kp2.pt.x) + l.y() * static_cast<double>(kp2.pt.y) + l.z();
-            if (num * num / ln >= 3.84 * static_cast<double>(levels.sigma2[static_cast<size_t>(kp2.octave)])) continue;
-            const int d = descriptorDistance(d1, kf2.descriptor(j));
-            if (d >= best) continue;
-            const double dex = ep.x() - static_cast<double>(kp2.pt.x), dey = ep.y() - static_cast<double>(kp2.pt.y);
-            if (dex * dex + dey * dey < 100.0 * static_cast<double>(levels.scale[static_cast<size_t>(kp2.octave)])) continue;
-            best = d;
-            bestIdx = j;
-        }
-        if (bestIdx < 0) continue;
-        // One-to-one: keep the closer descriptor when two features claim the same one.
-        const size_t b = static_cast<size_t>(bestIdx);
-        if (matched2[b] >= 0) {
-            if (dist2[b] <= best) continue;
-            match12[static_cast<size_t>(matched2[b])] = -1;
-        }
-        matched2[b] = i;
-        dist2[b] = best;
-        match12[static_cast<size_t>(i)] = bestIdx;
-    }
-    for (int i = 0; i < kf1.numFeatures(); ++i) {
-        const int j = match12[static_cast<size_t>(i)];
-        if (j >= 0) hist.add(kf1.keysUn()[static_cast<size_t>(i)].angle - kf2.keysUn()[static_cast<size_t>(j)].angle, i);
-    }
-    for (int i : hist.rejected()) match12[static_cast<size_t>(i)] = -1;
+                                                        const Eigen::Matrix3d& F21) {
+    auto skipOf = [](const KeyFrame& kf) {
+        std::vector<char> skip(static_cast<size_t>(kf.numFeatures()), 0);
+        for (int i = 0; i < kf.numFeatures(); ++i)
+            if (kf.mapPoint(i) && !kf.mapPoint(i)->isBad()) skip[static_cast<size_t>(i)] = 1;
+        return skip;
+    };
+    const auto& levels = kf2.levels();
+    std::vector<std::pair<size_t, size_t>> pairs;
+    // The matcher's F maps view-2 points to view-1 lines (x1^T F x2 = 0).
+    slam::searchForTriangulation(kf1.keysUn(), kf1.descriptors(), skipOf(kf1), kf2.keysUn(), kf2.descriptors(),
+                                 skipOf(kf2), kf2.grid(), F21.transpose(), levels.scale, levels.sigma2, pairs);
     std::vector<std::pair<int, int>> out;
-    for (int i = 0; i < kf1.numFeatures(); ++i)
-        if (match12[static_cast<size_t>(i)] >= 0) out.emplace_back(i, match12[static_cast<size_t>(i)]);
+    out.reserve(pairs.size());
+    for (const auto& [a, b] : pairs) out.emplace_back(static_cast<int>(a), static_cast<int>(b));
     return out;
 }
 

@@ -11,6 +11,7 @@
 
 #include "slam/data/frame.h"
 #include "slam/data/keyframe.h"
+#include "slam/match/rotation_histogram.h"
 
 namespace slam::matching {
 
@@ -33,26 +34,15 @@ int searchFromKeyFrame(Frame& frame, const KeyFrame& kf, double th, int maxDista
 int fuse(const KeyFramePtr& kf, const std::vector<MapPointPtr>& points, double th);
 
 // Pairs (idx1, idx2) of features without map points satisfying the epipolar
-// constraint of F12 (x2^T F12 x1 = 0).
+// constraint x2^T F21 x1 = 0 (slam/match's grid search along the line).
 std::vector<std::pair<int, int>> searchForTriangulation(const KeyFrame& kf1, const KeyFrame& kf2,
-                                                        const Eigen::Matrix3d& F12);
+                                                        const Eigen::Matrix3d& F21);
 
 // Brute-force matching of frame descriptors against the keyframe's map points
 // (relocalisation without a vocabulary); returns matches (frame idx -> point).
 int matchFrameToKeyFrame(const Frame& frame, const KeyFrame& kf, float ratio,
                          std::vector<MapPointPtr>& matches);
 
-// Rotation consistency: keeps matches whose orientation change falls in the
-// three most populated bins of a 30-bin histogram.
-class RotationHistogram {
-public:
-    void add(float angleDiffDeg, int matchIndex);
-    // Indices to discard.
-    std::vector<int> rejected() const;
-
-private:
-    static constexpr int kBins = 30;
-    std::vector<int> bins_[kBins];
-};
+using slam::RotationHistogram;  // slam/match/rotation_histogram.h
 
 }  // namespace slam::matching

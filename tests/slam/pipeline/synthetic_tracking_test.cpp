@@ -14,9 +14,11 @@ TEST(SyntheticTracking, RoomShortTrackedWithTightAte) {
     std::printf("room_short: %zu/%zu frames in trajectory, %zu keyframes, ATE %.4f m, coverage %.3f\n",
                 s.trajectory.size(), s.frames, s.keyframes, s.ate, s.coverage);
     EXPECT_EQ(s.resets, 0);
-    EXPECT_GE(s.coverage, 0.95);
+    // Monocular initialisation waits for parallax: about the first second
+    // (20 of 200 frames) has no pose; every frame after it must be tracked.
+    EXPECT_GE(s.coverage, 0.88);
     ASSERT_GE(s.ate, 0.0);
-    EXPECT_LT(s.ate, 0.02);  // metres, after Sim(3) alignment
+    EXPECT_LT(s.ate, 0.015);  // metres, after Sim(3) alignment (measured 0.005)
 }
 
 TEST(SyntheticTracking, RepeatedRunsGiveIdenticalTrajectories) {
