@@ -4,6 +4,7 @@
 //                    [--every N] [-k K] [-L L] [--features N] [--seed S]
 //                    [--iterations N] [--width W --height H] [--description TEXT]
 //   slam-vocab info FILE
+//   slam-vocab sample SEED OUT.png [--width W --height H]
 //
 // Exit status: 0 success, 1 failure (message on stderr), 2 bad usage.
 
@@ -14,10 +15,13 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "kpn/log.h"
 #include "slam/vocab/vocabulary.h"
 #include "slam/vocab/vocabulary_file.h"
 #include "slam/vocab/vocabulary_trainer.h"
+#include "synthetic_image_generator.h"
 #include "training_set.h"
 
 namespace {
@@ -38,7 +42,9 @@ constexpr const char* kUsage =
     "      --iterations N     k-majority iterations per node at most (25)\n"
     "      --width W --height H  synthetic image size (640 x 480)\n"
     "      --description TEXT stored in the file (default: a summary of the sources)\n"
-    "  slam-vocab info FILE\n";
+    "  slam-vocab info FILE\n"
+    "  slam-vocab sample SEED OUT.png [--width W --height H]\n"
+    "      writes the procedural training image of SEED (what --synthetic uses)\n";
 
 int usage(const std::string& why) {
     std::cerr << "slam-vocab: " << why << "\n" << kUsage;
@@ -196,6 +202,24 @@ int info(const std::vector<std::string>& args) {
     return 0;
 }
 
+int sample(const std::vector<std::string>& args) {
+    if (args.size() != 2 && args.size() != 6) return usage("sample takes SEED OUT.png [--width W --height H]");
+    long long seed = 0, width = 640, height = 480;
+    if (!parseInt(args[0], 0, 1LL << 62, seed)) return usage("sample: SEED must be an integer >= 0");
+    if (args.size() == 6) {
+        if (args[2] != "--width" || args[4] != "--height" || !parseInt(args[3], 64, 8192, width) ||
+            !parseInt(args[5], 64, 8192, height))
+            return usage("sample: expected --width W --height H with 64 <= W, H <= 8192");
+    }
+    const slam::tools::SyntheticImageGenerator generator(static_cast<int>(width), static_cast<int>(height));
+    // Training image i of `train --seed S` is the image of seed S + i.
+    if (!cv::imwrite(args[1], generator.generate(static_cast<std::uint64_t>(seed)))) {
+        std::cerr << "slam-vocab: " << args[1] << ": cannot write the image\n";
+        return 1;
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -205,6 +229,7 @@ int main(int argc, char** argv) {
     args.erase(args.begin());
     if (command == "train") return train(args);
     if (command == "info") return info(args);
+    if (command == "sample") return sample(args);
     if (command == "-h" || command == "--help") {
         std::cout << kUsage;
         return 0;

@@ -54,6 +54,27 @@ TEST(BowMatcher, AppliesThresholdRatioAndUniqueness) {
     EXPECT_THROW((void)matcher.match(f1, d1, f2, d2, {1, 1}), std::invalid_argument);
 }
 
+TEST(BowMatcher, RotationCheckDropsMatchesOutsideTheDominantRotation) {
+    // 21 exact pairs, each alone in its node; 20 rotate by 10 degrees, one by 180.
+    constexpr int kPairs = 21;
+    cv::Mat d(kPairs, 32, CV_8U);
+    std::vector<std::pair<NodeId, int>> pairs;
+    std::vector<float> angles1, angles2;
+    for (int i = 0; i < kPairs; ++i) {
+        setRow(d, i, i + 1);
+        pairs.emplace_back(static_cast<NodeId>(i), i);
+        angles1.push_back(static_cast<float>(15 * i));
+        angles2.push_back(static_cast<float>(15 * i + (i == 7 ? 180 : 10)));
+    }
+    const FeatureVector f = FeatureVector::fromPairs(pairs);
+    const BowMatcher matcher;
+    EXPECT_EQ(matcher.match(f, d, f, d).size(), 21u);  // no angles: no check
+    const auto m = matcher.match(f, d, f, d, {}, {}, angles1, angles2);
+    ASSERT_EQ(m.size(), 20u);
+    for (const DescriptorMatch& x : m) EXPECT_NE(x.index1, 7);
+    EXPECT_THROW((void)matcher.match(f, d, f, d, {}, {}, {1.0f}, angles2), std::invalid_argument);
+}
+
 TEST(BowMatcher, MatchesAWarpedImagePairCorrectly) {
     auto voc = Vocabulary::load(testing::shippedVocabularyPath());
     ASSERT_TRUE(voc.ok()) << voc.error().message;
@@ -62,12 +83,15 @@ TEST(BowMatcher, MatchesAWarpedImagePairCorrectly) {
     const testing::OrbFeatures a = testing::orbFeatures(img);
     const testing::OrbFeatures b = testing::orbFeatures(testing::warp(img, h));
 
-    // Two levels up from the words, as ORB-SLAM2 does with its deeper tree.
+    // Grouped at level 2 (100 nodes), as ORB-SLAM2 does.
     BowVector bowA, bowB;
     FeatureVector fa, fb;
-    voc->transform(a.descriptors, 2, bowA, fa);
-    voc->transform(b.descriptors, 2, bowB, fb);
-    const auto matches = BowMatcher().match(fa, a.descriptors, fb, b.descriptors);
+    voc->transform(a.descriptors, voc->depth() - 2, bowA, fa);
+    voc->transform(b.descriptors, voc->depth() - 2, bowB, fb);
+    std::vector<float> anglesA, anglesB;
+    for (const cv::KeyPoint& k : a.keypoints) anglesA.push_back(k.angle);
+    for (const cv::KeyPoint& k : b.keypoints) anglesB.push_back(k.angle);
+    const auto matches = BowMatcher().match(fa, a.descriptors, fb, b.descriptors, {}, {}, anglesA, anglesB);
 
     int correct = 0;
     for (const DescriptorMatch& m : matches) {

@@ -35,8 +35,9 @@ TEST_F(ShippedVocabulary, LoadsFast) {
     std::printf("shipped vocabulary %s: %zu words, %zu nodes, k=%d L=%d, loaded in %.1f ms\n",
                 vocabulary_->idString().c_str(), vocabulary_->wordCount(), vocabulary_->nodeCount(),
                 vocabulary_->branching(), vocabulary_->depth(), loadMs_);
-    // The budget is 100 ms; the margin absorbs a loaded CI machine.
-    EXPECT_LT(loadMs_, 300.0);
+    // The budget is 100 ms on an idle core (a few ms measured); the bound
+    // only catches gross regressions on a shared, overloaded CI machine.
+    EXPECT_LT(loadMs_, 1000.0);
     EXPECT_EQ(vocabulary_->branching(), 10);
 }
 

@@ -37,7 +37,9 @@ cv::Mat mildHomography(int width, int height) {
 
 cv::Mat warp(const cv::Mat& image, const cv::Mat& homography) {
     cv::Mat out;
-    cv::warpPerspective(image, out, homography, image.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    // A constant border: reflected content would hold features with no true
+    // counterpart in the original.
+    cv::warpPerspective(image, out, homography, image.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
     return out;
 }
 

@@ -4,8 +4,11 @@
 // replaces the all-pairs search of frame-keyframe and keyframe-keyframe
 // matching. A match needs Hamming distance <= maxDistance and best < ratio *
 // second best (within the node); each feature is matched at most once, the
-// closer pair winning. Stateless apart from its parameters: reentrant and
-// thread-safe.
+// closer pair winning. Given keypoint angles, ORB-SLAM2's rotation
+// consistency check then keeps only matches whose angle change falls in the
+// three most common bins of a 30-bin histogram (a rigid view change rotates
+// every feature alike; wrong matches scatter). Stateless apart from its
+// parameters: reentrant and thread-safe.
 
 #include <cstdint>
 #include <vector>
@@ -19,6 +22,7 @@ namespace slam {
 struct BowMatchParams {
     int maxDistance = 50;  // ORB-SLAM2's TH_LOW
     double ratio = 0.75;   // best / second best
+    int orientationBins = 30;  // histogram of angle changes, when angles are given
 };
 
 struct DescriptorMatch {
@@ -35,12 +39,17 @@ public:
     // Descriptors: N x 32 CV_8U; feature vectors from the same vocabulary at
     // the same level. mask1/mask2, when not empty, have one entry per row and
     // exclude rows whose entry is 0 (e.g. features without a map point).
+    // angles1/angles2 (keypoint angles in degrees, one per row), when both are
+    // given, enable the rotation consistency check.
     // Returns matches sorted by index1. Throws std::invalid_argument on a bad
-    // descriptor layout or an index outside the matrix (caller bugs).
+    // descriptor layout, a mask or angle list of the wrong length, or an index
+    // outside the matrix (caller bugs).
     std::vector<DescriptorMatch> match(const FeatureVector& features1, const cv::Mat& descriptors1,
                                        const FeatureVector& features2, const cv::Mat& descriptors2,
                                        const std::vector<std::uint8_t>& mask1 = {},
-                                       const std::vector<std::uint8_t>& mask2 = {}) const;
+                                       const std::vector<std::uint8_t>& mask2 = {},
+                                       const std::vector<float>& angles1 = {},
+                                       const std::vector<float>& angles2 = {}) const;
 
     const BowMatchParams& params() const { return params_; }
 
