@@ -28,8 +28,8 @@ inline void storeDescriptor(const Descriptor& d, std::uint8_t* bytes) {
 }
 
 inline int hamming(const Descriptor& a, const Descriptor& b) {
-    return std::popcount(a[0] ^ b[0]) + std::popcount(a[1] ^ b[1]) +
-           std::popcount(a[2] ^ b[2]) + std::popcount(a[3] ^ b[3]);
+    return std::popcount(a[0] ^ b[0]) + std::popcount(a[1] ^ b[1]) + std::popcount(a[2] ^ b[2]) +
+           std::popcount(a[3] ^ b[3]);
 }
 
 // Descriptor matrices must be N x 32 CV_8U (or empty); anything else is a

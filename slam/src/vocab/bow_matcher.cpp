@@ -34,9 +34,9 @@ void checkIndices(const FeatureVector& fv, const cv::Mat& d, const std::vector<s
 
 void checkAngles(const std::vector<float>& angles, const cv::Mat& d, const char* which) {
     if (!angles.empty() && angles.size() != static_cast<std::size_t>(d.rows))
-        throw std::invalid_argument(std::string("BowMatcher::match: ") + which + " angle list has " +
-                                    std::to_string(angles.size()) + " entries for " +
-                                    std::to_string(d.rows) + " descriptors");
+        throw std::invalid_argument(std::string("BowMatcher::match: ") + which +
+                                    " angle list has " + std::to_string(angles.size()) +
+                                    " entries for " + std::to_string(d.rows) + " descriptors");
 }
 
 // ORB-SLAM2's ComputeThreeMaxima: the second and third bins count only
@@ -55,14 +55,11 @@ std::vector<bool> dominantBins(const std::vector<int>& counts) {
 
 }  // namespace
 
-std::vector<DescriptorMatch> BowMatcher::match(const FeatureVector& features1,
-                                               const cv::Mat& descriptors1,
-                                               const FeatureVector& features2,
-                                               const cv::Mat& descriptors2,
-                                               const std::vector<std::uint8_t>& mask1,
-                                               const std::vector<std::uint8_t>& mask2,
-                                               const std::vector<float>& angles1,
-                                               const std::vector<float>& angles2) const {
+std::vector<DescriptorMatch> BowMatcher::match(
+    const FeatureVector& features1, const cv::Mat& descriptors1, const FeatureVector& features2,
+    const cv::Mat& descriptors2, const std::vector<std::uint8_t>& mask1,
+    const std::vector<std::uint8_t>& mask2, const std::vector<float>& angles1,
+    const std::vector<float>& angles2) const {
     checkIndices(features1, descriptors1, mask1, "first");
     checkIndices(features2, descriptors2, mask2, "second");
     checkAngles(angles1, descriptors1, "first");
@@ -82,7 +79,8 @@ std::vector<DescriptorMatch> BowMatcher::match(const FeatureVector& features1,
             continue;
         }
         second.clear();
-        for (int j : n2->features) second.push_back(loadDescriptor(descriptors2.ptr<std::uint8_t>(j)));
+        for (int j : n2->features)
+            second.push_back(loadDescriptor(descriptors2.ptr<std::uint8_t>(j)));
         for (int i : n1->features) {
             if (!mask1.empty() && !mask1[static_cast<std::size_t>(i)]) continue;
             const Descriptor d = loadDescriptor(descriptors1.ptr<std::uint8_t>(i));
@@ -112,10 +110,11 @@ std::vector<DescriptorMatch> BowMatcher::match(const FeatureVector& features1,
 
     // One-to-one: the closest pair claims a feature of the second image first;
     // ties go to the lower first index, so the result never depends on order.
-    std::sort(candidates.begin(), candidates.end(), [](const DescriptorMatch& a, const DescriptorMatch& b) {
-        if (a.distance != b.distance) return a.distance < b.distance;
-        return a.index1 < b.index1;
-    });
+    std::sort(candidates.begin(), candidates.end(),
+              [](const DescriptorMatch& a, const DescriptorMatch& b) {
+                  if (a.distance != b.distance) return a.distance < b.distance;
+                  return a.index1 < b.index1;
+              });
     std::vector<DescriptorMatch> matches;
     std::vector<bool> used2(static_cast<std::size_t>(descriptors2.rows), false);
     for (const DescriptorMatch& m : candidates) {
@@ -126,7 +125,8 @@ std::vector<DescriptorMatch> BowMatcher::match(const FeatureVector& features1,
     if (!angles1.empty() && !angles2.empty() && params_.orientationBins > 0) {
         const int bins = params_.orientationBins;
         auto binOf = [&](const DescriptorMatch& m) {
-            float rot = angles1[static_cast<std::size_t>(m.index1)] - angles2[static_cast<std::size_t>(m.index2)];
+            float rot = angles1[static_cast<std::size_t>(m.index1)] -
+                        angles2[static_cast<std::size_t>(m.index2)];
             if (rot < 0.0f) rot += 360.0f;
             const int bin = static_cast<int>(rot * static_cast<float>(bins) / 360.0f);
             return static_cast<std::size_t>(std::clamp(bin, 0, bins - 1));
@@ -136,8 +136,9 @@ std::vector<DescriptorMatch> BowMatcher::match(const FeatureVector& features1,
         const std::vector<bool> keep = dominantBins(counts);
         std::erase_if(matches, [&](const DescriptorMatch& m) { return !keep[binOf(m)]; });
     }
-    std::sort(matches.begin(), matches.end(),
-              [](const DescriptorMatch& a, const DescriptorMatch& b) { return a.index1 < b.index1; });
+    std::sort(
+        matches.begin(), matches.end(),
+        [](const DescriptorMatch& a, const DescriptorMatch& b) { return a.index1 < b.index1; });
     return matches;
 }
 

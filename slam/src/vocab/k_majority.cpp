@@ -22,7 +22,8 @@ Descriptor majority(const std::uint32_t* counts, std::uint32_t size) {
     // Ties (exactly half the members set) give 0, as in DBoW2's FORB.
     Descriptor d{};
     for (int b = 0; b < kBits; ++b)
-        if (2 * counts[b] > size) d[static_cast<std::size_t>(b / 64)] |= std::uint64_t{1} << (b % 64);
+        if (2 * counts[b] > size)
+            d[static_cast<std::size_t>(b / 64)] |= std::uint64_t{1} << (b % 64);
     return d;
 }
 
@@ -32,7 +33,8 @@ std::vector<Cluster> distinctClusters(const std::vector<Descriptor>& pool,
                      [&](std::uint32_t a, std::uint32_t b) { return pool[a] < pool[b]; });
     std::vector<Cluster> clusters;
     for (std::uint32_t m : members) {
-        if (clusters.empty() || clusters.back().centre != pool[m]) clusters.push_back({pool[m], {}});
+        if (clusters.empty() || clusters.back().centre != pool[m])
+            clusters.push_back({pool[m], {}});
         clusters.back().members.push_back(m);
     }
     return clusters;

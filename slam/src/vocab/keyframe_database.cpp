@@ -11,7 +11,8 @@ KeyframeDatabase::KeyframeDatabase(const Vocabulary& vocabulary)
 kpn::Status KeyframeDatabase::add(int id, const BowVector& bow) {
     std::lock_guard lock(mutex_);
     if (keyframes_.count(id))
-        return kpn::Error("keyframe database: keyframe " + std::to_string(id) + " is already indexed");
+        return kpn::Error("keyframe database: keyframe " + std::to_string(id) +
+                          " is already indexed");
     for (const BowEntry& e : bow)
         if (e.word >= invertedIndex_.size())
             return kpn::Error("keyframe database: keyframe " + std::to_string(id) + " holds word " +
@@ -49,7 +50,8 @@ bool KeyframeDatabase::contains(int id) const {
 }
 
 std::vector<KeyframeDatabase::Scored> KeyframeDatabase::scoreCandidates(
-    const BowVector& query, const std::vector<int>& excluded, const PlaceQueryParams& params) const {
+    const BowVector& query, const std::vector<int>& excluded,
+    const PlaceQueryParams& params) const {
     const std::unordered_set<int> skip(excluded.begin(), excluded.end());
     std::lock_guard lock(mutex_);
     std::unordered_map<int, int> shared;
@@ -69,7 +71,8 @@ std::vector<KeyframeDatabase::Scored> KeyframeDatabase::scoreCandidates(
         const double s = vocabulary_.score(query, keyframes_.at(id));
         if (s >= params.minScore) scored.push_back({id, n, s});
     }
-    std::sort(scored.begin(), scored.end(), [](const Scored& a, const Scored& b) { return a.id < b.id; });
+    std::sort(scored.begin(), scored.end(),
+              [](const Scored& a, const Scored& b) { return a.id < b.id; });
     return scored;
 }
 

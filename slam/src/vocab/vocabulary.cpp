@@ -48,13 +48,13 @@ kpn::Result<Vocabulary> Vocabulary::build(VocabularyData data, const std::string
                        "; children must be contiguous (breadth-first order)");
         if (v.childCount_[p] == 0) v.firstChild_[p] = static_cast<std::uint32_t>(i);
         if (++v.childCount_[p] > static_cast<std::uint32_t>(data.branching))
-            return bad("node " + std::to_string(p) + " has more than k = " +
-                       std::to_string(data.branching) + " children");
+            return bad("node " + std::to_string(p) +
+                       " has more than k = " + std::to_string(data.branching) + " children");
         v.level_[i] = static_cast<std::uint8_t>(v.level_[p] + 1);
         if (v.level_[i] > data.depth)
             return bad("node " + std::to_string(i) + " lies at level " +
-                       std::to_string(v.level_[i]) + ", deeper than L = " +
-                       std::to_string(data.depth));
+                       std::to_string(v.level_[i]) +
+                       ", deeper than L = " + std::to_string(data.depth));
     }
     v.nodeDescriptors_.resize(n);
     v.wordOfNode_.assign(n, kNoWord);
@@ -62,7 +62,8 @@ kpn::Result<Vocabulary> Vocabulary::build(VocabularyData data, const std::string
         if (!std::isfinite(data.weights[i]) || data.weights[i] < 0.0)
             return bad("node " + std::to_string(i) + " has weight " +
                        std::to_string(data.weights[i]) + ", expected a finite value >= 0");
-        v.nodeDescriptors_[i] = loadDescriptor(&data.descriptors[i * VocabularyData::kDescriptorBytes]);
+        v.nodeDescriptors_[i] =
+            loadDescriptor(&data.descriptors[i * VocabularyData::kDescriptorBytes]);
         if (v.childCount_[i] == 0) {
             v.wordOfNode_[i] = static_cast<std::uint32_t>(v.nodeOfWord_.size());
             v.nodeOfWord_.push_back(static_cast<NodeId>(i));
@@ -84,7 +85,9 @@ kpn::Status Vocabulary::save(const std::string& path) const {
     return VocabularyFile::write(path, data_);
 }
 
-std::string Vocabulary::idString() const { return vocabularyIdString(id_); }
+std::string Vocabulary::idString() const {
+    return vocabularyIdString(id_);
+}
 
 NodeId Vocabulary::descend(const Descriptor& d, int level, NodeId& levelNode) const {
     NodeId node = 0;
@@ -138,7 +141,8 @@ void Vocabulary::transform(const cv::Mat& descriptors, int levelsUp, BowVector& 
     pairs.reserve(static_cast<std::size_t>(descriptors.rows));
     for (int i = 0; i < descriptors.rows; ++i) {
         NodeId levelNode;
-        const NodeId leaf = descend(loadDescriptor(descriptors.ptr<std::uint8_t>(i)), level, levelNode);
+        const NodeId leaf =
+            descend(loadDescriptor(descriptors.ptr<std::uint8_t>(i)), level, levelNode);
         contributions.push_back({wordOfNode_[leaf], data_.weights[leaf]});
         pairs.emplace_back(levelNode, i);
     }

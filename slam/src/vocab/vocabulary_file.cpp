@@ -76,7 +76,8 @@ std::vector<std::uint8_t> VocabularyFile::serialise(const VocabularyData& data) 
         putU32(r, data.parents[i]);
         std::memcpy(r + 4, &data.descriptors[i * VocabularyData::kDescriptorBytes],
                     VocabularyData::kDescriptorBytes);
-        putU64(r + 4 + VocabularyData::kDescriptorBytes, std::bit_cast<std::uint64_t>(data.weights[i]));
+        putU64(r + 4 + VocabularyData::kDescriptorBytes,
+               std::bit_cast<std::uint64_t>(data.weights[i]));
     }
     putU64(p + kChecksumOffset, checksumOf(out.data(), out.size()));
     return out;
@@ -92,8 +93,9 @@ kpn::Result<VocabularyData> VocabularyFile::parse(const std::vector<std::uint8_t
     if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
         return bad(name, "not a kpnslam vocabulary (expected magic \"KPNVOCAB\" at offset 0)");
     if (bytes.size() < kHeaderSize)
-        return bad(name, "truncated: " + std::to_string(bytes.size()) + " bytes, shorter than the " +
-                             std::to_string(kHeaderSize) + "-byte header");
+        return bad(name, "truncated: " + std::to_string(bytes.size()) +
+                             " bytes, shorter than the " + std::to_string(kHeaderSize) +
+                             "-byte header");
     const std::uint8_t* p = bytes.data();
     VocabularyFileHeader h;
     h.version = getU32(p + 8);
@@ -131,8 +133,9 @@ kpn::Result<VocabularyData> VocabularyFile::parse(const std::vector<std::uint8_t
     const std::uint64_t expected = static_cast<std::uint64_t>(kHeaderSize) + descriptionSize +
                                    static_cast<std::uint64_t>(h.nodeCount) * kNodeRecordSize;
     if (bytes.size() < expected)
-        return bad(name, "truncated: " + std::to_string(bytes.size()) + " bytes, the header announces " +
-                             std::to_string(expected) + " (" + std::to_string(h.nodeCount) + " nodes)");
+        return bad(name, "truncated: " + std::to_string(bytes.size()) +
+                             " bytes, the header announces " + std::to_string(expected) + " (" +
+                             std::to_string(h.nodeCount) + " nodes)");
     if (bytes.size() > expected)
         return bad(name, std::to_string(bytes.size() - expected) +
                              " bytes of trailing data after the " + std::to_string(h.nodeCount) +
@@ -140,8 +143,7 @@ kpn::Result<VocabularyData> VocabularyFile::parse(const std::vector<std::uint8_t
     const std::uint64_t actual = checksumOf(p, bytes.size());
     if (actual != h.checksum)
         return bad(name, "checksum mismatch (stored " + vocabularyIdString(h.checksum) +
-                             ", computed " + vocabularyIdString(actual) +
-                             "): the file is corrupt");
+                             ", computed " + vocabularyIdString(actual) + "): the file is corrupt");
 
     VocabularyData d;
     d.branching = h.branching;
@@ -175,7 +177,8 @@ kpn::Result<VocabularyData> VocabularyFile::read(const std::string& path,
                                                  VocabularyFileHeader* header) {
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
     if (!f) return bad(path, std::string("cannot open: ") + std::strerror(errno));
-    if (std::fseek(f.get(), 0, SEEK_END) != 0) return bad(path, "cannot seek (not a regular file?)");
+    if (std::fseek(f.get(), 0, SEEK_END) != 0)
+        return bad(path, "cannot seek (not a regular file?)");
     const long size = std::ftell(f.get());
     if (size < 0) return bad(path, "cannot determine the file size");
     std::rewind(f.get());
@@ -191,7 +194,8 @@ kpn::Status VocabularyFile::write(const std::string& path, const VocabularyData&
     // vocabulary where the daemon expects a good one.
     const std::string tmp = path + ".tmp";
     {
-        std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "wb"), &std::fclose);
+        std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "wb"),
+                                                          &std::fclose);
         if (!f) return bad(tmp, std::string("cannot create: ") + std::strerror(errno));
         if (std::fwrite(bytes.data(), 1, bytes.size(), f.get()) != bytes.size() ||
             std::fflush(f.get()) != 0) {

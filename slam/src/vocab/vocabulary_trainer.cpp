@@ -15,7 +15,8 @@ using vocab_detail::Descriptor;
 
 VocabularyTrainer::VocabularyTrainer(const VocabularyParams& params) : params_(params) {}
 
-kpn::Result<Vocabulary> VocabularyTrainer::train(const std::vector<cv::Mat>& imageDescriptors) const {
+kpn::Result<Vocabulary> VocabularyTrainer::train(
+    const std::vector<cv::Mat>& imageDescriptors) const {
     const VocabularyParams& p = params_;
     if (p.branching < 2 || p.branching > 64)
         return kpn::Error("vocabulary training: branching k = " + std::to_string(p.branching) +
@@ -37,10 +38,12 @@ kpn::Result<Vocabulary> VocabularyTrainer::train(const std::vector<cv::Mat>& ima
                               " are " + std::to_string(m.rows) + " x " + std::to_string(m.cols) +
                               " of type " + std::to_string(m.type()) +
                               ", expected N x 32 CV_8U (ORB)");
-        for (int r = 0; r < m.rows; ++r) pool.push_back(vocab_detail::loadDescriptor(m.ptr<std::uint8_t>(r)));
+        for (int r = 0; r < m.rows; ++r)
+            pool.push_back(vocab_detail::loadDescriptor(m.ptr<std::uint8_t>(r)));
         ++images;
     }
-    if (pool.empty()) return kpn::Error("vocabulary training: no descriptors in any training image");
+    if (pool.empty())
+        return kpn::Error("vocabulary training: no descriptors in any training image");
     if (pool.size() > 0xfffffff0u) return kpn::Error("vocabulary training: too many descriptors");
     KPN_LOG_INFO("vocab") << "training k=" << p.branching << " L=" << p.depth << " on "
                           << pool.size() << " descriptors from " << images << " images";

@@ -75,8 +75,8 @@ int train(const std::vector<std::string>& args) {
         long long n = 0;
         auto number = [&](long long lo, long long hi) {
             if (parseInt(v, lo, hi, n)) return true;
-            usage(a + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                  "], got '" + v + "'");
+            usage(a + ": expected an integer in [" + std::to_string(lo) + ", " +
+                  std::to_string(hi) + "], got '" + v + "'");
             return false;
         };
         if (a == "--out") {
@@ -171,7 +171,8 @@ int info(const std::vector<std::string>& args) {
     const slam::Vocabulary& v = *vocabulary;
     std::vector<std::size_t> perLevel(static_cast<std::size_t>(v.depth()) + 1, 0);
     std::vector<std::size_t> wordsPerLevel(perLevel.size(), 0);
-    for (slam::NodeId n = 0; n < v.nodeCount(); ++n) ++perLevel[static_cast<std::size_t>(v.levelOf(n))];
+    for (slam::NodeId n = 0; n < v.nodeCount(); ++n)
+        ++perLevel[static_cast<std::size_t>(v.levelOf(n))];
     double minW = 1e300, maxW = 0.0;
     std::size_t zero = 0;
     for (slam::WordId w = 0; w < v.wordCount(); ++w) {
@@ -203,15 +204,18 @@ int info(const std::vector<std::string>& args) {
 }
 
 int sample(const std::vector<std::string>& args) {
-    if (args.size() != 2 && args.size() != 6) return usage("sample takes SEED OUT.png [--width W --height H]");
+    if (args.size() != 2 && args.size() != 6)
+        return usage("sample takes SEED OUT.png [--width W --height H]");
     long long seed = 0, width = 640, height = 480;
-    if (!parseInt(args[0], 0, 1LL << 62, seed)) return usage("sample: SEED must be an integer >= 0");
+    if (!parseInt(args[0], 0, 1LL << 62, seed))
+        return usage("sample: SEED must be an integer >= 0");
     if (args.size() == 6) {
         if (args[2] != "--width" || args[4] != "--height" || !parseInt(args[3], 64, 8192, width) ||
             !parseInt(args[5], 64, 8192, height))
             return usage("sample: expected --width W --height H with 64 <= W, H <= 8192");
     }
-    const slam::tools::SyntheticImageGenerator generator(static_cast<int>(width), static_cast<int>(height));
+    const slam::tools::SyntheticImageGenerator generator(static_cast<int>(width),
+                                                         static_cast<int>(height));
     // Training image i of `train --seed S` is the image of seed S + i.
     if (!cv::imwrite(args[1], generator.generate(static_cast<std::uint64_t>(seed)))) {
         std::cerr << "slam-vocab: " << args[1] << ": cannot write the image\n";

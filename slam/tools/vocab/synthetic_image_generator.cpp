@@ -14,7 +14,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-cv::Scalar grey(SeededRandom& rng) { return cv::Scalar(rng.range(0, 255)); }
+cv::Scalar grey(SeededRandom& rng) {
+    return cv::Scalar(rng.range(0, 255));
+}
 
 void drawGradient(cv::Mat& img, SeededRandom& rng) {
     const double angle = rng.uniform(0.0, 2.0 * kPi);
@@ -54,7 +56,8 @@ void drawPolygon(cv::Mat& img, SeededRandom& rng, int scale, const cv::Scalar& c
     for (int i = 0; i < n; ++i) {
         const double a = 2.0 * kPi * (i + rng.uniform(0.0, 0.8)) / n;
         const double r = rng.uniform(0.2, 1.0) * scale;
-        poly.emplace_back(c.x + static_cast<int>(r * std::cos(a)), c.y + static_cast<int>(r * std::sin(a)));
+        poly.emplace_back(c.x + static_cast<int>(r * std::cos(a)),
+                          c.y + static_cast<int>(r * std::sin(a)));
     }
     std::vector<std::vector<cv::Point>> polys{poly};
     cv::fillPoly(img, polys, colour, cv::LINE_AA);
@@ -106,7 +109,8 @@ void drawCheckerboard(cv::Mat& img, SeededRandom& rng, int scale) {
             board(cv::Rect(x * cell, y * cell, cell, cell)).setTo((x + y) % 2 ? a : b);
     const cv::Point c = randomPoint(img, rng);
     const double angle = rng.uniform(0.0, 360.0);
-    cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(board.cols / 2.0f, board.rows / 2.0f), angle, 1.0);
+    cv::Mat m =
+        cv::getRotationMatrix2D(cv::Point2f(board.cols / 2.0f, board.rows / 2.0f), angle, 1.0);
     m.at<double>(0, 2) += c.x - board.cols / 2.0;
     m.at<double>(1, 2) += c.y - board.rows / 2.0;
     cv::Mat mask(board.size(), CV_8U, cv::Scalar(255)), warped, warpedMask;
@@ -120,8 +124,9 @@ void drawGlyphs(cv::Mat& img, SeededRandom& rng, const cv::Scalar& colour) {
     std::string text;
     const int n = rng.range(2, 8);
     for (int i = 0; i < n; ++i) text += kAlphabet[rng.below(sizeof(kAlphabet) - 1)];
-    const int fonts[] = {cv::FONT_HERSHEY_SIMPLEX, cv::FONT_HERSHEY_DUPLEX, cv::FONT_HERSHEY_COMPLEX,
-                         cv::FONT_HERSHEY_TRIPLEX, cv::FONT_HERSHEY_PLAIN};
+    const int fonts[] = {cv::FONT_HERSHEY_SIMPLEX, cv::FONT_HERSHEY_DUPLEX,
+                         cv::FONT_HERSHEY_COMPLEX, cv::FONT_HERSHEY_TRIPLEX,
+                         cv::FONT_HERSHEY_PLAIN};
     cv::putText(img, text, randomPoint(img, rng), fonts[rng.below(5)], rng.uniform(0.5, 3.0),
                 colour, rng.range(1, 4), cv::LINE_AA);
 }
@@ -170,16 +175,16 @@ void addNoise(cv::Mat& img, SeededRandom& rng) {
 
 cv::Mat warp(const cv::Mat& img, SeededRandom& rng) {
     const double w = img.cols, h = img.rows;
-    const cv::Point2f src[4] = {{0, 0}, {static_cast<float>(w), 0}, cv::Point2f(img.size()),
-                                {0, static_cast<float>(h)}};
+    const cv::Point2f src[4] = {
+        {0, 0}, {static_cast<float>(w), 0}, cv::Point2f(img.size()), {0, static_cast<float>(h)}};
     cv::Point2f dst[4];
     const double jitter = 0.12;
     for (int i = 0; i < 4; ++i)
         dst[i] = src[i] + cv::Point2f(static_cast<float>(rng.uniform(-jitter, jitter) * w),
                                       static_cast<float>(rng.uniform(-jitter, jitter) * h));
     cv::Mat out;
-    cv::warpPerspective(img, out, cv::getPerspectiveTransform(dst, src), img.size(), cv::INTER_LINEAR,
-                        cv::BORDER_REFLECT);
+    cv::warpPerspective(img, out, cv::getPerspectiveTransform(dst, src), img.size(),
+                        cv::INTER_LINEAR, cv::BORDER_REFLECT);
     return out;
 }
 
@@ -192,9 +197,15 @@ cv::Mat SyntheticImageGenerator::generate(std::uint64_t seed) const {
     SeededRandom rng(seed);
     cv::Mat img(height_, width_, CV_8U);
     switch (rng.below(3)) {
-        case 0: img.setTo(grey(rng)); break;
-        case 1: drawGradient(img, rng); break;
-        default: img = texture(img.size(), rng); break;
+        case 0:
+            img.setTo(grey(rng));
+            break;
+        case 1:
+            drawGradient(img, rng);
+            break;
+        default:
+            img = texture(img.size(), rng);
+            break;
     }
     // A few textures per image; textured shapes take one with their own
     // contrast, so regions differ in texture and not only in grey level.
@@ -221,15 +232,27 @@ cv::Mat SyntheticImageGenerator::generate(std::uint64_t seed) const {
         const cv::Scalar colour = textured ? cv::Scalar(255) : grey(rng);
         if (textured) mask.setTo(0);
         switch (kind) {
-            case 0: case 1: drawRotatedRect(canvas, rng, s, colour); break;
-            case 2: drawPolygon(canvas, rng, s, colour); break;
-            case 3: drawEllipse(canvas, rng, s, colour); break;
-            case 5: drawLines(canvas, rng, colour); break;
-            default: drawGlyphs(canvas, rng, colour); break;
+            case 0:
+            case 1:
+                drawRotatedRect(canvas, rng, s, colour);
+                break;
+            case 2:
+                drawPolygon(canvas, rng, s, colour);
+                break;
+            case 3:
+                drawEllipse(canvas, rng, s, colour);
+                break;
+            case 5:
+                drawLines(canvas, rng, colour);
+                break;
+            default:
+                drawGlyphs(canvas, rng, colour);
+                break;
         }
         if (textured) {
             const double contrast = rng.uniform(80.0, 500.0), mean = rng.uniform(30.0, 225.0);
-            textures[rng.below(textures.size())].convertTo(fill, CV_8U, contrast, mean - 0.5 * contrast);
+            textures[rng.below(textures.size())].convertTo(fill, CV_8U, contrast,
+                                                           mean - 0.5 * contrast);
             fill.copyTo(img, mask);
         }
     }

@@ -19,7 +19,7 @@ kpn::Result<std::vector<std::string>> listImages(const std::string& folder) {
     std::error_code ec;
     if (!fs::is_directory(folder, ec)) return kpn::Error(folder + ": not a folder");
     static const std::vector<std::string> kExtensions = {".png", ".jpg", ".jpeg", ".pgm",
-                                                         ".ppm", ".bmp", ".tif", ".tiff"};
+                                                         ".ppm", ".bmp", ".tif",  ".tiff"};
     std::vector<std::string> paths;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
         if (!it->is_regular_file(ec)) continue;
@@ -90,9 +90,11 @@ kpn::Result<std::vector<cv::Mat>> TrainingSet::descriptors() const {
     }
     const SyntheticImageGenerator generator(options_.syntheticWidth, options_.syntheticHeight);
     for (int i = 0; i < options_.syntheticCount; ++i) {
-        out.push_back(extract(orb, generator.generate(options_.seed + static_cast<std::uint64_t>(i))));
+        out.push_back(
+            extract(orb, generator.generate(options_.seed + static_cast<std::uint64_t>(i))));
         if ((i + 1) % 100 == 0)
-            KPN_LOG_INFO("slam-vocab") << "synthetic images: " << (i + 1) << "/" << options_.syntheticCount;
+            KPN_LOG_INFO("slam-vocab")
+                << "synthetic images: " << (i + 1) << "/" << options_.syntheticCount;
     }
     return out;
 }
@@ -106,8 +108,9 @@ std::string TrainingSet::summary(std::size_t imageFiles) const {
     if (options_.syntheticCount > 0) {
         if (!s.empty()) s += " + ";
         s += std::to_string(options_.syntheticCount) + " synthetic images " +
-             std::to_string(options_.syntheticWidth) + "x" + std::to_string(options_.syntheticHeight) +
-             " (seeds " + std::to_string(options_.seed) + "..)";
+             std::to_string(options_.syntheticWidth) + "x" +
+             std::to_string(options_.syntheticHeight) + " (seeds " + std::to_string(options_.seed) +
+             "..)";
     }
     return s + ", up to " + std::to_string(options_.featuresPerImage) +
            " ORB features each (slam::OrbExtractor, ORB-SLAM2 pyramid)";

@@ -1,8 +1,8 @@
 #pragma once
 // Where training descriptors come from: image folders, ASL (EuRoC-layout)
 // sequences and procedural images, each image reduced to its ORB
-// descriptors (slam::OrbExtractor with ORB-SLAM2's defaults). Errors name the folder or image that failed.
-// Not thread-safe (single-owner; used by the tool's main).
+// descriptors (slam::OrbExtractor with ORB-SLAM2's defaults). Errors name the folder or image that
+// failed. Not thread-safe (single-owner; used by the tool's main).
 
 #include <cstdint>
 #include <string>

@@ -27,10 +27,11 @@ TEST(BowMatcher, AppliesThresholdRatioAndUniqueness) {
     setRow(d2, 0, 0);
     setRow(d2, 1, 40);
     setRow(d2, 2, 160);
-    setRow(d2, 3, 0);    // node 20
-    setRow(d2, 4, 44);   // node 20
+    setRow(d2, 3, 0);   // node 20
+    setRow(d2, 4, 44);  // node 20
     const FeatureVector f1 = FeatureVector::fromPairs({{10, 0}, {10, 1}, {20, 2}, {10, 3}});
-    const FeatureVector f2 = FeatureVector::fromPairs({{10, 0}, {10, 1}, {10, 2}, {20, 3}, {20, 4}});
+    const FeatureVector f2 =
+        FeatureVector::fromPairs({{10, 0}, {10, 1}, {10, 2}, {20, 3}, {20, 4}});
     const BowMatcher matcher;
     const auto m = matcher.match(f1, d1, f2, d2);
     ASSERT_EQ(m.size(), 1u);
@@ -47,10 +48,12 @@ TEST(BowMatcher, AppliesThresholdRatioAndUniqueness) {
     EXPECT_EQ(masked2[0], (DescriptorMatch{3, 1, 39}));
 
     // Features never meet across nodes.
-    const FeatureVector other = FeatureVector::fromPairs({{11, 0}, {11, 1}, {11, 2}, {21, 3}, {21, 4}});
+    const FeatureVector other =
+        FeatureVector::fromPairs({{11, 0}, {11, 1}, {11, 2}, {21, 3}, {21, 4}});
     EXPECT_TRUE(matcher.match(f1, d1, other, d2).empty());
 
-    EXPECT_THROW((void)matcher.match(FeatureVector::fromPairs({{10, 7}}), d1, f2, d2), std::invalid_argument);
+    EXPECT_THROW((void)matcher.match(FeatureVector::fromPairs({{10, 7}}), d1, f2, d2),
+                 std::invalid_argument);
     EXPECT_THROW((void)matcher.match(f1, d1, f2, d2, {1, 1}), std::invalid_argument);
 }
 
@@ -91,13 +94,15 @@ TEST(BowMatcher, MatchesAWarpedImagePairCorrectly) {
     std::vector<float> anglesA, anglesB;
     for (const cv::KeyPoint& k : a.keypoints) anglesA.push_back(k.angle);
     for (const cv::KeyPoint& k : b.keypoints) anglesB.push_back(k.angle);
-    const auto matches = BowMatcher().match(fa, a.descriptors, fb, b.descriptors, {}, {}, anglesA, anglesB);
+    const auto matches =
+        BowMatcher().match(fa, a.descriptors, fb, b.descriptors, {}, {}, anglesA, anglesB);
 
     int correct = 0;
     for (const DescriptorMatch& m : matches) {
         const cv::Point2f p = a.keypoints[static_cast<std::size_t>(m.index1)].pt;
         const cv::Mat x = h * (cv::Mat_<double>(3, 1) << p.x, p.y, 1.0);
-        const cv::Point2d expected(x.at<double>(0) / x.at<double>(2), x.at<double>(1) / x.at<double>(2));
+        const cv::Point2d expected(x.at<double>(0) / x.at<double>(2),
+                                   x.at<double>(1) / x.at<double>(2));
         const cv::Point2f got = b.keypoints[static_cast<std::size_t>(m.index2)].pt;
         // Keypoints of coarse pyramid levels are only located to a few pixels.
         const double tolerance =

@@ -8,8 +8,8 @@ namespace slam {
 namespace {
 
 TEST(BowVector, SumsSortsAndNormalises) {
-    const BowVector v = BowVector::fromContributions(
-        {{7, 1.0}, {2, 0.5}, {7, 1.0}, {3, 0.0}, {2, 0.5}, {9, -1.0}});
+    const BowVector v =
+        BowVector::fromContributions({{7, 1.0}, {2, 0.5}, {7, 1.0}, {3, 0.0}, {2, 0.5}, {9, -1.0}});
     ASSERT_EQ(v.size(), 2u);  // zero and negative weights dropped
     EXPECT_EQ(v.entries()[0].word, 2u);
     EXPECT_EQ(v.entries()[1].word, 7u);

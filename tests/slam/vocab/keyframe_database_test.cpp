@@ -22,7 +22,8 @@ Vocabulary flatVocabulary(int words) {
         v.weights.push_back(1.0);
     }
     v.descriptors.assign(v.parents.size() * 32, 0);
-    for (int w = 0; w < words; ++w) v.descriptors[static_cast<std::size_t>(w + 1) * 32] = static_cast<std::uint8_t>(w);
+    for (int w = 0; w < words; ++w)
+        v.descriptors[static_cast<std::size_t>(w + 1) * 32] = static_cast<std::uint8_t>(w);
     auto voc = Vocabulary::create(std::move(v), "flat");
     EXPECT_TRUE(voc.ok());
     return std::move(voc).value();
@@ -137,7 +138,8 @@ TEST_F(KeyframeDatabaseTest, CovisibilityCallbackMayUseTheDatabase) {
     const CovisiblesFn covisibles = [this](int id) {
         std::vector<int> out;
         for (int other = 1; other <= 5; ++other)
-            if (other != id && db_.contains(other)) out.push_back(other);  // would deadlock under the lock
+            if (other != id && db_.contains(other))
+                out.push_back(other);  // would deadlock under the lock
         return out;
     };
     EXPECT_FALSE(db_.relocalisationCandidates(query_, covisibles, all).empty());

@@ -3,8 +3,8 @@
 // within a few frames of it as its best relocalisation candidate. The
 // vocabulary was trained on procedural images only, so this measures how it
 // generalises to real imagery.
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 
@@ -46,7 +46,8 @@ Recall placeRecall(const Vocabulary& vocabulary, const std::string& sequence, in
         EXPECT_TRUE(db.add(i, bows[static_cast<std::size_t>(i)]).ok());
     Recall r;
     for (int q = 2; q < static_cast<int>(bows.size()); q += kStep) {
-        const auto candidates = db.relocalisationCandidates(bows[static_cast<std::size_t>(q)], {}, {});
+        const auto candidates =
+            db.relocalisationCandidates(bows[static_cast<std::size_t>(q)], {}, {});
         ++r.queries;
         if (!candidates.empty() && std::abs(candidates.front().id - q) <= tolerance) ++r.hits;
     }
@@ -73,9 +74,13 @@ protected:
     std::optional<Vocabulary> vocabulary_;
 };
 
-TEST_F(PlaceRecognitionDataset, Kitti00) { check("kitti00_first200", 3, 0.9); }
+TEST_F(PlaceRecognitionDataset, Kitti00) {
+    check("kitti00_first200", 3, 0.9);
+}
 
-TEST_F(PlaceRecognitionDataset, EurocMh05) { check("euroc_MH_05_difficult_seg", 3, 0.9); }
+TEST_F(PlaceRecognitionDataset, EurocMh05) {
+    check("euroc_MH_05_difficult_seg", 3, 0.9);
+}
 
 }  // namespace
 }  // namespace slam

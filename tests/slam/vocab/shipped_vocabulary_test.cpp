@@ -17,7 +17,8 @@ protected:
     static void SetUpTestSuite() {
         const auto t0 = std::chrono::steady_clock::now();
         auto v = Vocabulary::load(testing::shippedVocabularyPath());
-        loadMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        loadMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                      .count();
         ASSERT_TRUE(v.ok()) << v.error().message;
         vocabulary_ = new Vocabulary(std::move(v).value());
     }
@@ -51,7 +52,8 @@ TEST_F(ShippedVocabulary, TransformsAFrameFast) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < kRuns; ++i) vocabulary_->transform(f.descriptors, 2, bow, fv);
     const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / kRuns;
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+        kRuns;
     std::printf("transform of %d descriptors (BoW + feature vector): %.3f ms, %zu words\n",
                 f.descriptors.rows, ms, bow.size());
     EXPECT_LT(ms, 10.0);
@@ -67,7 +69,8 @@ TEST_F(ShippedVocabulary, ImageScoresHighestAgainstItselfAndItsWarpedCopy) {
         const cv::Mat img = testing::syntheticImage(910000 + static_cast<std::uint64_t>(i));
         const cv::Mat h = testing::mildHomography(img.cols, img.rows);
         originals.push_back(vocabulary_->transform(testing::orbFeatures(img).descriptors));
-        warped.push_back(vocabulary_->transform(testing::orbFeatures(testing::warp(img, h)).descriptors));
+        warped.push_back(
+            vocabulary_->transform(testing::orbFeatures(testing::warp(img, h)).descriptors));
     }
     double worstMargin = 1.0, sumOwn = 0.0, sumOther = 0.0;
     for (int i = 0; i < kImages; ++i) {

@@ -39,7 +39,8 @@ cv::Mat warp(const cv::Mat& image, const cv::Mat& homography) {
     cv::Mat out;
     // A constant border: reflected content would hold features with no true
     // counterpart in the original.
-    cv::warpPerspective(image, out, homography, image.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    cv::warpPerspective(image, out, homography, image.size(), cv::INTER_LINEAR,
+                        cv::BORDER_CONSTANT);
     return out;
 }
 
@@ -50,9 +51,11 @@ std::string shippedVocabularyPath() {
 
 std::string scratchPath(const std::string& name) {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "kpnslam_vocab_tests";
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / "kpnslam_vocab_tests";
     std::filesystem::create_directories(dir);
-    return (dir / (std::string(info->test_suite_name()) + "_" + info->name() + "_" + name)).string();
+    return (dir / (std::string(info->test_suite_name()) + "_" + info->name() + "_" + name))
+        .string();
 }
 
 }  // namespace slam::testing

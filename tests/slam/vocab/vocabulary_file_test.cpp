@@ -19,7 +19,8 @@ std::vector<std::uint8_t> readBytes(const std::string& path) {
 
 void writeBytes(const std::string& path, const std::vector<std::uint8_t>& bytes) {
     std::ofstream f(path, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    f.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
 }
 
 class VocabularyFileTest : public ::testing::Test {
@@ -27,7 +28,8 @@ protected:
     static void SetUpTestSuite() {
         std::vector<cv::Mat> descriptors;
         for (std::uint64_t s = 0; s < 12; ++s)
-            descriptors.push_back(testing::orbFeatures(testing::syntheticImage(500 + s), 400).descriptors);
+            descriptors.push_back(
+                testing::orbFeatures(testing::syntheticImage(500 + s), 400).descriptors);
         images_ = new std::vector<cv::Mat>(descriptors);
         VocabularyParams p;
         p.branching = 6;
@@ -108,9 +110,11 @@ TEST_F(VocabularyFileTest, TruncatedFileSaysSo) {
 }
 
 TEST_F(VocabularyFileTest, ForeignFilesAreRejected) {
-    expectLoadError({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13}, "not a kpnslam vocabulary");
+    expectLoadError({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13},
+                    "not a kpnslam vocabulary");
     const std::string text = "# DBoW2 text vocabulary\n10 6 0 0\n";
-    expectLoadError(std::vector<std::uint8_t>(text.begin(), text.end()), "not a kpnslam vocabulary");
+    expectLoadError(std::vector<std::uint8_t>(text.begin(), text.end()),
+                    "not a kpnslam vocabulary");
     expectLoadError({}, "not a kpnslam vocabulary");
     std::vector<std::uint8_t> bytes = VocabularyFile::serialise(vocabulary_->data());
     bytes[8] = 2;  // a future format version

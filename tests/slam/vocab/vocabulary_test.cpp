@@ -10,11 +10,13 @@ namespace {
 // Descriptor with bits [from, to) set.
 std::vector<std::uint8_t> bits(int from, int to) {
     std::vector<std::uint8_t> d(32, 0);
-    for (int b = from; b < to; ++b) d[static_cast<std::size_t>(b / 8)] |= static_cast<std::uint8_t>(1u << (b % 8));
+    for (int b = from; b < to; ++b)
+        d[static_cast<std::size_t>(b / 8)] |= static_cast<std::uint8_t>(1u << (b % 8));
     return d;
 }
 
-void addNode(VocabularyData& v, std::uint32_t parent, const std::vector<std::uint8_t>& d, double w) {
+void addNode(VocabularyData& v, std::uint32_t parent, const std::vector<std::uint8_t>& d,
+             double w) {
     v.parents.push_back(parent);
     v.descriptors.insert(v.descriptors.end(), d.begin(), d.end());
     v.weights.push_back(w);
@@ -38,7 +40,8 @@ VocabularyData twoLevelTree() {
 
 cv::Mat rows(const std::vector<std::vector<std::uint8_t>>& ds) {
     cv::Mat m(static_cast<int>(ds.size()), 32, CV_8U);
-    for (std::size_t i = 0; i < ds.size(); ++i) std::memcpy(m.ptr(static_cast<int>(i)), ds[i].data(), 32);
+    for (std::size_t i = 0; i < ds.size(); ++i)
+        std::memcpy(m.ptr(static_cast<int>(i)), ds[i].data(), 32);
     return m;
 }
 
@@ -82,7 +85,8 @@ TEST(Vocabulary, TransformDescendsByHammingDistance) {
 
     EXPECT_TRUE(voc->transform(cv::Mat()).empty());
     EXPECT_THROW((void)voc->transform(cv::Mat(3, 16, CV_8U, cv::Scalar(0))), std::invalid_argument);
-    EXPECT_THROW((void)voc->transform(cv::Mat(3, 32, CV_32F, cv::Scalar(0))), std::invalid_argument);
+    EXPECT_THROW((void)voc->transform(cv::Mat(3, 32, CV_32F, cv::Scalar(0))),
+                 std::invalid_argument);
 }
 
 TEST(Vocabulary, ShallowWordStandsForItsLevel) {

@@ -31,7 +31,8 @@ Bytes flipBits(Bytes d, int count, SeededRandom& rng) {
 
 cv::Mat toMat(const std::vector<Bytes>& ds) {
     cv::Mat m(static_cast<int>(ds.size()), 32, CV_8U);
-    for (std::size_t i = 0; i < ds.size(); ++i) std::memcpy(m.ptr(static_cast<int>(i)), ds[i].data(), 32);
+    for (std::size_t i = 0; i < ds.size(); ++i)
+        std::memcpy(m.ptr(static_cast<int>(i)), ds[i].data(), 32);
     return m;
 }
 
@@ -39,8 +40,8 @@ cv::Mat toMat(const std::vector<Bytes>& ds) {
 // bits: the true clustering is known exactly.
 struct ClusteredSet {
     std::vector<Bytes> centres;
-    std::vector<cv::Mat> images;         // what training sees
-    std::vector<std::vector<int>> truth; // centre of each row of each image
+    std::vector<cv::Mat> images;          // what training sees
+    std::vector<std::vector<int>> truth;  // centre of each row of each image
 };
 
 ClusteredSet clusteredSet(int images) {
@@ -55,7 +56,8 @@ ClusteredSet clusteredSet(int images) {
             if (c == 5 && i != 0) continue;
             if (c > 0 && c < 5 && (i + c) % 2 == 0) continue;
             for (int r = 0; r < 8; ++r) {
-                rows.push_back(flipBits(set.centres[static_cast<std::size_t>(c)], rng.range(0, 12), rng));
+                rows.push_back(
+                    flipBits(set.centres[static_cast<std::size_t>(c)], rng.range(0, 12), rng));
                 truth.push_back(c);
             }
         }
@@ -78,8 +80,8 @@ TEST(VocabularyTrainer, RecoversKnownClustersAndIdf) {
     std::vector<std::set<WordId>> wordsOfCentre(6);
     for (std::size_t i = 0; i < set.images.size(); ++i)
         for (int r = 0; r < set.images[i].rows; ++r)
-            wordsOfCentre[static_cast<std::size_t>(set.truth[i][static_cast<std::size_t>(r)])].insert(
-                voc->wordOf(set.images[i].ptr(r)));
+            wordsOfCentre[static_cast<std::size_t>(set.truth[i][static_cast<std::size_t>(r)])]
+                .insert(voc->wordOf(set.images[i].ptr(r)));
     std::set<WordId> all;
     for (const auto& words : wordsOfCentre) {
         EXPECT_EQ(words.size(), 1u);  // one word per true cluster ...
@@ -97,7 +99,8 @@ TEST(VocabularyTrainer, RecoversKnownClustersAndIdf) {
 TEST(VocabularyTrainer, RespectsBranchingAndDepth) {
     std::vector<cv::Mat> descriptors;
     for (std::uint64_t s = 0; s < 8; ++s)
-        descriptors.push_back(testing::orbFeatures(testing::syntheticImage(700 + s), 500).descriptors);
+        descriptors.push_back(
+            testing::orbFeatures(testing::syntheticImage(700 + s), 500).descriptors);
     VocabularyParams p;
     p.branching = 5;
     p.depth = 3;
@@ -114,7 +117,8 @@ TEST(VocabularyTrainer, RespectsBranchingAndDepth) {
 TEST(VocabularyTrainer, IsDeterministicForASeed) {
     std::vector<cv::Mat> descriptors;
     for (std::uint64_t s = 0; s < 10; ++s)
-        descriptors.push_back(testing::orbFeatures(testing::syntheticImage(800 + s), 500).descriptors);
+        descriptors.push_back(
+            testing::orbFeatures(testing::syntheticImage(800 + s), 500).descriptors);
     VocabularyParams p;
     p.branching = 8;
     p.depth = 3;

@@ -20,15 +20,15 @@
 namespace slam {
 
 struct BowMatchParams {
-    int maxDistance = 50;  // ORB-SLAM2's TH_LOW
-    double ratio = 0.75;   // best / second best
+    int maxDistance = 50;      // ORB-SLAM2's TH_LOW
+    double ratio = 0.75;       // best / second best
     int orientationBins = 30;  // histogram of angle changes, when angles are given
 };
 
 struct DescriptorMatch {
-    int index1 = -1;  // row in the first descriptor matrix
-    int index2 = -1;  // row in the second
-    int distance = 0; // Hamming
+    int index1 = -1;   // row in the first descriptor matrix
+    int index2 = -1;   // row in the second
+    int distance = 0;  // Hamming
     bool operator==(const DescriptorMatch&) const = default;
 };
 

@@ -31,9 +31,9 @@ struct PlaceCandidate {
 };
 
 struct PlaceQueryParams {
-    double minScore = 0.0;            // candidates scoring below are dropped
-    double minSharedWordsRatio = 0.8; // of the largest shared word count
-    double minGroupScoreRatio = 0.75; // of the best group score
+    double minScore = 0.0;             // candidates scoring below are dropped
+    double minSharedWordsRatio = 0.8;  // of the largest shared word count
+    double minGroupScoreRatio = 0.75;  // of the best group score
 };
 
 // Keyframes covisible with `id` (the caller's best few, e.g. 10). Empty

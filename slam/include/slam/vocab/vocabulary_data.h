@@ -26,9 +26,9 @@ struct VocabularyData {
     std::uint32_t trainingImages = 0;  // N of the IDF log(N / n_i)
     std::string description;           // free text: how and on what it was trained
 
-    std::vector<std::uint32_t> parents;       // per node; kNoParent for the root
-    std::vector<std::uint8_t> descriptors;    // per node, kDescriptorBytes each
-    std::vector<double> weights;              // per node; IDF on leaves, 0 inside
+    std::vector<std::uint32_t> parents;     // per node; kNoParent for the root
+    std::vector<std::uint8_t> descriptors;  // per node, kDescriptorBytes each
+    std::vector<double> weights;            // per node; IDF on leaves, 0 inside
 
     std::size_t nodeCount() const { return parents.size(); }
 };

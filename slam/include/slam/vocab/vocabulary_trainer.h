@@ -21,11 +21,11 @@
 namespace slam {
 
 struct VocabularyParams {
-    int branching = 10;      // k, 2..64
-    int depth = 4;           // L, 1..8
-    std::uint64_t seed = 1;  // k-means++ seeding
-    int maxIterations = 25;  // per k-majority step
-    std::string description; // stored in the file
+    int branching = 10;       // k, 2..64
+    int depth = 4;            // L, 1..8
+    std::uint64_t seed = 1;   // k-means++ seeding
+    int maxIterations = 25;   // per k-majority step
+    std::string description;  // stored in the file
 };
 
 class VocabularyTrainer {
