@@ -21,6 +21,9 @@ namespace slamd {
 struct DaemonSection {
     std::string backend = "null";  // "null": PassthroughBackend (no SLAM)
     double passthroughWorkMs = 0.0;
+    // ORB-SLAM2-format camera settings for backend = kpn; empty: a replay
+    // source's own calibration (live cameras need one).
+    std::string calibration;
     std::string stateDir = "/var/lib/slam";
     std::string mapFile = "map.json";
     std::string trajectoryFile = "trajectory.txt";

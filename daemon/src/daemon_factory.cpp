@@ -1,7 +1,13 @@
 #include "daemon_factory.h"
 
+#include <cmath>
+
+#include "slam/io/orbslam_settings.h"
+#include "slam/io/sequence.h"
+
 #include "battery_model.h"
 #include "device_layer.h"
+#include "kpn_slam_backend.h"
 #include "libcamera_source.h"
 #include "passthrough_backend.h"
 #include "replay_source.h"
@@ -14,9 +20,27 @@ namespace slamd {
 kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config) {
     if (config.daemon.backend == "null")
         return std::unique_ptr<SlamBackend>(std::make_unique<PassthroughBackend>(config.daemon.passthroughWorkMs));
-    // The KPN SLAM pipeline implements SlamBackend once it lands (issue #5).
-    return kpn::Error("daemon.backend = " + config.daemon.backend +
-                      ": the KPN SLAM backend is not part of this build yet; use backend = null");
+    // backend = kpn: the KPN SLAM network, calibrated from daemon.calibration
+    // or, for a replay, from the recorded sequence itself.
+    slam::SlamConfig slamConfig;
+    std::optional<slam::CameraIntrinsics> intrinsics;
+    if (config.source == "replay") {
+        auto seq = slam::openSequence(config.replayPath);
+        if (!seq) return seq.error();
+        intrinsics = (*seq)->camera();
+    }
+    if (!config.daemon.calibration.empty()) {
+        auto settings = slam::readOrbSlamSettings(config.daemon.calibration, intrinsics);
+        if (!settings) return settings.error();
+        intrinsics = settings->camera;
+        slamConfig.orb = settings->orb;
+    }
+    if (!intrinsics)
+        return kpn::Error("daemon.calibration: a camera settings file is needed for source = " + config.source);
+    auto camera = slam::PinholeCamera::create(*intrinsics);
+    if (!camera) return kpn::Error("daemon.calibration: " + camera.error().message);
+    slamConfig.tracking.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround(intrinsics->fps)));
+    return std::unique_ptr<SlamBackend>(std::make_unique<KpnSlamBackend>(*camera, slamConfig));
 }
 
 kpn::Result<std::unique_ptr<FrameSource>> makeSource(const DaemonConfig& config) {

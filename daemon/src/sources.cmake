@@ -27,6 +27,7 @@ add_library(daemon_core STATIC
     ${CMAKE_CURRENT_LIST_DIR}/frame_pump.cpp
     # backend
     ${CMAKE_CURRENT_LIST_DIR}/passthrough_backend.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/kpn_slam_backend.cpp
     # control socket and daemon
     ${CMAKE_CURRENT_LIST_DIR}/event_loop.cpp
     ${CMAKE_CURRENT_LIST_DIR}/line_buffer.cpp

@@ -156,9 +156,13 @@ kpn::Status SlamNetwork::run(FrameSource& source, FrameCallback onFrame) {
 
     kpn::Graph graph;
     if (auto s = kpn::buildGraph(topology_, registry, graph); !s) return s;
-    if (auto s = graph.start(topology_.mapping(), topology_.policy); !s) return s;
     {
+        // Started under the lock so a concurrent setMapping() either lands
+        // before (and is used here) or re-pins the running threads.
         std::lock_guard lock(graphMutex_);
+        const kpn::Mapping mapping = pendingMapping_ ? *pendingMapping_ : topology_.mapping();
+        const kpn::CorePolicy policy = pendingMapping_ ? pendingPolicy_ : topology_.policy;
+        if (auto s = graph.start(mapping, policy); !s) return s;
         graph_ = &graph;
     }
     kpn::Status result = graph.wait();
@@ -180,7 +184,11 @@ kpn::GraphSnapshot SlamNetwork::snapshot() const {
 
 kpn::Status SlamNetwork::setMapping(const kpn::Mapping& mapping, kpn::CorePolicy policy) {
     std::lock_guard lock(graphMutex_);
-    if (!graph_) return kpn::Error("the SLAM network is not running");
+    if (!graph_) {
+        pendingMapping_ = mapping;
+        pendingPolicy_ = policy;
+        return {};
+    }
     return graph_->setMapping(mapping, policy);
 }
 

@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "kpn/graph.h"
@@ -55,7 +56,8 @@ public:
 
     // Live statistics, callable from any thread while run() executes.
     kpn::GraphSnapshot snapshot() const;
-    // Re-pins the running threads (power-profile switch).
+    // Re-pins the running threads (power-profile switch); before run(), sets
+    // the mapping run() will start with.
     kpn::Status setMapping(const kpn::Mapping& mapping, kpn::CorePolicy policy);
     void cancel();
 
@@ -69,6 +71,8 @@ private:
     mutable std::mutex graphMutex_;
     kpn::Graph* graph_ = nullptr;
     kpn::GraphSnapshot lastSnapshot_;
+    std::optional<kpn::Mapping> pendingMapping_;
+    kpn::CorePolicy pendingPolicy_ = kpn::CorePolicy::Strict;
 };
 
 }  // namespace slam
