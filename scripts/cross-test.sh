@@ -3,9 +3,9 @@
 # for each architecture, build (or reuse) the sysroot, configure and build the
 # release tree with toolchains/<arch>.cmake, and run ctest under qemu-user.
 #
-# The emulated run leaves out the `dataset` label (real sequences: ORB under
-# qemu-user is ~40x slower than native) and the `qemu` label (the booted
-# qemu-system test, qemu/run-systest.sh); `unit` and `integration` run.
+# The emulated run leaves out the `dataset` and `integration` labels (whole
+# SLAM runs: ORB under qemu-user is ~40x slower than native) and the `qemu`
+# label (the booted qemu-system test, qemu/run-systest.sh); `unit` runs.
 #
 #   KPNSLAM_CROSS_ARCHES   architectures to build (default "armhf aarch64")
 #   KPNSLAM_JOBS           parallel jobs (default nproc)
