@@ -22,6 +22,11 @@ install(FILES ${kpnslam_units} DESTINATION ${KPNSLAM_SYSTEMD_UNITDIR})
 install(FILES ${kpnslam_udev_rules} DESTINATION ${KPNSLAM_UDEV_RULESDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/packaging/sysusers.d/kpnslam.conf
         DESTINATION ${KPNSLAM_SYSUSERSDIR})
+# Debian armhf's ATLAS (under Ceres) needs an executable stack; see the file.
+if(CMAKE_LIBRARY_ARCHITECTURE STREQUAL "arm-linux-gnueabihf" AND kpnslam_units)
+    install(FILES ${PROJECT_SOURCE_DIR}/packaging/systemd/armhf-execstack.conf
+            DESTINATION ${KPNSLAM_SYSTEMD_UNITDIR}/slam.service.d)
+endif()
 
 # --- Debian package ---------------------------------------------------------
 # Architecture from the target triplet, not from the build host's dpkg.

@@ -10,7 +10,7 @@
 #   KPNSLAM_SYSTEST_ALLOW_SKIP   1: steps the guest skips (slamd not in the
 #                                package yet) do not fail the run
 #   KPNSLAM_SYSTEST_TIMEOUT      seconds for the whole boot (default 900)
-#   KPNSLAM_SYSTEST_SMP          guest CPUs (default 2: the host's cores)
+#   KPNSLAM_SYSTEST_SMP          guest CPUs (default 8, the XU4's: its mappings pin to CPUs 0-7)
 #   KPNSLAM_SYSTEST_OUT          folder for console.log and the payload (default build/systest-<arch>)
 #   KPNSLAM_SYSTEST_SLAMD_ARGS   extra slamd options in the guest (e.g. --backend kpn)
 set -euo pipefail
@@ -44,7 +44,7 @@ log "booting $image with $(basename "$deb")"
 start=$(date +%s%N)
 set +e
 timeout "${KPNSLAM_SYSTEST_TIMEOUT:-900}" "${qemu[@]}" \
-    -smp "${KPNSLAM_SYSTEST_SMP:-2}" -m 1024 \
+    -smp "${KPNSLAM_SYSTEST_SMP:-8}" -m 1024 \
     -kernel "$image/vmlinuz" -initrd "$image/initrd.img" \
     -append "root=LABEL=kpnslam-root ro console=ttyAMA0 quiet systemd.show_status=1" \
     -drive if=none,id=root,format=raw,snapshot=on,file="$image/rootfs.img" \
