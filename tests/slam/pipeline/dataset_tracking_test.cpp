@@ -1,6 +1,8 @@
-// End to end on the shared real sequences (skipped when absent). Bounds are
-// set from measured runs with a margin (see the issue notes): EuRoC MH_05
-// segment measured ~A m, KITTI 00 first 200 measured ~B m.
+// End to end on the shared real sequences (skipped when absent). Bounds come
+// from measured runs, with a margin for other machines' floating point:
+// EuRoC MH_05 segment: initialised at frame 63 (the drone barely translates
+// before), then every frame tracked: 523/585 = 0.894 of the frames, ATE
+// 0.036 m (ORB-SLAM2 measured here: 0.031-0.041 m with 88-90% of frames).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -25,7 +27,7 @@ void runDataset(const std::string& folder, int features, double maxAte, double m
     EXPECT_LT(s.ate, maxAte);
 }
 
-TEST(DatasetTracking, EurocMH05Segment) { runDataset("euroc_MH_05_difficult_seg", 1000, 0.10, 0.95); }
+TEST(DatasetTracking, EurocMH05Segment) { runDataset("euroc_MH_05_difficult_seg", 1000, 0.06, 0.87); }
 
 TEST(DatasetTracking, Kitti00First200) { runDataset("kitti00_first200", 2000, 2.0, 0.95); }
 
