@@ -3,6 +3,8 @@
 // EuRoC MH_05 segment: initialised at frame 63 (the drone barely translates
 // before), then every frame tracked: 523/585 = 0.894 of the frames, ATE
 // 0.036 m (ORB-SLAM2 measured here: 0.031-0.041 m with 88-90% of frames).
+// KITTI 00 first 200: initialised at frame 1, 200/200 frames, ATE 0.95 m
+// (ORB-SLAM2 here: 0.75-0.90 m paced, 1.01-1.14 m unpaced).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -29,7 +31,7 @@ void runDataset(const std::string& folder, int features, double maxAte, double m
 
 TEST(DatasetTracking, EurocMH05Segment) { runDataset("euroc_MH_05_difficult_seg", 1000, 0.06, 0.87); }
 
-TEST(DatasetTracking, Kitti00First200) { runDataset("kitti00_first200", 2000, 2.0, 0.95); }
+TEST(DatasetTracking, Kitti00First200) { runDataset("kitti00_first200", 2000, 1.3, 0.98); }
 
 }  // namespace
 }  // namespace slam
