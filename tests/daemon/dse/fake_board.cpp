@@ -87,7 +87,7 @@ std::string writeDseConfig(const FakeBoard& board, const std::string& explore) {
                         << "  warmup_s: 0.02\n  duration_s: 0.12\n  sample_interval_s: 0.04\n"
                         << "  thermal_zones: [thermal_zone0, thermal_zone1]\n"
                         << "  power: {type: command, command: \"" << board.powerCommand << "\"}\n"
-                        << "  workload: {type: burn, iterations_per_ms: 2000, pin: false}\n";
+                        << "  workload: {type: burn, iterations_per_ms: 20000, pin: false}\n";
     return path;
 }
 
