@@ -1,5 +1,5 @@
 # kpnslam_add_test(<name> SOURCES <files...> LIBS <targets...> LABELS <labels...>
-#                  [TIMEOUT <seconds>])
+#                  [TIMEOUT <seconds>] [RUN_SERIAL])
 # One GoogleTest executable, each TEST registered with ctest by
 # gtest_discover_tests, labelled (unit, integration, dataset, qemu) and given
 # KPNSLAM_DATA so dataset tests find ../shared/data or skip with a message.
@@ -7,7 +7,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 function(kpnslam_add_test name)
-    cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+    cmake_parse_arguments(T "RUN_SERIAL" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
     if(NOT T_TIMEOUT)
         set(T_TIMEOUT 300)
     endif()
@@ -24,5 +24,6 @@ function(kpnslam_add_test name)
         PROPERTIES
             LABELS "${T_LABELS}"
             TIMEOUT ${T_TIMEOUT}
+            RUN_SERIAL ${T_RUN_SERIAL}
             ENVIRONMENT "KPNSLAM_DATA=${KPNSLAM_DATA_DIR};KPNSLAM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()

@@ -11,7 +11,11 @@ if(TARGET slam_dse_core)
         SOURCES measure_test.cpp fake_board.cpp
         LIBS slam_dse_core
         LABELS integration
-        TIMEOUT 120)
+        TIMEOUT 120
+        # Timed measurement windows of 0.12 s: with another test loading the
+        # CPUs, the resume test's second run exits 1 (seen under ctest -j2,
+        # not alone; cause not yet found), so these run alone.
+        RUN_SERIAL)
     target_compile_definitions(test_dse_measure PRIVATE SLAM_DSE_BIN="$<TARGET_FILE:slam-dse>")
     add_dependencies(test_dse_measure slam-dse)
 endif()
