@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 #include "slam/camera/pinhole_camera.h"
 #include "slam/match/descriptor.h"
@@ -91,12 +92,15 @@ int searchFromKeyFrame(Frame& frame, const KeyFrame& kf, double th, int maxDista
     const auto& cam = frame.camera();
     const auto& levels = frame.levels();
     const Eigen::Vector3d Ow = Tcw.centre();
+    // Points the frame already holds, so each is matched once (a set, not a
+    // scan of every slot per keyframe point).
+    std::unordered_set<const MapPoint*> matched;
+    for (const auto& fm : frame.mapPoints)
+        if (fm) matched.insert(fm.get());
     for (int i = 0; i < kf.numFeatures(); ++i) {
         const auto& mp = kf.mapPoint(i);
         if (!mp || mp->isBad()) continue;
-        bool already = false;
-        for (const auto& fm : frame.mapPoints) if (fm == mp) { already = true; break; }
-        if (already) continue;
+        if (matched.count(mp.get())) continue;
         const Eigen::Vector3d pc = Tcw * mp->position();
         if (pc.z() <= 0) continue;
         const Eigen::Vector2d uv = cam.project(pc);
@@ -115,6 +119,7 @@ int searchFromKeyFrame(Frame& frame, const KeyFrame& kf, double th, int maxDista
         }
         if (best > maxDistance) continue;
         frame.mapPoints[static_cast<size_t>(bestIdx)] = mp;
+        matched.insert(mp.get());
         ++matches;
         hist.add(kf.keysUn()[static_cast<size_t>(i)].angle - frame.keysUn()[static_cast<size_t>(bestIdx)].angle, bestIdx);
     }
