@@ -1,5 +1,6 @@
 #include "slam/pipeline/slam_network.h"
 
+#include <optional>
 #include <stdexcept>
 
 #include "ba_mailbox.h"
@@ -15,24 +16,33 @@ using TrackedToken = std::unique_ptr<FrameOutcome>;
 struct SlamNetwork::Shared {
     BaMailbox mailbox;
     FrameCallback onFrame;
+    // Set by LoadImages when the source fails: the stream ends there, the
+    // frames already read drain through the network, and run() reports it.
+    std::optional<kpn::Error> sourceError;
 };
 
 namespace {
 
 class LoadImages final : public kpn::Process {
 public:
-    explicit LoadImages(FrameSource& source) : source_(source) {}
+    LoadImages(FrameSource& source, std::optional<kpn::Error>& error) : source_(source), error_(error) {}
     kpn::OutPort<FrameToken> out{*this, "out"};
 
     void run() override {
         while (auto next = source_.next()) {
-            if (!*next) throw std::runtime_error(next->error().message);
+            if (!*next) {
+                // Not a throw: cancelling would drop the frames still in
+                // flight. Ending the stream lets them finish.
+                error_ = kpn::Error("process '" + name() + "': " + next->error().message);
+                return;
+            }
             if (!out.write(std::make_unique<SourceFrame>(std::move(next->value())))) return;
         }
     }
 
 private:
     FrameSource& source_;
+    std::optional<kpn::Error>& error_;
 };
 
 class TrackingReplica final : public kpn::Process {
@@ -139,7 +149,7 @@ kpn::Status SlamNetwork::run(FrameSource& source, FrameCallback onFrame) {
     using Made = kpn::Result<std::unique_ptr<kpn::Process>>;
     kpn::ProcessRegistry registry;
     (void)registry.add("load_images", [&](const kpn::ProcessSpec&, int) -> Made {
-        return std::unique_ptr<kpn::Process>(std::make_unique<LoadImages>(source));
+        return std::unique_ptr<kpn::Process>(std::make_unique<LoadImages>(source, sh.sourceError));
     });
     (void)registry.add(
         "tracking",
@@ -174,7 +184,9 @@ kpn::Status SlamNetwork::run(FrameSource& source, FrameCallback onFrame) {
     if (!result) return result;
     // Adjustments due after the last frame: every replica has finished, so
     // they are all in the mailbox.
-    return system_.finish(sh.mailbox);
+    kpn::Status finished = system_.finish(sh.mailbox);
+    if (sh.sourceError) return *sh.sourceError;
+    return finished;
 }
 
 kpn::GraphSnapshot SlamNetwork::snapshot() const {

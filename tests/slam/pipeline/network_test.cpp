@@ -40,9 +40,9 @@ struct Fixture {
     }
 };
 
-Trajectory sequential(Fixture& f) {
+Trajectory sequential(Fixture& f, size_t frames = kFrames) {
     SlamSystem sys(*f.cam, f.config);
-    for (size_t i = 0; i < kFrames; ++i) {
+    for (size_t i = 0; i < frames; ++i) {
         auto img = f.seq->image(i);
         EXPECT_TRUE(img.ok());
         sys.processFrame(i, f.seq->timestamp(i), sys.features(*img));
@@ -115,6 +115,9 @@ private:
 
 TEST(SlamNetwork, CorruptFrameStopsTheNetworkAndKeepsTheTrajectory) {
     Fixture f;
+    // Every frame read before the bad one drains through and is kept, as if
+    // the sequence had ended there.
+    const Trajectory upToTheBadFrame = sequential(f, 42);
     SlamSystem sys(*f.cam, f.config);
     auto topo = kpn::parseTopology(topologyText(3, 2, 4), "test-topology");
     ASSERT_TRUE(topo.ok());
@@ -124,9 +127,8 @@ TEST(SlamNetwork, CorruptFrameStopsTheNetworkAndKeepsTheTrajectory) {
     ASSERT_FALSE(s.ok());
     EXPECT_NE(s.error().message.find("LI"), std::string::npos) << s.error().message;
     EXPECT_NE(s.error().message.find("000042.png"), std::string::npos) << s.error().message;
-    const auto traj = sys.trajectory();
-    EXPECT_GT(traj.size(), 10u);
-    EXPECT_LE(traj.size(), 42u);
+    ASSERT_GT(upToTheBadFrame.size(), 15u);
+    expectIdentical(upToTheBadFrame, sys.trajectory(), "stopped at frame 42");
 }
 
 TEST(SlamNetwork, ExceptionInAProcessIsNamed) {
