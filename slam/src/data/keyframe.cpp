@@ -199,4 +199,15 @@ bool KeyFrame::inImage(double u, double v) const {
     return u >= b[0] && u < b[1] && v >= b[2] && v < b[3];
 }
 
+SE3 keyFramePose(const KeyFrame& kf) {
+    // A culled keyframe keeps its pose relative to its parent at culling time.
+    SE3 Tcw_rel;  // accumulated T_c_parentchain
+    const KeyFrame* k = &kf;
+    while (k->isBad() && k->parent()) {
+        Tcw_rel = Tcw_rel * k->poseToParent();
+        k = k->parent().get();
+    }
+    return Tcw_rel * k->pose();
+}
+
 }  // namespace slam

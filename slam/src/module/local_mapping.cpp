@@ -270,7 +270,8 @@ BaJob LocalMapping::makeBaJob(const KeyFramePtr& kf) const {
 int LocalMapping::cullKeyFrames(const KeyFramePtr& kf) {
     int culled = 0;
     for (const auto& k : kf->covisibles()) {
-        if (k->id() == 0 || k->isBad() || k == kf) continue;
+        // Keyframes closing a loop stay: the essential graph is anchored on them.
+        if (k->id() == 0 || k->isBad() || k == kf || !k->loopEdges().empty()) continue;
         int redundant = 0, total = 0;
         for (int i = 0; i < k->numFeatures(); ++i) {
             const auto& mp = k->mapPoint(i);

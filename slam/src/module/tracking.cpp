@@ -6,6 +6,7 @@
 #include "kpn/log.h"
 #include "map_matching.h"
 #include "slam/camera/pinhole_camera.h"
+#include "slam/module/place_recognition.h"
 #include "slam/match/orb_matcher.h"
 #include "slam/optimize/bundle_adjuster.h"
 #include "slam/optimize/pose_optimizer.h"
@@ -386,45 +387,69 @@ bool Tracking::trackLocalMap() {
     return matchesInliers_ >= params_.minTrackedInliers;
 }
 
-bool Tracking::relocalise() {
-    // Bounded search over the most recent keyframes (a vocabulary-based
-    // candidate search replaces this when place recognition is available).
+std::vector<KeyFramePtr> Tracking::relocalisationCandidates() {
+    if (places_) return places_->relocalisationCandidates(places_->describe(current_->descriptors()).bow);
+    // No vocabulary: a bounded search over the most recent keyframes.
     std::vector<KeyFramePtr> candidates;
     for (auto it = map_.keyframes().rbegin(); it != map_.keyframes().rend() && candidates.size() < 20; ++it)
         if (!it->second->isBad()) candidates.push_back(it->second);
-    const Eigen::Matrix3d K = camera_.Keigen();
-    for (const auto& kf : candidates) {
+    return candidates;
+}
+
+bool Tracking::relocalise() {
+    std::optional<BowDescription> described;
+    if (places_) described = places_->describe(current_->descriptors());
+    for (const auto& kf : relocalisationCandidates()) {
         std::vector<MapPointPtr> matches;
-        if (matching::matchFrameToKeyFrame(*current_, *kf, 0.75f, matches) < 15) continue;
-        std::vector<Eigen::Vector3d> world;
-        std::vector<Eigen::Vector2d> px;
-        std::vector<size_t> idx;
-        for (size_t i = 0; i < matches.size(); ++i) {
-            if (!matches[i]) continue;
-            world.push_back(matches[i]->position());
-            px.emplace_back(current_->keysUn()[i].pt.x, current_->keysUn()[i].pt.y);
-            idx.push_back(i);
-        }
-        auto pnp = solvePnpRansac(world, px, K, 2.0 * 2.4477, 300, 0.99, mixSeed(params_.seed, current_->id() * 131 + kf->id()));
-        if (!pnp || pnp->inliers.size() < 10) continue;
-        current_->setPose(pnp->Tcw);
-        std::fill(current_->mapPoints.begin(), current_->mapPoints.end(), nullptr);
-        for (int k : pnp->inliers) current_->mapPoints[idx[static_cast<size_t>(k)]] = matches[idx[static_cast<size_t>(k)]];
-        int good = optimizeCurrentPose();
-        if (good < 10) continue;
+        const int n = places_ ? places_->matchToKeyFrame(*described, current_->descriptors(), current_->keysUn(), *kf,
+                                                         matches, 0.75)
+                              : matching::matchFrameToKeyFrame(*current_, *kf, 0.75f, matches);
+        if (n < 15) continue;
+        if (relocaliseAgainst(kf, std::move(matches))) return true;
+    }
+    return false;
+}
+
+bool Tracking::relocaliseAgainst(const KeyFramePtr& kf, std::vector<MapPointPtr> matches) {
+    const Eigen::Matrix3d K = camera_.Keigen();
+    std::vector<Eigen::Vector3d> world;
+    std::vector<Eigen::Vector2d> px;
+    std::vector<size_t> idx;
+    for (size_t i = 0; i < matches.size(); ++i) {
+        if (!matches[i]) continue;
+        world.push_back(matches[i]->position());
+        px.emplace_back(current_->keysUn()[i].pt.x, current_->keysUn()[i].pt.y);
+        idx.push_back(i);
+    }
+    auto pnp = solvePnpRansac(world, px, K, 2.0 * 2.4477, 300, 0.99, mixSeed(params_.seed, current_->id() * 131 + kf->id()));
+    if (!pnp || pnp->inliers.size() < 10) return false;
+    current_->setPose(pnp->Tcw);
+    std::fill(current_->mapPoints.begin(), current_->mapPoints.end(), nullptr);
+    for (int k : pnp->inliers) current_->mapPoints[idx[static_cast<size_t>(k)]] = matches[idx[static_cast<size_t>(k)]];
+    int good = optimizeCurrentPose();
+    if (good < 10) return false;
+    discardOutliers(*current_);
+    if (good < 50) {
+        // ORB-SLAM2: a wide guided search, then a narrow one if still short.
+        matching::searchFromKeyFrame(*current_, *kf, 10.0, 100);
+        good = optimizeCurrentPose();
         discardOutliers(*current_);
-        if (good < 50) {
-            matching::searchFromKeyFrame(*current_, *kf, 10.0, 100);
+        if (good > 30 && good < 50) {
+            matching::searchFromKeyFrame(*current_, *kf, 3.0, 64);
             good = optimizeCurrentPose();
             discardOutliers(*current_);
         }
-        if (good >= 50) {
-            lastRelocFrameId_ = current_->id();
-            referenceKf_ = kf;
-            return true;
-        }
     }
-    return false;
+    if (good < 50) return false;
+    lastRelocFrameId_ = current_->id();
+    referenceKf_ = kf;
+    return true;
+}
+
+void Tracking::onMapCorrected() {
+    if (!last_ || !last_->hasPose() || records_.empty() || records_.back().frameId != last_->id()) return;
+    const auto& r = records_.back();
+    last_->setPose(r.Tcr * keyFramePose(*r.reference));
 }
 
 bool Tracking::needNewKeyFrame() const {

@@ -95,9 +95,9 @@ private:
     BaMailbox& mailbox_;
 };
 
-class LoopClosing final : public kpn::Process {
+class LoopClosingProcess final : public kpn::Process {
 public:
-    explicit LoopClosing(const SlamNetwork::FrameCallback& onFrame) : onFrame_(onFrame) {}
+    explicit LoopClosingProcess(const SlamNetwork::FrameCallback& onFrame) : onFrame_(onFrame) {}
     kpn::InPort<TrackedToken> in{*this, "in"};
 
     void run() override {
@@ -161,7 +161,7 @@ kpn::Status SlamNetwork::run(FrameSource& source, FrameCallback onFrame) {
         return std::unique_ptr<kpn::Process>(std::make_unique<LocalMappingReplica>(sh.mailbox));
     });
     (void)registry.add("loop_closing", [&](const kpn::ProcessSpec&, int) -> Made {
-        return std::unique_ptr<kpn::Process>(std::make_unique<LoopClosing>(sh.onFrame));
+        return std::unique_ptr<kpn::Process>(std::make_unique<LoopClosingProcess>(sh.onFrame));
     });
 
     kpn::Graph graph;

@@ -12,14 +12,23 @@ OrbParams initParams(const SlamConfig& c) {
 }
 }  // namespace
 
-SlamSystem::SlamSystem(const PinholeCamera& camera, SlamConfig config)
+SlamSystem::SlamSystem(const PinholeCamera& camera, SlamConfig config, std::shared_ptr<const Vocabulary> vocabulary)
     : camera_(camera),
       config_(config),
       levels_(ScaleLevels::fromParams(config.orb)),
       extractor_(config.orb),
       initExtractor_(initParams(config)),
+      vocabulary_(std::move(vocabulary)),
       tracking_(map_, camera_, levels_, config.tracking),
-      mapping_(map_, levels_, config.mapping) {}
+      mapping_(map_, levels_, config.mapping) {
+    if (vocabulary_) {
+        places_ = std::make_unique<PlaceRecognition>(map_, *vocabulary_);
+        tracking_.setPlaceRecognition(places_.get());
+        LoopClosingParams lp = config.loop;
+        lp.seed ^= config.tracking.seed;
+        loop_ = std::make_unique<LoopClosing>(map_, *places_, levels_, lp);
+    }
+}
 
 SlamSystem::~SlamSystem() = default;
 
@@ -39,11 +48,11 @@ FrameFeatures SlamSystem::extract(const cv::Mat& gray, const OrbExtractor& extra
 }
 
 kpn::Status SlamSystem::applyDue(uint64_t frameId, BaResultSource& results) {
-    while (!pending_.empty() && pending_.front()->applyAtFrame <= frameId) {
-        auto job = pending_.front();
+    while (!pending_.empty() && pending_.front().job->applyAtFrame <= frameId) {
+        auto [job, apply] = pending_.front();
         auto sol = results.await(*job);
         if (!sol) return sol.error();
-        mapping_.apply(*job, *sol);
+        if (apply) mapping_.apply(*job, *sol);
         pending_.pop_front();
     }
     return {};
@@ -64,12 +73,24 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
     out.inliers = r.inliers;
     out.mapReset = r.mapReset;
     out.newKeyFrames = static_cast<int>(r.newKeyFrames.size());
+    if (r.mapReset && places_) {
+        places_->clear();
+        loop_->reset();
+    }
     for (const auto& kf : r.newKeyFrames) {
         auto job = mapping_.process(kf, frameId + static_cast<uint64_t>(std::max(0, config_.baLagFrames)));
-        if (!job) continue;
-        auto shared = std::make_shared<const BaJob>(std::move(*job));
-        pending_.push_back(shared);
-        out.baJobs.push_back(shared);
+        if (job) {
+            auto shared = std::make_shared<const BaJob>(std::move(*job));
+            pending_.push_back({shared, true});
+            out.baJobs.push_back(shared);
+        }
+        if (!places_ || kf->isBad()) continue;
+        places_->add(*kf);
+        if (auto loop = loop_->detect(kf)) {
+            for (auto& p : pending_) p.apply = false;
+            out.loops.push_back(loop_->correct(*loop));
+            tracking_.onMapCorrected();
+        }
     }
     if (config_.baLagFrames == 0)
         if (auto s = applyDue(frameId, results); !s) return s.error();
@@ -88,30 +109,20 @@ kpn::Status SlamSystem::finish(BaResultSource& results) {
 
 kpn::Status SlamSystem::saveMap(const std::string& path) const {
     std::lock_guard lock(stateMutex_);
-    return slam::saveMap(path, map_, camera_, levels_, 0);
+    return slam::saveMap(path, map_, camera_, levels_, vocabulary_ ? vocabulary_->id() : 0);
 }
 
 kpn::Status SlamSystem::loadMap(const std::string& path) {
     std::lock_guard lock(stateMutex_);
     if (map_.numKeyFrames() > 0) return kpn::Error(path + ": a map can only be loaded before the first frame");
-    auto info = slam::loadMap(path, map_, camera_, levels_, 0);
+    auto info = slam::loadMap(path, map_, camera_, levels_, vocabulary_ ? vocabulary_->id() : 0);
     if (!info) return info.error();
+    if (places_) places_->addAll();
     tracking_.startInMap();
     return {};
 }
 
 kpn::Status SlamSystem::finish() { return finish(inline_); }
-
-SE3 keyFramePose(const KeyFrame& kf) {
-    // A culled keyframe keeps its pose relative to its parent at culling time.
-    SE3 Tcw_rel;  // accumulated T_c_parentchain
-    const KeyFrame* k = &kf;
-    while (k->isBad() && k->parent()) {
-        Tcw_rel = Tcw_rel * k->poseToParent();
-        k = k->parent().get();
-    }
-    return Tcw_rel * k->pose();
-}
 
 Trajectory SlamSystem::trajectory() const {
     std::lock_guard lock(stateMutex_);

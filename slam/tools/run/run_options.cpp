@@ -15,6 +15,10 @@ const char* runUsage() {
            "  --out DIR           output folder (default out/<sequence>)\n"
            "  --max-frames N      stop after N frames\n"
            "  --seed N            RANSAC seed (default 0)\n"
+           "  --vocabulary FILE   BoW vocabulary for relocalisation and loop closing\n"
+           "                      (default $KPNSLAM_VOCABULARY, else the shipped one)\n"
+           "  --no-loop-closing   run without a vocabulary: no loops closed, relocalisation\n"
+           "                      only against the most recent keyframes\n"
            "  --no-plot           do not draw the trajectory image\n"
            "  --quiet             no progress bar\n";
 }
@@ -64,6 +68,12 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             auto n = number("--seed");
             if (!n) return n.error();
             o.seed = static_cast<unsigned long long>(*n);
+        } else if (a == "--vocabulary") {
+            auto v = value("--vocabulary");
+            if (!v) return v.error();
+            o.vocabulary = *v;
+        } else if (a == "--no-loop-closing") {
+            o.loopClosing = false;
         } else if (a == "--no-plot") {
             o.plot = false;
         } else if (a == "--quiet") {

@@ -18,6 +18,8 @@ struct RunOptions {
     bool progress = true;
     long maxFrames = -1;
     unsigned long long seed = 0;
+    std::optional<std::string> vocabulary;  // default: slam::defaultVocabularyPath()
+    bool loopClosing = true;                // false: no vocabulary, no loops
     bool help = false;
 };
 

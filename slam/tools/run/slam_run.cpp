@@ -21,6 +21,7 @@
 #include "slam/io/trajectory_plot.h"
 #include "slam/io/tum_trajectory.h"
 #include "slam/pipeline/slam_system.h"
+#include "slam/vocab/vocabulary.h"
 
 namespace {
 
@@ -85,7 +86,17 @@ int run(const slam::run::RunOptions& opt) {
         return 2;
     }
 
-    slam::SlamSystem system(*camera, config);
+    std::shared_ptr<const slam::Vocabulary> vocabulary;
+    if (opt.loopClosing) {
+        const std::string path = opt.vocabulary.value_or(slam::defaultVocabularyPath());
+        auto v = slam::Vocabulary::load(path);
+        if (!v) {
+            std::fprintf(stderr, "slam-run: %s\n(--no-loop-closing runs without one)\n", v.error().message.c_str());
+            return 2;
+        }
+        vocabulary = std::make_shared<const slam::Vocabulary>(std::move(*v));
+    }
+    slam::SlamSystem system(*camera, config, vocabulary);
     const size_t total = opt.maxFrames >= 0 ? std::min(sequence.size(), static_cast<size_t>(opt.maxFrames))
                                             : sequence.size();
     const bool tty = opt.progress && isatty(STDERR_FILENO);
@@ -115,6 +126,11 @@ int run(const slam::run::RunOptions& opt) {
         frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         if (outcome.state == slam::TrackingState::Ok) ++tracked;
         if (outcome.mapReset) ++resets;
+        for (const auto& l : outcome.loops) {
+            std::fprintf(stderr, "%sslam-run: frame %zu: loop closed, keyframe %llu with %llu (%d matches, scale %.3f)\n",
+                         tty ? "\n" : "", i, static_cast<unsigned long long>(l.currentKeyFrame),
+                         static_cast<unsigned long long>(l.loopKeyFrame), l.matches, l.scale);
+        }
         if (tty && (i % 5 == 0 || i + 1 == total)) {
             const double el = std::chrono::duration<double>(Clock::now() - start).count();
             drawProgress(i + 1, total, el > 0 ? static_cast<double>(i + 1) / el : 0.0, slam::toString(outcome.state),
@@ -139,7 +155,8 @@ int run(const slam::run::RunOptions& opt) {
     std::printf("frames        %zu in trajectory (%.1f%%), %zu tracked, %zu map resets, %d unreadable\n",
                 traj.size(), total ? 100.0 * static_cast<double>(traj.size()) / static_cast<double>(total) : 0.0,
                 tracked, resets, failures);
-    std::printf("map           %zu keyframes, %zu points\n", system.map().numKeyFrames(), system.map().numMapPoints());
+    std::printf("map           %zu keyframes, %zu points, %d loops closed%s\n", system.map().numKeyFrames(),
+                system.map().numMapPoints(), system.loopsClosed(), system.hasVocabulary() ? "" : " (loop closing off)");
     std::printf("time          %.2f s wall, %.1f fps, per-frame median %.1f ms\n", wall,
                 wall > 0 ? static_cast<double>(total) / wall : 0.0, median);
     std::printf("peak RSS      %.0f MB\n", peakRssMb());

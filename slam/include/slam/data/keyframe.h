@@ -121,4 +121,8 @@ private:
     bool bad_ = false;
 };
 
+// The pose of a keyframe, following the spanning tree for culled ones (each
+// keeps its pose relative to its parent from the moment it was culled).
+SE3 keyFramePose(const KeyFrame& kf);
+
 }  // namespace slam

@@ -20,6 +20,7 @@
 namespace slam {
 
 class PinholeCamera;
+class PlaceRecognition;
 
 enum class TrackingState { NotInitialized, Ok, Lost };
 const char* toString(TrackingState s);
@@ -55,6 +56,12 @@ public:
     TrackingState state() const { return state_; }
     // The map was loaded from a file: relocalise in it instead of initialising.
     void startInMap() { state_ = TrackingState::Lost; }
+    // Relocalisation candidates from the vocabulary instead of the most
+    // recent keyframes (borrowed; null: the bounded fallback search).
+    void setPlaceRecognition(PlaceRecognition* places) { places_ = places; }
+    // Keyframe poses moved under tracking (loop correction): the last frame
+    // follows its reference keyframe so the motion model stays valid.
+    void onMapCorrected();
     // Reference keyframe and relative pose of each tracked frame, so the
     // trajectory follows later map corrections.
     struct FrameRecord {
@@ -73,6 +80,8 @@ private:
     bool trackReferenceKeyFrame();
     bool trackLocalMap();
     bool relocalise();
+    std::vector<KeyFramePtr> relocalisationCandidates();
+    bool relocaliseAgainst(const KeyFramePtr& kf, std::vector<MapPointPtr> matches);
     void updateLocalMap();
     void searchLocalPoints();
     int optimizeCurrentPose();
@@ -84,6 +93,7 @@ private:
     const PinholeCamera& camera_;
     const ScaleLevels& levels_;
     TrackingParams params_;
+    PlaceRecognition* places_ = nullptr;
 
     TrackingState state_ = TrackingState::NotInitialized;
     std::unique_ptr<Frame> current_, last_, initial_;

@@ -23,6 +23,8 @@
 #include "slam/feature/orb_params.h"
 #include "slam/io/trajectory.h"
 #include "slam/module/local_mapping.h"
+#include "slam/module/loop_closing.h"
+#include "slam/module/place_recognition.h"
 #include "slam/module/tracking.h"
 
 namespace slam {
@@ -37,6 +39,8 @@ struct SlamConfig {
     int initFeatureFactor = 2;
     TrackingParams tracking;
     LocalMappingParams mapping;
+    // Used when the system has a vocabulary.
+    LoopClosingParams loop;
 };
 
 // Where the results of local bundle adjustments come from: solved inline by
@@ -61,13 +65,18 @@ struct FrameOutcome {
     int newKeyFrames = 0;
     int inliers = 0;
     bool mapReset = false;
+    // Loops closed at this frame's keyframes.
+    std::vector<LoopReport> loops;
     // Adjustments created by this frame's keyframes, to hand to a solver.
     std::vector<std::shared_ptr<const BaJob>> baJobs;
 };
 
 class SlamSystem {
 public:
-    SlamSystem(const PinholeCamera& camera, SlamConfig config);
+    // Without a vocabulary there is no loop closing, and relocalisation
+    // searches only the most recent keyframes.
+    SlamSystem(const PinholeCamera& camera, SlamConfig config,
+               std::shared_ptr<const Vocabulary> vocabulary = nullptr);
     ~SlamSystem();
     SlamSystem(const SlamSystem&) = delete;
     SlamSystem& operator=(const SlamSystem&) = delete;
@@ -99,6 +108,8 @@ public:
 
     const Map& map() const { return map_; }
     TrackingState state() const { return tracking_.state(); }
+    int loopsClosed() const { return loop_ ? loop_->loopsClosed() : 0; }
+    bool hasVocabulary() const { return vocabulary_ != nullptr; }
     const ScaleLevels& levels() const { return levels_; }
     const PinholeCamera& camera() const { return camera_; }
 
@@ -110,9 +121,19 @@ private:
 
     OrbExtractor extractor_, initExtractor_;
     Map map_;
+    std::shared_ptr<const Vocabulary> vocabulary_;
+    std::unique_ptr<PlaceRecognition> places_;
     Tracking tracking_;
     LocalMapping mapping_;
-    std::deque<std::shared_ptr<const BaJob>> pending_;
+    std::unique_ptr<LoopClosing> loop_;
+    struct Pending {
+        std::shared_ptr<const BaJob> job;
+        // False once a loop correction moved the map under the job's copy:
+        // it is still awaited (its solver must not be left hanging) but its
+        // result is dropped.
+        bool apply = true;
+    };
+    std::deque<Pending> pending_;
     InlineBaSolver inline_;
 
     kpn::Status applyDue(uint64_t frameId, BaResultSource& results);
@@ -121,8 +142,5 @@ private:
     // threads; frame order itself comes from the network's ring.
     mutable std::mutex stateMutex_;
 };
-
-// The pose of a keyframe, following the spanning tree for culled ones.
-SE3 keyFramePose(const KeyFrame& kf);
 
 }  // namespace slam

@@ -90,3 +90,12 @@ private:
 };
 
 }  // namespace slam
+
+namespace slam {
+
+// The vocabulary to use when none is named: $KPNSLAM_VOCABULARY if set, else
+// the installed one (/etc/kpnslam/vocab/orb_vocab.kvoc under the install
+// prefix's sysconfdir) if present, else the source tree's.
+std::string defaultVocabularyPath();
+
+}  // namespace slam
