@@ -71,6 +71,9 @@ std::string formatStatus(const json& s) {
         os << " " << str(c, "cluster") << "=" << (c["cur_khz"].is_number() ? num(c["cur_khz"], 0) + " kHz" : "?");
     if (s["policy"].value("dry_run", false)) os << " (dry run)";
     os << "\n";
+    if (s["policy"]["cpuset"].is_object() && !str(s["policy"]["cpuset"], "error").empty() &&
+        str(s["policy"]["cpuset"], "error") != "-")
+        os << "cpuset:     not used: " << str(s["policy"]["cpuset"], "error") << "\n";
     if (!s["policy"]["last_error"].get<std::string>().empty())
         os << "policy err: " << s["policy"]["last_error"].get<std::string>() << "\n";
     os << "processes: ";

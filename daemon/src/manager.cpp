@@ -55,10 +55,18 @@ kpn::Status Manager::start() {
     const Profile& p = profiles_.profiles[static_cast<std::size_t>(initial)];
     if (auto st = backend_->start(mappings_.at(p.mapping)); !st) return kpn::Error(st.error()).context("backend");
     // The threads exist now; pin them and set the clocks.
-    if (auto st = applier_->apply(p, mappings_.at(p.mapping),
-                                  [this](const Mapping& m) { return backend_->setAffinity(m); });
-        !st)
-        return st;
+    const auto pin = [this](const Mapping& m) { return backend_->setAffinity(m); };
+    auto applied = applier_->apply(p, mappings_.at(p.mapping), pin);
+    if (!applied && applier_->failedStep() == PolicyApplier::Step::Cpuset) {
+        // A cpuset the kernel refuses (not really delegated, a CPU outside
+        // the parent's set) is no reason to stay on the ground: run without
+        // it, threads pinned one by one, and say so in status.
+        lastPolicyError_ = applied.error().message;
+        applier_->disableCpuset(applied.error().message);
+        KPN_LOG_ERROR("manager") << "starting without the cgroup cpuset: " << applied.error().message;
+        applied = applier_->apply(p, mappings_.at(p.mapping), pin);
+    }
+    if (!applied) return applied;
     applied_ = initial;
     battery_->setLoadPower(p.expectedPowerW, startS_);
     governor_ = std::make_unique<Governor>(profiles_, config_.governor, initial, startS_);

@@ -77,7 +77,8 @@ json Manager::status() {
             {"policy", {{"dry_run", applier_ && applier_->dryRun()},
                         {"clusters", clusters},
                         {"cpuset", applier_ ? json{{"version", applier_->cpuset().version()},
-                                                   {"file", applier_->cpuset().file()}}
+                                                   {"file", applier_->cpuset().file()},
+                                                   {"error", applier_->cpusetError()}}
                                             : json(nullptr)},
                         {"last_error", lastPolicyError_}}},
             {"mapping", s.mapping},

@@ -17,15 +17,18 @@ PolicyApplier::PolicyApplier(const PolicyConfig& config, std::vector<Cluster> cl
 
 kpn::Status PolicyApplier::apply(const Profile& profile, const Mapping& mapping, const PinFn& pin) {
     const std::string what = "applying profile " + profile.name;
-    if (config_.cpuset) {
+    failedStep_ = Step::None;
+    if (cpusetActive()) {
         if (auto st = cpuset_.setCpus(mapping.allCpus(), writer_); !st) {
             KPN_LOG_ERROR("policy") << what << ": " << st.error().message;
+            failedStep_ = Step::Cpuset;
             return kpn::Error(st.error()).context(what);
         }
     }
     if (pin) {
         if (auto st = pin(mapping); !st) {
             KPN_LOG_ERROR("policy") << what << ": pinning threads: " << st.error().message;
+            failedStep_ = Step::Pinning;
             return kpn::Error(st.error()).context(what + ": pinning threads");
         }
     }
@@ -39,6 +42,7 @@ kpn::Status PolicyApplier::apply(const Profile& profile, const Mapping& mapping,
                     continue;
                 }
                 KPN_LOG_ERROR("policy") << what << ": cluster " << clusters_[i].name << ": " << st.error().message;
+                failedStep_ = Step::Cpufreq;
                 return kpn::Error(st.error()).context(what + ": cluster " + clusters_[i].name);
             }
         }
@@ -46,6 +50,12 @@ kpn::Status PolicyApplier::apply(const Profile& profile, const Mapping& mapping,
     KPN_LOG_INFO("policy") << (writer_.dryRun() ? "dry-run: " : "") << "profile " << profile.name
                            << " applied (mapping " << mapping.name << ")";
     return {};
+}
+
+void PolicyApplier::disableCpuset(std::string why) {
+    cpusetError_ = why.empty() ? "disabled" : std::move(why);
+    KPN_LOG_WARN("policy") << "cgroup cpuset " << cpuset_.file() << " no longer written: " << cpusetError_
+                           << "; pinning threads only";
 }
 
 std::vector<ClusterReading> PolicyApplier::readClusters() const {

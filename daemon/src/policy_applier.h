@@ -43,7 +43,18 @@ public:
 
     PolicyApplier(const PolicyConfig& config, std::vector<Cluster> clusters);
 
+    // Which step the last apply() stopped at (None: it succeeded).
+    enum class Step { None, Cpuset, Pinning, Cpufreq };
+
     kpn::Status apply(const Profile& profile, const Mapping& mapping, const PinFn& pin);
+    Step failedStep() const { return failedStep_; }
+
+    // Stops writing the cgroup cpuset for the rest of the run (a write the
+    // kernel refused at start): threads are still pinned one by one.
+    // `why` is reported by cpusetError().
+    void disableCpuset(std::string why);
+    bool cpusetActive() const { return config_.cpuset && cpusetError_.empty(); }
+    const std::string& cpusetError() const { return cpusetError_; }
 
     std::vector<ClusterReading> readClusters() const;
     const CpusetControl& cpuset() const { return cpuset_; }
@@ -56,6 +67,8 @@ private:
     std::vector<CpufreqControl> cpufreq_;
     CpusetControl cpuset_;
     SysfsWriter writer_;
+    Step failedStep_ = Step::None;
+    std::string cpusetError_;
 };
 
 }  // namespace slamd

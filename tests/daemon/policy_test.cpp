@@ -7,6 +7,8 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <filesystem>
+
 #include "policy_applier.h"
 #include "sysfs_file.h"
 #include "temp_dir.h"
@@ -193,6 +195,38 @@ TEST(Policy, CgroupV1FallbackAndNotDelegated) {
     PolicyApplier none(c, clusters());
     EXPECT_EQ(none.cpuset().version(), "none");  // the root cgroup is never written
     EXPECT_TRUE(none.apply(profile("A", 1800000, 1000000), mapping({4}), nullptr));
+}
+
+TEST(Policy, RefusedCpusetIsNamedAsSuchAndCanBeLeftOut) {
+    TempDir t;
+    userspacePolicy(t, "policy4", 800000);
+    userspacePolicy(t, "policy0", 800000);
+    // A directory in place of cpuset.cpus: refused for root too.
+    std::filesystem::create_directories(t / "cgroup/system.slice/slam.service/cpuset.cpus");
+    PolicyApplier a(fakeRoots(t), clusters());
+    EXPECT_EQ(a.cpuset().version(), "v2");
+    int pinned = 0;
+    auto pin = [&](const Mapping&) {
+        ++pinned;
+        return kpn::Status();
+    };
+    auto st = a.apply(profile("A", 1800000, 1000000), mapping({4}), pin);
+    ASSERT_FALSE(st);
+    EXPECT_EQ(a.failedStep(), PolicyApplier::Step::Cpuset);
+    EXPECT_NE(st.error().message.find("cpuset.cpus: cannot open for writing"), std::string::npos) << st.error().message;
+    EXPECT_EQ(pinned, 0);
+    EXPECT_TRUE(a.cpusetActive());
+    a.disableCpuset(st.error().message);
+    EXPECT_FALSE(a.cpusetActive());
+    EXPECT_EQ(a.cpusetError(), st.error().message);
+    ASSERT_TRUE(a.apply(profile("A", 1800000, 1000000), mapping({4}), pin));
+    EXPECT_EQ(a.failedStep(), PolicyApplier::Step::None);
+    EXPECT_EQ(pinned, 1);
+    EXPECT_EQ(attr(t, "devices/system/cpu/cpufreq/policy4/scaling_setspeed"), "1800000");
+    // Other steps are named too.
+    EXPECT_FALSE(a.apply(profile("A", 1800000, 1000000), mapping({4}),
+                         [](const Mapping&) { return kpn::Status(kpn::Error("no")); }));
+    EXPECT_EQ(a.failedStep(), PolicyApplier::Step::Pinning);
 }
 
 TEST(Policy, PinningFailureStopsBeforeFrequencies) {
