@@ -9,8 +9,16 @@ namespace slamd {
 
 // One-slot input of the network (a live camera keeps only the newest frame;
 // the daemon decides what to do with a refused one). Ends the stream on close().
+// One Inbox serves every network of the backend's life: the capture thread
+// calls tryPut() while the event loop swaps networks (reconfigure), so the
+// object itself must never be replaced; open() starts the next stream.
+// Closed until the first network is launched.
 class KpnSlamBackend::Inbox final : public slam::FrameSource {
 public:
+    void open() {
+        std::lock_guard lock(mutex_);
+        closed_ = false;
+    }
     bool tryPut(slam::SourceFrame f) {
         std::lock_guard lock(mutex_);
         if (closed_ || slot_) return false;
@@ -36,11 +44,11 @@ private:
     std::mutex mutex_;
     std::condition_variable cv_;
     std::optional<slam::SourceFrame> slot_;
-    bool closed_ = false;
+    bool closed_ = true;
 };
 
 KpnSlamBackend::KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config, std::string mapFile)
-    : camera_(camera), system_(camera_, config), mapFile_(std::move(mapFile)) {}
+    : camera_(camera), system_(camera_, config), inbox_(std::make_unique<Inbox>()), mapFile_(std::move(mapFile)) {}
 
 KpnSlamBackend::~KpnSlamBackend() { (void)stopNetwork(); }
 
@@ -60,19 +68,30 @@ kpn::Result<kpn::Topology> KpnSlamBackend::topologyFor(const Mapping& mapping) c
         if (any) p.cores = cores;
     }
     topo->policy = kpn::CorePolicy::Strict;
+    // Check the cores here, before a network is started or stopped: the
+    // network checks them only when its thread starts the graph, and an
+    // error there would leave a backend that accepts frames but has no
+    // pipeline (start() succeeding on a 2-core machine with an 8-core
+    // mapping, reconfigure() stopping a good network for a bad one).
+    auto cpus = kpn::CpuInfo::current();
+    if (!cpus) return cpus.error();
+    for (const auto& [process, cores] : topo->mapping())
+        if (auto r = kpn::resolveCores(process, cores, *cpus, kpn::CorePolicy::Strict); !r)
+            return kpn::Error(r.error()).context("mapping '" + mapping.name + "'");
     return topo;
 }
 
 kpn::Status KpnSlamBackend::launch(const Mapping& mapping) {
     auto topo = topologyFor(mapping);
     if (!topo) return topo.error();
-    inbox_ = std::make_unique<Inbox>();
     network_ = std::make_unique<slam::SlamNetwork>(system_, *topo);
     {
         std::lock_guard lock(mutex_);
         mapping_ = mapping.name;
         lastError_ = {};
     }
+    // Open before LoadImages first looks: a closed inbox ends its stream at once.
+    inbox_->open();
     runner_ = std::thread([this] {
         kpn::Status s = network_->run(*inbox_, [this](const slam::FrameOutcome& o) { onFrame(o); });
         if (!s) KPN_LOG_ERROR("backend") << "SLAM network stopped: " << s.error().message;
@@ -92,7 +111,6 @@ kpn::Status KpnSlamBackend::start(const Mapping& mapping) {
 }
 
 bool KpnSlamBackend::trySubmit(const Frame& frame) {
-    if (!inbox_) return false;
     uint64_t index;
     {
         std::lock_guard lock(mutex_);
@@ -158,6 +176,12 @@ BackendStats KpnSlamBackend::stats() const {
 
 kpn::Status KpnSlamBackend::setAffinity(const Mapping& mapping) {
     if (!network_) return kpn::Error("the SLAM backend is not running");
+    {
+        // A network that stopped takes a new mapping silently (as the one
+        // for its next run); say that nothing runs instead.
+        std::lock_guard lock(mutex_);
+        if (!lastError_) return kpn::Error(lastError_.error()).context("the SLAM network is not running");
+    }
     auto topo = topologyFor(mapping);
     if (!topo) return topo.error();
     if (auto s = network_->setMapping(topo->mapping(), kpn::CorePolicy::Strict); !s) return s;
@@ -167,7 +191,7 @@ kpn::Status KpnSlamBackend::setAffinity(const Mapping& mapping) {
 }
 
 kpn::Status KpnSlamBackend::stopNetwork() {
-    if (inbox_) inbox_->close();
+    inbox_->close();
     if (runner_.joinable()) runner_.join();
     std::lock_guard lock(mutex_);
     return lastError_;

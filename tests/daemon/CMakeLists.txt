@@ -11,6 +11,12 @@ if(TARGET daemon_core)
     target_compile_definitions(test_daemon_e2e PRIVATE
         SLAMD_BIN="$<TARGET_FILE:slamd>" SLAMCTL_BIN="$<TARGET_FILE:slamctl>")
     add_dependencies(test_daemon_e2e slamd slamctl)
+    # backend = kpn on synthetic:room_short: real SLAM, ~25 s on a loaded 2-core machine.
+    kpnslam_add_test(test_daemon_kpn_e2e SOURCES slamd_kpn_e2e_test.cpp LIBS daemon_core LABELS integration TIMEOUT 150 RUN_SERIAL)
+    target_compile_definitions(test_daemon_kpn_e2e PRIVATE
+        SLAMD_BIN="$<TARGET_FILE:slamd>" SLAMCTL_BIN="$<TARGET_FILE:slamctl>")
+    add_dependencies(test_daemon_kpn_e2e slamd slamctl)
+    kpnslam_add_test(test_daemon_kpn_backend SOURCES kpn_backend_test.cpp LIBS daemon_core LABELS integration TIMEOUT 120 RUN_SERIAL)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dse/CMakeLists.txt)
     add_subdirectory(dse)

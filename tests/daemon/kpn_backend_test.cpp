@@ -1,0 +1,171 @@
+// KpnSlamBackend (backend = kpn) without the daemon around it: frames of a
+// synthetic sequence submitted from a capture thread, as FramePump does.
+// - a mapping on cores this machine lacks is refused by start() (it used to
+//   start a backend with no pipeline behind it: frames accepted, never
+//   processed, the error only in the tracking state);
+// - reconfigure() (a profile with another replication count) while the
+//   capture thread keeps submitting loses no frame and keeps tracking (the
+//   inbox used to be replaced under the capture thread's feet), and a bad
+//   mapping is refused before the running network is stopped.
+#include <gtest/gtest.h>
+#include <sched.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "daemon_factory.h"
+#include "slam/io/ate.h"
+#include "slam/io/sequence.h"
+#include "slam/io/tum_trajectory.h"
+#include "temp_dir.h"
+
+namespace slamd {
+namespace {
+
+using test::TempDir;
+
+int firstAllowedCpu() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0)
+        for (int c = 0; c < CPU_SETSIZE; ++c)
+            if (CPU_ISSET(c, &set)) return c;
+    return 0;
+}
+
+// A SLAM topology with `replicas` tracking and local-mapping replicas.
+std::string writeTopology(const TempDir& t, const std::string& name, int replicas) {
+    const std::string r = std::to_string(replicas);
+    return t.write(name + ".yaml", "policy: strict\ndefaults: {capacity: 8, wait: blocking}\nprocesses:\n"
+                                   "  - {name: LI, type: load_images}\n"
+                                   "  - {name: T, type: tracking, replicas: " + r + "}\n"
+                                   "  - {name: LM, type: local_mapping, replicas: " + r + "}\n"
+                                   "  - {name: LC, type: loop_closing}\n"
+                                   "channels:\n  - {from: LI.out, to: T.in, capacity: 4}\n"
+                                   "  - {from: T.out, to: LM.in}\n  - {from: LM.out, to: LC.in}\n");
+}
+
+// Every process (every replica) on `cpu`.
+Mapping mappingOn(const std::string& name, const std::string& file, int replicas, int cpu) {
+    Mapping m;
+    m.name = name;
+    m.source = file;
+    m.pins.push_back({"LI", 0, {cpu}});
+    for (int r = 0; r < replicas; ++r) {
+        m.pins.push_back({"T", r, {cpu}});
+        m.pins.push_back({"LM", r, {cpu}});
+    }
+    m.pins.push_back({"LC", 0, {cpu}});
+    return m;
+}
+
+std::unique_ptr<SlamBackend> kpnBackend(const std::string& sequence) {
+    DaemonConfig c;
+    c.daemon.backend = "kpn";
+    c.source = "replay";
+    c.replayPath = sequence;
+    auto b = makeBackend(c);
+    EXPECT_TRUE(b) << b.error().message;
+    return b ? std::move(*b) : nullptr;
+}
+
+template <typename Pred>
+bool waitUntil(double timeoutS, Pred done) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeoutS);
+    while (!done()) {
+        if (std::chrono::steady_clock::now() > until) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
+}
+
+TEST(KpnSlamBackend, StartRefusesAMappingOnCoresThisMachineDoesNotHave) {
+    TempDir t;
+    const std::string file = writeTopology(t, "one", 1);
+    auto backend = kpnBackend("synthetic:room_short?frames=5");
+    ASSERT_TRUE(backend);
+    Mapping bad = mappingOn("bad", file, 1, firstAllowedCpu());
+    bad.pins.front().cpus = {1000};  // LI
+    const kpn::Status st = backend->start(bad);
+    ASSERT_FALSE(st);
+    EXPECT_NE(st.error().message.find("core 1000"), std::string::npos) << st.error().message;
+    EXPECT_NE(st.error().message.find("mapping 'bad'"), std::string::npos) << st.error().message;
+    Frame f;
+    f.gray = cv::Mat(480, 752, CV_8UC1, cv::Scalar(0));
+    EXPECT_FALSE(backend->trySubmit(f));  // nothing runs: nothing accepted
+    EXPECT_TRUE(backend->drainAndStop());
+}
+
+TEST(KpnSlamBackend, ReconfigureWhileFramesArriveLosesNoFrameAndKeepsTracking) {
+    constexpr int kFrames = 70;
+    const std::string spec = "synthetic:room_short?frames=" + std::to_string(kFrames);
+    auto seq = slam::openSequence(spec);
+    ASSERT_TRUE(seq) << seq.error().message;
+    std::vector<Frame> frames;
+    for (int i = 0; i < kFrames; ++i) {
+        auto img = (*seq)->image(static_cast<size_t>(i));
+        ASSERT_TRUE(img) << img.error().message;
+        frames.push_back({(*seq)->timestamp(static_cast<size_t>(i)), static_cast<uint64_t>(i), *img});
+    }
+    TempDir t;
+    const int cpu = firstAllowedCpu();
+    const Mapping one = mappingOn("one", writeTopology(t, "one", 1), 1, cpu);
+    const Mapping two = mappingOn("two", writeTopology(t, "two", 2), 2, cpu);
+    Mapping bad = two;
+    bad.name = "bad";
+    bad.pins.back().cpus = {1000};
+
+    auto backend = kpnBackend(spec);
+    ASSERT_TRUE(backend);
+    ASSERT_TRUE(backend->start(one));
+    std::atomic<int> submitted{0};
+    std::atomic<bool> stop{false};
+    std::thread capture([&] {  // FramePump for a replay at full speed: retry a refused frame
+        for (const Frame& f : frames) {
+            while (!stop && !backend->trySubmit(f)) std::this_thread::sleep_for(std::chrono::microseconds(200));
+            if (stop) return;
+            ++submitted;
+        }
+    });
+    EXPECT_TRUE(waitUntil(60, [&] { return backend->stats().framesProcessed >= 30; }));
+    EXPECT_TRUE(backend->reconfigure(two));  // drains "one", continues on "two", same map
+    EXPECT_EQ(backend->stats().mapping, "two");
+    const uint64_t atSwitch = backend->stats().framesProcessed;
+    const kpn::Status refused = backend->reconfigure(bad);
+    EXPECT_FALSE(refused);
+    if (!refused) {
+        EXPECT_NE(refused.error().message.find("core 1000"), std::string::npos) << refused.error().message;
+    }
+    // "two" still runs (it used to be stopped for a network that never started).
+    EXPECT_EQ(backend->stats().trackingState.rfind("failed", 0), std::string::npos) << backend->stats().trackingState;
+    EXPECT_EQ(backend->stats().mapping, "two");
+    EXPECT_TRUE(backend->setAffinity(two));
+    EXPECT_TRUE(waitUntil(60, [&] { return backend->stats().framesProcessed > atSwitch + 5; }));
+    EXPECT_EQ(backend->stats().mapping, "two");
+    // Mid-stream, the replicated network tracks on the map built by the first one.
+    EXPECT_EQ(backend->stats().trackingState, "tracking");
+
+    const bool allIn = waitUntil(90, [&] { return submitted == kFrames; });
+    stop = true;
+    capture.join();
+    EXPECT_TRUE(allIn);
+    ASSERT_TRUE(backend->drainAndStop());
+    const BackendStats s = backend->stats();
+    EXPECT_EQ(s.framesSubmitted, static_cast<uint64_t>(kFrames));
+    EXPECT_EQ(s.framesProcessed, static_cast<uint64_t>(kFrames));
+    EXPECT_EQ(s.trackingState, "tracking");
+
+    ASSERT_TRUE(backend->writeTrajectory(t / "trajectory.txt"));
+    auto est = slam::readTumTrajectory(t / "trajectory.txt");
+    ASSERT_TRUE(est) << est.error().message;
+    EXPECT_GE(est->size(), 40u);  // initialised at frame ~21, none lost after
+    auto ate = slam::computeAte(*est, *(*seq)->groundTruth(), slam::AteOptions{});
+    ASSERT_TRUE(ate) << ate.error().message;
+    EXPECT_LT(ate->rmse, 0.03) << ate->matched << " poses";
+    std::printf("[ measured ] %zu poses, ATE RMSE %.4f m\n", ate->matched, ate->rmse);
+}
+
+}  // namespace
+}  // namespace slamd
