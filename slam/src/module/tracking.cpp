@@ -453,7 +453,7 @@ void Tracking::onMapCorrected() {
 }
 
 bool Tracking::needNewKeyFrame() const {
-    if (current_->id() < lastRelocFrameId_ + static_cast<uint64_t>(params_.maxFramesBetweenKeyFrames) &&
+    if (current_->id() < lastRelocFrameId_ + static_cast<uint64_t>(params_.relocConfirmFrames) &&
         map_.numKeyFrames() > static_cast<size_t>(params_.maxFramesBetweenKeyFrames))
         return false;
     const int minObs = map_.numKeyFrames() <= 2 ? 2 : 3;

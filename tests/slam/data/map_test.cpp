@@ -41,7 +41,9 @@ TEST(Map, BadKeyFrameDetachesPointsAndReparentsChildren) {
         EXPECT_FALSE(c->parent()->isBad());
     }
     for (const auto& [id, kf] : kfs)
-        if (kf != victim) EXPECT_EQ(kf->weight(*victim), 0);
+        if (kf != victim) {
+            EXPECT_EQ(kf->weight(*victim), 0);
+        }
     f.map.purgeBad();
     EXPECT_EQ(f.map.keyframes().count(2), 0u);
 }

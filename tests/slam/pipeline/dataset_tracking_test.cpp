@@ -21,9 +21,9 @@ void runDataset(const std::string& folder, int features, double maxAte, double m
     ASSERT_TRUE(seq.ok()) << seq.error().message;
     SlamConfig config;
     config.orb.nFeatures = features;
-    const auto s = test::runSequence(**seq, config);
-    std::printf("%s: %zu/%zu frames, %zu keyframes, ATE %.4f m, coverage %.3f, resets %d\n", folder.c_str(),
-                s.trajectory.size(), s.frames, s.keyframes, s.ate, s.coverage, s.resets);
+    const auto s = test::runSequence(**seq, config, 0, test::shippedVocabulary());
+    std::printf("%s: %zu/%zu frames, %zu keyframes, ATE %.4f m, coverage %.3f, resets %d, loops %d\n",
+                folder.c_str(), s.trajectory.size(), s.frames, s.keyframes, s.ate, s.coverage, s.resets, s.loops);
     EXPECT_GE(s.coverage, minCoverage);
     ASSERT_GE(s.ate, 0.0);
     EXPECT_LT(s.ate, maxAte);

@@ -60,7 +60,9 @@ Trajectory network(Fixture& f, int t, int lm, int capacity, size_t* frames = nul
     size_t n = 0;
     uint64_t last = 0;
     kpn::Status s = net.run(*src, [&](const FrameOutcome& o) {
-        if (n > 0) EXPECT_EQ(o.frameId, last + 1) << "LC must see frames in order";
+        if (n > 0) {
+            EXPECT_EQ(o.frameId, last + 1) << "LC must see frames in order";
+        }
         last = o.frameId;
         ++n;
     });

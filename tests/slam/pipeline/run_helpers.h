@@ -8,6 +8,7 @@
 #include "slam/io/ate.h"
 #include "slam/io/sequence.h"
 #include "slam/pipeline/slam_system.h"
+#include "slam/vocab/vocabulary.h"
 
 namespace slam::test {
 
@@ -18,13 +19,25 @@ struct RunSummary {
     double ate = -1;
     double coverage = 0;
     int resets = 0;
+    int loops = 0;
 };
 
-inline RunSummary runSequence(Sequence& seq, SlamConfig config, size_t maxFrames = 0) {
+// The vocabulary the product ships (config/vocab), loaded once per process.
+inline std::shared_ptr<const Vocabulary> shippedVocabulary() {
+    static std::shared_ptr<const Vocabulary> v = [] {
+        auto r = Vocabulary::load(defaultVocabularyPath());
+        EXPECT_TRUE(r.ok()) << r.error().message;
+        return r ? std::make_shared<const Vocabulary>(std::move(*r)) : nullptr;
+    }();
+    return v;
+}
+
+inline RunSummary runSequence(Sequence& seq, SlamConfig config, size_t maxFrames = 0,
+                              std::shared_ptr<const Vocabulary> vocabulary = nullptr) {
     auto camera = PinholeCamera::create(seq.camera());
     EXPECT_TRUE(camera.ok());
     config.tracking.maxFramesBetweenKeyFrames = static_cast<int>(std::lround(seq.camera().fps));
-    SlamSystem system(*camera, config);
+    SlamSystem system(*camera, config, std::move(vocabulary));
     RunSummary s;
     s.frames = maxFrames ? std::min(maxFrames, seq.size()) : seq.size();
     std::vector<double> times;
@@ -34,6 +47,7 @@ inline RunSummary runSequence(Sequence& seq, SlamConfig config, size_t maxFrames
         times.push_back(seq.timestamp(i));
         auto out = system.processFrame(i, seq.timestamp(i), system.features(*img));
         if (out.mapReset) ++s.resets;
+        s.loops += static_cast<int>(out.loops.size());
     }
     EXPECT_TRUE(system.finish().ok());
     s.trajectory = system.trajectory();

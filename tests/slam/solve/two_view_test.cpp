@@ -56,13 +56,17 @@ TEST(TwoView, GeneralSceneUsesFundamentalAndRecoversMotion) {
 
 TEST(TwoView, PlanarSceneUsesHomographyAndRecoversMotion) {
     std::mt19937_64 rng(11);
-    // A tilted ground-like plane in front of camera 1.
+    // A tilted ground-like plane in front of camera 1, seen with enough
+    // baseline that the plane's second decomposition is clearly worse (the
+    // 0.75 uniqueness test): with a shallower tilt and half the baseline it
+    // scored 243 of 332 against a bound of 249, and FMA rounding on armhf
+    // tipped it over.
     std::vector<Eigen::Vector3d> points;
     for (const Eigen::Vector3d& ray : test::pointsInView(rng, 400, 1, 1)) {
-        const Eigen::Vector3d n(0, -0.3, 1);  // plane n . X = 5
+        const Eigen::Vector3d n(0, -1.0, 1);  // plane n . X = 5
         points.push_back(ray * (5.0 / n.dot(ray)));
     }
-    const SE3 T21 = test::pose(-0.03, 0.05, 0.02, Eigen::Vector3d(-0.6, 0.05, -0.1));
+    const SE3 T21 = test::pose(-0.03, 0.05, 0.02, Eigen::Vector3d(-1.0, 0.05, -0.1));
     const test::TwoViews tv = test::makeTwoViews(rng, points, T21, 0.5, 0.1);
     const auto r =
         reconstructTwoView(tv.kps1, tv.kps2, tv.matches12, test::intrinsics(), TwoViewParams{});

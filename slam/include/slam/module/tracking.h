@@ -32,7 +32,12 @@ struct TrackingParams {
     int minFramesBetweenKeyFrames = 0;
     float refRatio = 0.9f;        // monocular thRefRatio
     int minTrackedInliers = 30;
-    int resetKeyFrames = 5;       // lost with this many keyframes or fewer: reset
+    int resetKeyFrames = 5;
+    // After relocalising, no keyframe until this many frames confirmed the
+    // pose. ORB-SLAM2 waits maxFramesBetweenKeyFrames (a second); a camera
+    // moving on into new ground loses the map before that (measured on
+    // room_short with 12 blanked frames: lost again 12 frames later).
+    int relocConfirmFrames = 5;       // lost with this many keyframes or fewer: reset
     int localKeyFrameLimit = 80;
     uint64_t seed = 0;            // RANSAC seeds derive from it and the frame id
 };

@@ -1,0 +1,162 @@
+// Place recognition end to end on the synthetic scenes (exact ground truth):
+// a loop flown around the room is detected and closed, blanked frames are
+// recovered by relocalisation, and a saved map is tracked in again.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "run_helpers.h"
+
+namespace slam {
+namespace {
+
+double ateOf(const Trajectory& t, const Sequence& seq) {
+    auto ate = computeAte(t, *seq.groundTruth(), AteOptions{});
+    EXPECT_TRUE(ate.ok()) << ate.error().message;
+    return ate ? ate->rmse : -1.0;
+}
+
+// The poses of `t` at the timestamps of `subset`.
+Trajectory restrictTo(const Trajectory& t, const Trajectory& subset) {
+    Trajectory out;
+    size_t j = 0;
+    for (const auto& p : subset) {
+        while (j < t.size() && t[j].timestamp < p.timestamp) ++j;
+        if (j < t.size() && t[j].timestamp == p.timestamp) out.push_back(t[j]);
+    }
+    return out;
+}
+
+struct Camera {
+    std::optional<PinholeCamera> cam;
+    SlamConfig config;
+    explicit Camera(const Sequence& seq) {
+        cam = *PinholeCamera::create(seq.camera());
+        config.tracking.maxFramesBetweenKeyFrames = static_cast<int>(std::lround(seq.camera().fps));
+    }
+};
+
+TEST(LoopClosingEndToEnd, RoomLoopIsClosedAndTheDriftRemoved) {
+    auto seq = openSequence("synthetic:room_loop");
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    Camera c(**seq);
+    SlamSystem sys(*c.cam, c.config, test::shippedVocabulary());
+    Trajectory beforeLoop;
+    std::vector<LoopReport> loops;
+    for (size_t i = 0; i < (*seq)->size(); ++i) {
+        auto img = (*seq)->image(i);
+        ASSERT_TRUE(img.ok());
+        // What the trajectory was just before the first correction.
+        if (loops.empty()) beforeLoop = sys.trajectory();
+        auto out = sys.processFrame(i, (*seq)->timestamp(i), sys.features(*img));
+        for (const auto& l : out.loops) {
+            std::printf("frame %zu: loop keyframe %llu -> %llu, %d matches, scale %.3f, %d keyframes moved, "
+                        "graph %d keyframes / %d edges\n",
+                        i, static_cast<unsigned long long>(l.currentKeyFrame),
+                        static_cast<unsigned long long>(l.loopKeyFrame), l.matches, l.scale, l.correctedKeyFrames,
+                        l.graphKeyFrames, l.graphEdges);
+            loops.push_back(l);
+        }
+    }
+    ASSERT_TRUE(sys.finish().ok());
+    ASSERT_FALSE(loops.empty()) << "no loop closed on room_loop";
+    EXPECT_GT(loops.front().currentKeyFrame, loops.front().loopKeyFrame + 100) << "a loop must join distant keyframes";
+    const Trajectory after = sys.trajectory();
+    const double ateBefore = ateOf(beforeLoop, **seq);
+    const double ateAfterSameFrames = ateOf(restrictTo(after, beforeLoop), **seq);
+    const double ateWhole = ateOf(after, **seq);
+    std::printf("room_loop: %zu poses before the loop, ATE %.4f m before closing, %.4f m after (same frames); "
+                "whole run %zu poses, ATE %.4f m\n",
+                beforeLoop.size(), ateBefore, ateAfterSameFrames, after.size(), ateWhole);
+    EXPECT_LT(ateAfterSameFrames, 0.6 * ateBefore);
+    EXPECT_LT(ateWhole, 0.012);
+    EXPECT_GE(static_cast<double>(after.size()), 0.95 * static_cast<double>((*seq)->size()));
+}
+
+TEST(LoopClosingEndToEnd, BlankedFramesAreRecoveredByRelocalisation) {
+    auto seq = openSequence("synthetic:room_short?blank=110-121");
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    Camera c(**seq);
+    SlamSystem sys(*c.cam, c.config, test::shippedVocabulary());
+    std::vector<TrackingState> state;
+    int resets = 0;
+    for (size_t i = 0; i < (*seq)->size(); ++i) {
+        auto img = (*seq)->image(i);
+        ASSERT_TRUE(img.ok());
+        auto out = sys.processFrame(i, (*seq)->timestamp(i), sys.features(*img));
+        state.push_back(out.state);
+        resets += out.mapReset;
+        if (i > 0 && out.state != state[i - 1])
+            std::printf("frame %zu: %s, %d inliers\n", i, toString(out.state), out.inliers);
+    }
+    ASSERT_TRUE(sys.finish().ok());
+    EXPECT_EQ(resets, 0) << "the map must survive the blank";
+    EXPECT_EQ(state[109], TrackingState::Ok);
+    EXPECT_EQ(state[115], TrackingState::Lost);
+    size_t relocalisedAt = 0;
+    for (size_t i = 122; i < state.size() && !relocalisedAt; ++i)
+        if (state[i] == TrackingState::Ok) relocalisedAt = i;
+    ASSERT_GT(relocalisedAt, 0u) << "never relocalised after the blank";
+    EXPECT_LE(relocalisedAt, 124u);
+    size_t lostAfter = 0;
+    for (size_t i = relocalisedAt; i < state.size(); ++i) lostAfter += state[i] != TrackingState::Ok;
+    EXPECT_EQ(lostAfter, 0u) << "frames lost after relocalising";
+    const double ate = ateOf(sys.trajectory(), **seq);
+    std::printf("blank 110-121: relocalised at frame %zu, ATE %.4f m over %zu poses\n", relocalisedAt, ate,
+                sys.trajectory().size());
+    EXPECT_LT(ate, 0.015);
+}
+
+TEST(LoopClosingEndToEnd, SavedMapIsTrackedInAgainAfterARestart) {
+    auto seq = openSequence("synthetic:room_short");
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    Camera c(**seq);
+    const auto dir = std::filesystem::temp_directory_path() / ("kpnslam_map_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / "room.map").string();
+    constexpr size_t kSplit = 100;
+
+    SlamSystem first(*c.cam, c.config, test::shippedVocabulary());
+    for (size_t i = 0; i < (*seq)->size(); ++i) {
+        if (i == kSplit) {
+            ASSERT_TRUE(first.saveMap(path).ok());
+        }
+        auto img = (*seq)->image(i);
+        first.processFrame(i, (*seq)->timestamp(i), first.features(*img));
+    }
+    ASSERT_TRUE(first.finish().ok());
+
+    SlamSystem second(*c.cam, c.config, test::shippedVocabulary());
+    auto loaded = second.loadMap(path);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    EXPECT_GT(second.map().numKeyFrames(), 10u);
+    std::vector<TrackingState> state;
+    for (size_t i = kSplit; i < (*seq)->size(); ++i) {
+        auto img = (*seq)->image(i);
+        state.push_back(second.processFrame(i, (*seq)->timestamp(i), second.features(*img)).state);
+    }
+    ASSERT_TRUE(second.finish().ok());
+    std::filesystem::remove_all(dir);
+    EXPECT_EQ(state.front(), TrackingState::Ok) << "the first frame after the restart relocalises in the loaded map";
+    for (size_t k = 0; k < state.size(); ++k) EXPECT_EQ(state[k], TrackingState::Ok) << "frame " << kSplit + k;
+
+    // Same map, same frames: the continued run and the uninterrupted one
+    // agree, in the map's own coordinates (no alignment).
+    const Trajectory a = restrictTo(first.trajectory(), second.trajectory());
+    const Trajectory b = second.trajectory();
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(b.size(), 90u);
+    double worst = 0, span = 0;
+    for (size_t k = 0; k < a.size(); ++k) {
+        worst = std::max(worst, (a[k].Twc.translation() - b[k].Twc.translation()).norm());
+        span = std::max(span, (b[k].Twc.translation() - b.front().Twc.translation()).norm());
+    }
+    std::printf("restart at frame %zu: %zu poses, largest difference to the uninterrupted run %.4f (path span %.3f, "
+                "map units), ATE %.4f m\n",
+                kSplit, b.size(), worst, span, ateOf(b, **seq));
+    EXPECT_LT(worst, 0.02 * span);
+    EXPECT_LT(ateOf(b, **seq), 0.015);
+}
+
+}  // namespace
+}  // namespace slam
