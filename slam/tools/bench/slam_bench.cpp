@@ -24,6 +24,7 @@
 #include "slam/io/ate.h"
 #include "slam/io/sequence.h"
 #include "slam/pipeline/slam_network.h"
+#include "slam/vocab/vocabulary.h"
 
 namespace {
 
@@ -44,12 +45,16 @@ struct Options {
     bool paced = false;
     bool fold = true;
     size_t maxFrames = 0;
+    std::string vocabularyPath;  // empty: slam::defaultVocabularyPath()
+    bool loopClosing = true;
+    std::shared_ptr<const slam::Vocabulary> vocabulary;
 };
 
 struct ModeResult {
     std::string name;
     double wall = 0, cpu = 0;
     size_t frames = 0, trajectory = 0, keyframes = 0;
+    int loops = 0;
     double ate = -1, coverage = 0;
     bool identical = false, keyframesIdentical = false;
     std::string error;
@@ -73,6 +78,7 @@ void finishResult(ModeResult& r, const slam::SlamSystem& sys, const slam::Sequen
     const auto kfs = sys.keyFrameTrajectory();
     r.trajectory = traj.size();
     r.keyframes = kfs.size();
+    r.loops = sys.loopsClosed();
     if (seq.groundTruth() && traj.size() >= 3) {
         std::vector<double> times;
         for (size_t i = 0; i < frames; ++i) times.push_back(seq.timestamp(i));
@@ -119,7 +125,7 @@ ModeResult runSequential(const slam::Sequence& seq, const slam::PinholeCamera& c
             pthread_setaffinity_np(pthread_self(), sizeof(one), &one);
             break;
         }
-    slam::SlamSystem sys(cam, cfg);
+    slam::SlamSystem sys(cam, cfg, opt.vocabulary);
     TimedInlineSolver solver;
     auto source = slam::makeSequenceSource(seq, opt.paced, opt.maxFrames);
     double featSec = 0, seqSec = 0, loadSec = 0;
@@ -174,7 +180,7 @@ ModeResult runNetwork(const std::string& path, const slam::Sequence& seq, const 
         return r;
     }
     if (opt.fold) topo->policy = kpn::CorePolicy::Fold;
-    slam::SlamSystem sys(cam, cfg);
+    slam::SlamSystem sys(cam, cfg, opt.vocabulary);
     slam::SlamNetwork net(sys, *topo);
     auto source = slam::makeSequenceSource(seq, opt.paced, opt.maxFrames);
     size_t frames = 0;
@@ -203,8 +209,8 @@ void print(const ModeResult& r, double baseFps) {
     if (!r.error.empty()) std::printf("   ERROR: %s\n", r.error.c_str());
     std::printf("   %zu frames in %.2f s: %.1f fps (x%.2f vs sequential), CPU %.1f ms/frame\n", r.frames, r.wall, fps,
                 baseFps > 0 ? fps / baseFps : 1.0, r.frames ? 1e3 * r.cpu / static_cast<double>(r.frames) : 0.0);
-    std::printf("   tracked %zu/%zu, keyframes %zu, ATE %s, identical to sequential: trajectory %s, keyframes %s\n",
-                r.trajectory, r.frames, r.keyframes,
+    std::printf("   tracked %zu/%zu, keyframes %zu, loops %d, ATE %s, identical to sequential: trajectory %s, keyframes %s\n",
+                r.trajectory, r.frames, r.keyframes, r.loops,
                 r.ate >= 0 ? (std::to_string(r.ate).substr(0, 6) + " m").c_str() : "n/a", r.identical ? "yes" : "NO",
                 r.keyframesIdentical ? "yes" : "NO");
     std::printf("   CPU ms per frame by stage:");
@@ -229,7 +235,8 @@ int usage(const char* msg) {
     if (msg) std::fprintf(stderr, "slam-bench: %s\n", msg);
     std::fprintf(stderr,
                  "usage: slam-bench [SEQUENCE] [--config FILE]... [--config-dir DIR] [--features N]\n"
-                 "                  [--paced] [--strict] [--max-frames N]\n"
+                 "                  [--paced] [--strict] [--max-frames N] [--vocabulary FILE]\n"
+                 "                  [--no-loop-closing]\n"
                  "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n");
     return msg ? 2 : 0;
 }
@@ -262,6 +269,12 @@ int main(int argc, char** argv) {
             opt.maxFrames = static_cast<size_t>(std::atol(v));
         } else if (a == "--paced") {
             opt.paced = true;
+        } else if (a == "--vocabulary") {
+            const char* v = val();
+            if (!v) return usage("--vocabulary needs a file");
+            opt.vocabularyPath = v;
+        } else if (a == "--no-loop-closing") {
+            opt.loopClosing = false;
         } else if (a == "--strict") {
             opt.fold = false;
         } else if (!a.empty() && a[0] == '-') {
@@ -271,6 +284,18 @@ int main(int argc, char** argv) {
         }
     }
     kpn::log::setLevel(kpn::log::Level::Warning);
+    if (opt.loopClosing) {
+        const std::string path = opt.vocabularyPath.empty() ? slam::defaultVocabularyPath() : opt.vocabularyPath;
+        const auto t0 = Clock::now();
+        auto v = slam::Vocabulary::load(path);
+        if (!v) {
+            std::fprintf(stderr, "slam-bench: %s\n", v.error().message.c_str());
+            return 2;
+        }
+        std::printf("slam-bench: vocabulary %s loaded in %.1f ms\n", path.c_str(),
+                    std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        opt.vocabulary = std::make_shared<const slam::Vocabulary>(std::move(*v));
+    }
     auto seq = slam::openSequence(opt.sequence);
     if (!seq) {
         std::fprintf(stderr, "slam-bench: %s\n", seq.error().message.c_str());
