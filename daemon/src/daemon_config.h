@@ -24,6 +24,10 @@ struct DaemonSection {
     // ORB-SLAM2-format camera settings for backend = kpn; empty: a replay
     // source's own calibration (live cameras need one).
     std::string calibration;
+    // BoW vocabulary for relocalisation and loop closing (backend = kpn);
+    // empty: the shipped one (slam::defaultVocabularyPath()); "none": run
+    // without (no loop closing).
+    std::string vocabulary;
     std::string stateDir = "/var/lib/slam";
     std::string mapFile = "map.json";
     std::string trajectoryFile = "trajectory.txt";

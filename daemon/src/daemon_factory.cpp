@@ -4,6 +4,7 @@
 
 #include "slam/io/orbslam_settings.h"
 #include "slam/io/sequence.h"
+#include "slam/vocab/vocabulary.h"
 
 #include "battery_model.h"
 #include "device_layer.h"
@@ -40,7 +41,15 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
     auto camera = slam::PinholeCamera::create(*intrinsics);
     if (!camera) return kpn::Error("daemon.calibration: " + camera.error().message);
     slamConfig.tracking.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround(intrinsics->fps)));
-    return std::unique_ptr<SlamBackend>(std::make_unique<KpnSlamBackend>(*camera, slamConfig));
+    std::shared_ptr<const slam::Vocabulary> vocabulary;
+    if (config.daemon.vocabulary != "none") {
+        const std::string path =
+            config.daemon.vocabulary.empty() ? slam::defaultVocabularyPath() : config.daemon.vocabulary;
+        auto v = slam::Vocabulary::load(path);
+        if (!v) return kpn::Error("daemon.vocabulary: " + v.error().message);
+        vocabulary = std::make_shared<const slam::Vocabulary>(std::move(*v));
+    }
+    return std::unique_ptr<SlamBackend>(std::make_unique<KpnSlamBackend>(*camera, slamConfig, std::string{}, vocabulary));
 }
 
 kpn::Result<std::unique_ptr<FrameSource>> makeSource(const DaemonConfig& config) {

@@ -47,8 +47,9 @@ private:
     bool closed_ = true;
 };
 
-KpnSlamBackend::KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config, std::string mapFile)
-    : camera_(camera), system_(camera_, config), inbox_(std::make_unique<Inbox>()), mapFile_(std::move(mapFile)) {}
+KpnSlamBackend::KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config, std::string mapFile,
+                               std::shared_ptr<const slam::Vocabulary> vocabulary)
+    : camera_(camera), system_(camera_, config, std::move(vocabulary)), inbox_(std::make_unique<Inbox>()), mapFile_(std::move(mapFile)) {}
 
 KpnSlamBackend::~KpnSlamBackend() { (void)stopNetwork(); }
 

@@ -23,7 +23,9 @@ namespace slamd {
 class KpnSlamBackend final : public SlamBackend {
 public:
     // `mapFile`: a map to continue in (empty for a new map).
-    KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config, std::string mapFile = {});
+    // `vocabulary`: relocalisation and loop closing (null: without).
+    KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config, std::string mapFile = {},
+                   std::shared_ptr<const slam::Vocabulary> vocabulary = nullptr);
     ~KpnSlamBackend() override;
     KpnSlamBackend(const KpnSlamBackend&) = delete;
     KpnSlamBackend& operator=(const KpnSlamBackend&) = delete;
