@@ -1,5 +1,6 @@
 #include "control_server.h"
 
+#include <fcntl.h>
 #include <sys/epoll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -20,6 +21,16 @@ ControlServer::~ControlServer() { stop(); }
 
 kpn::Status ControlServer::start(int listenFd) {
     if (listenFd >= 0) {
+        // systemd passes a socket unit's listener blocking (unless the unit
+        // says NonBlocking=yes), and onAccept() accepts until EAGAIN: on a
+        // blocking listener its second accept4() would hold the event loop
+        // until the next client connects, so no request, timer or signal
+        // would be served (found by the qemu system test: slamctl got no
+        // reply, systemctl stop timed out).
+        const int flags = ::fcntl(listenFd, F_GETFL);
+        if (flags < 0 || ::fcntl(listenFd, F_SETFL, flags | O_NONBLOCK) < 0)
+            return kpn::Error(std::string("inherited control socket: cannot make it non-blocking: ") +
+                              std::strerror(errno));
         listenFd_ = listenFd;
         activated_ = true;
     } else {

@@ -1,10 +1,11 @@
 // The control socket over a real Unix socket in a temp dir: every command,
 // malformed and oversized requests, permission checks, 50 clients at once,
-// an inherited (socket-activated) listener.
+// an inherited (socket-activated) listener, blocking as systemd passes it.
 #include <gtest/gtest.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
+#include <fcntl.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -300,6 +301,41 @@ TEST(ControlSocket, InheritedListeningSocket) {
         EXPECT_EQ(ask(c, {{"cmd", "status"}})["ok"], true);
     }
     EXPECT_FALSE(std::filesystem::exists(cfg.path));
+    ::close(fd);
+}
+
+// systemd passes a socket unit's listener without O_NONBLOCK (unless the unit
+// says NonBlocking=yes). The server accepts until EAGAIN, so on a blocking
+// listener the second accept4() used to block the event loop for good after
+// the first client: no reply to it, and no later client or signal was ever
+// served (the qemu system test: slamctl status timed out, systemctl stop hit
+// TimeoutStopSec).
+TEST(ControlSocket, InheritedBlockingListenerAsSystemdPassesIt) {
+    TempDir t;
+    const std::string path = t / "activated.sock";
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);  // blocking, like systemd's
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::strncpy(addr.sun_path, path.c_str(), sizeof addr.sun_path - 1);
+    ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    ASSERT_EQ(::listen(fd, 8), 0);
+    ControlServerConfig cfg;
+    cfg.path = t / "unused.sock";
+    {
+        Harness h(allowSelf(), cfg, fd);
+        for (int i = 0; i < 3; ++i) {  // one client after another, as slamctl runs
+            CtlClient c;
+            ASSERT_TRUE(c.connect(path));
+            ASSERT_TRUE(c.send({{"cmd", "status"}}));
+            auto r = c.readReply(5000);
+            EXPECT_TRUE(r) << "client " << i << ": " << (r ? "" : r.error().message);
+            if (!r) break;
+            EXPECT_EQ((*r)["ok"], true);
+        }
+        // Should the loop still sit in accept(), wake it so the harness can
+        // stop it and the test fails instead of hanging.
+        if (HasFailure()) ::shutdown(fd, SHUT_RDWR);
+    }
     ::close(fd);
 }
 
