@@ -14,6 +14,7 @@ const char* runUsage() {
            "  --paced             feed frames at the camera rate (default: as fast as possible)\n"
            "  --out DIR           output folder (default out/<sequence>)\n"
            "  --max-frames N      stop after N frames\n"
+           "  --keyframe-gap N    at least N frames between keyframes (default: see docs)\n"
            "  --seed N            RANSAC seed (default 0)\n"
            "  --vocabulary FILE   BoW vocabulary for relocalisation and loop closing\n"
            "                      (default $KPNSLAM_VOCABULARY, else the shipped one)\n"
@@ -64,6 +65,10 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             auto n = number("--max-frames");
             if (!n) return n.error();
             o.maxFrames = static_cast<long>(*n);
+        } else if (a == "--keyframe-gap") {
+            auto n = number("--keyframe-gap");
+            if (!n) return n.error();
+            o.keyframeGap = static_cast<int>(*n);
         } else if (a == "--seed") {
             auto n = number("--seed");
             if (!n) return n.error();
