@@ -7,20 +7,37 @@
 # installs to /usr and /etc); amd64 uses build/package-amd64, a release tree
 # without tests and benchmarks, so that the developer's build/release keeps
 # its /usr/local prefix.
+#
+#   KPNSLAM_PACKAGE_BUILD_DIR  build tree to use instead (e.g. build/h-armhf:
+#                              several people building on one machine)
+#   KPNSLAM_PACKAGE_NO_TESTS   1: configure a cross tree without tests and
+#                              benchmarks (only what the package installs)
+#   KPNSLAM_JOBS               parallel jobs (default nproc)
+# ccache (/var/cache/kpnslam/ccache, as scripts/cross-test.sh) is used when
+# installed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 arch=${1:?usage: package.sh amd64|armhf|aarch64}
 jobs=${KPNSLAM_JOBS:-$(nproc)}
+launcher=()
+if command -v ccache >/dev/null; then
+    export CCACHE_DIR=${CCACHE_DIR:-${KPNSLAM_CACHE:-/var/cache/kpnslam}/ccache}
+    export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-4G}
+    export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+    launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 
 case "$arch" in
     amd64)
-        dir=build/package-amd64
-        cmake --preset release -B "$dir" -DCMAKE_INSTALL_PREFIX=/usr -DCMAKE_INSTALL_SYSCONFDIR=/etc \
+        dir=${KPNSLAM_PACKAGE_BUILD_DIR:-build/package-amd64}
+        cmake --preset release -B "$dir" "${launcher[@]}" -DCMAKE_INSTALL_PREFIX=/usr -DCMAKE_INSTALL_SYSCONFDIR=/etc \
             -DKPNSLAM_BUILD_TESTS=OFF -DKPNSLAM_BUILD_BENCHMARKS=OFF >&2 ;;
     armhf | aarch64)
-        dir=build/$arch
+        dir=${KPNSLAM_PACKAGE_BUILD_DIR:-build/$arch}
+        notests=()
+        [ "${KPNSLAM_PACKAGE_NO_TESTS:-0}" != 1 ] || notests=(-DKPNSLAM_BUILD_TESTS=OFF -DKPNSLAM_BUILD_BENCHMARKS=OFF)
         scripts/sysroot.sh "$arch" >/dev/null
-        cmake --preset "$arch" >&2 ;;
+        cmake --preset "$arch" -B "$dir" "${launcher[@]}" "${notests[@]}" >&2 ;;
     *) echo "package.sh: unknown architecture '$arch' (expected amd64, armhf or aarch64)" >&2; exit 2 ;;
 esac
 cmake --build "$dir" -j "$jobs" >&2

@@ -15,14 +15,33 @@ dropin=/run/systemd/system/slam.service.d/kpnslam-systest.conf
 common="--sysfs-root $sysfs --set daemon.exit_at_end=false $(cat "$payload/slamd-args" 2>/dev/null)"
 
 # Besides ExecStart: the unit's ProtectSystem=strict leaves /run read-only,
-# so the fake tree is made writable for it; and the watchdog is relaxed,
-# because software-emulated ARM runs the pipeline many times slower than the
-# board (the shipped WatchdogSec is for real hardware).
+# so the fake tree is made writable for it; and the watchdog and the start
+# and stop timeouts are relaxed, because software-emulated ARM runs the
+# pipeline many times slower than the board (the shipped WatchdogSec,
+# TimeoutStopSec and systemd's 90 s start timeout are for real hardware;
+# slamd took 44 s to READY here with the passthrough backend).
 run_with() {  # run_with <slamd options...>: the drop-in for the next start
     mkdir -p "$(dirname "$dropin")"
-    printf '[Service]\nExecStart=\nExecStart=/usr/bin/slamd %s\nReadWritePaths=%s\nWatchdogSec=120s\n' \
+    printf '[Service]\nExecStart=\nExecStart=/usr/bin/slamd %s\nReadWritePaths=%s\nWatchdogSec=120s\nTimeoutStartSec=300s\nTimeoutStopSec=180s\n' \
         "$*" "$sysfs" >"$dropin"
     systemctl daemon-reload
+}
+
+# Emulation speed varies with the host's load (boot alone took 70 to 260 s),
+# so the steps poll with a deadline instead of sleeping a fixed time.
+# poll_status <seconds> <test>: runs `slamctl status` into $status every 2 s
+# until <test> (a function reading $status) succeeds or <seconds> pass; sets
+# $waited (ms). Returns the test's result.
+poll_status() {
+    local limit=$1 test=$2 t0
+    t0=$(date +%s%N)
+    while :; do
+        status=$(slamctl status 2>&1)
+        if "$test"; then waited=$(ms_since "$t0"); return 0; fi
+        waited=$(ms_since "$t0")
+        [ "$waited" -lt $((limit * 1000)) ] || return 1
+        sleep 2
+    done
 }
 journal() { journalctl -u slam.service -n "${1:-5}" --no-pager -o cat | tr '\n' ' '; }
 state_dir() { systemctl show -p StateDirectory --value slam.service | awk '{print "/var/lib/" $1}'; }
@@ -42,15 +61,19 @@ else
     fi
 fi
 
-# slamctl-status: a tracking state and a frame rate above zero.
-sleep 10
-status=$(slamctl status 2>&1)
-say "KPNSLAM-INFO slamctl status:"
+# slamctl-status: a tracking state and a frame rate above zero (the rate
+# needs two processed frames; polled for up to 120 s).
+tracking_and_fps() {
+    tracking=$(sed -nE 's/^ *tracking: *(.*)$/\1/p' <<<"$status" | head -1)
+    fps=$(sed -nE 's/.* ([0-9]+(\.[0-9]+)?) fps.*/\1/p' <<<"$status" | head -1)
+    [ -n "$tracking" ] && awk -v f="${fps:-0}" 'BEGIN { exit !(f > 0) }'
+}
+poll_status 120 tracking_and_fps
+ok=$?
+say "KPNSLAM-INFO slamctl status (after $waited ms):"
 while IFS= read -r l; do say "KPNSLAM-INFO   $l"; done <<<"$status"
-tracking=$(sed -nE 's/^ *tracking: *(.*)$/\1/p' <<<"$status" | head -1)
-fps=$(sed -nE 's/.* ([0-9]+(\.[0-9]+)?) fps.*/\1/p' <<<"$status" | head -1)
-if [ -n "$tracking" ] && awk -v f="${fps:-0}" 'BEGIN { exit !(f > 0) }'; then
-    step slamctl-status PASS "tracking=$tracking fps=$fps"
+if [ $ok -eq 0 ]; then
+    step slamctl-status PASS "tracking=$tracking fps=$fps after $waited ms"
 else
     step slamctl-status FAIL "tracking='$tracking' fps='$fps' in: $(head -5 <<<"$status" | tr '\n' ' ')"
 fi
@@ -82,11 +105,19 @@ else
     if ! systemctl restart slam.service; then
         step v4l2-capture FAIL "restart on V4L2: $(journal)"
     else
-        sleep 10
-        status=$(slamctl status 2>&1)
-        frames=$(sed -nE 's/^ *frames: *([0-9]+) captured.*/\1/p' <<<"$status" | head -1)
+        # Frames counted within 60 s, then 10 s more of capture for the count.
+        frames_counted() {
+            frames=$(sed -nE 's/^ *frames: *([0-9]+) captured.*/\1/p' <<<"$status" | head -1)
+            [ "${frames:-0}" -gt 0 ]
+        }
+        if poll_status 60 frames_counted; then
+            first=$waited
+            sleep 10
+            status=$(slamctl status 2>&1)
+            frames_counted
+        fi
         if [ "${frames:-0}" -gt 0 ]; then
-            step v4l2-capture PASS "$frames frames captured from /dev/video0 in 10 s: $(grep -E '^ *(capture|rate|frames):' <<<"$status" | tr -s ' ' | tr '\n' ' ')"
+            step v4l2-capture PASS "first frame counted after $first ms, $frames frames 10 s later: $(grep -E '^ *(capture|rate|frames):' <<<"$status" | tr -s ' ' | tr '\n' ' ')"
         else
             step v4l2-capture FAIL "no frames counted from /dev/video0: $(slamctl status 2>&1 | head -4 | tr '\n' ' ') $(journal 3)"
         fi
@@ -108,3 +139,10 @@ else
     step slam-stop FAIL "systemctl stop slam failed: $(journal)"
 fi
 rm -f "$stamp" "$dropin"
+
+# On a failure, the daemon's own account on the console (the guest is gone
+# after poweroff, and the snapshot keeps no journal).
+if [ "$failed" -ne 0 ]; then
+    say "KPNSLAM-INFO journal of slam.service (last 40 lines):"
+    journalctl -u slam.service -n 40 --no-pager -o short-monotonic 2>&1 | while IFS= read -r l; do say "KPNSLAM-INFO   $l"; done
+fi
