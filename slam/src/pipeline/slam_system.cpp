@@ -1,5 +1,7 @@
 #include "slam/pipeline/slam_system.h"
 
+#include <opencv2/core/utility.hpp>
+
 #include "slam/data/map_file.h"
 
 namespace slam {
@@ -21,6 +23,12 @@ SlamSystem::SlamSystem(const PinholeCamera& camera, SlamConfig config, std::shar
       vocabulary_(std::move(vocabulary)),
       tracking_(map_, camera_, levels_, config.tracking),
       mapping_(map_, levels_, config.mapping) {
+    // Parallelism comes from the network's pinned processes. OpenCV's own
+    // worker pool would start threads that inherit whichever process's
+    // affinity spawned them and are never re-pinned by a profile switch (seen
+    // in the daemon's end-to-end test), and would make the one-core
+    // sequential baseline use several.
+    cv::setNumThreads(0);
     if (vocabulary_) {
         places_ = std::make_unique<PlaceRecognition>(map_, *vocabulary_);
         tracking_.setPlaceRecognition(places_.get());

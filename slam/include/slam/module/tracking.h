@@ -29,7 +29,15 @@ struct TrackingParams {
     int minInitFeatures = 100;    // features a frame needs to start initialisation
     int minInitMatches = 100;     // matches between the two initial frames
     int maxFramesBetweenKeyFrames = 20;  // fps (ORB-SLAM2: mMaxFrames)
-    int minFramesBetweenKeyFrames = 0;
+    // ORB-SLAM2 inserts a keyframe only while local mapping is idle, which
+    // depends on timing; here mapping counts as busy for the frame after a
+    // keyframe, which no timing changes. Measured (2000/1000 features):
+    //   gap  KITTI-200 keyframes / ATE   MH05-seg keyframes / ATE
+    //    0   197 / 0.951 m               146 / 0.036 m
+    //    2   101 / 0.893 m               122 / 0.031 m
+    //    3    66 / 1.04 m (a reset)          -
+    //    4        -                       98 / 0.036 m
+    int minFramesBetweenKeyFrames = 2;
     float refRatio = 0.9f;        // monocular thRefRatio
     int minTrackedInliers = 30;
     int resetKeyFrames = 5;
