@@ -1,10 +1,13 @@
 // End to end on the shared real sequences (skipped when absent). Bounds come
 // from measured runs, with a margin for other machines' floating point:
 // EuRoC MH_05 segment: initialised at frame 63 (the drone barely translates
-// before), then every frame tracked: 523/585 = 0.894 of the frames, ATE
-// 0.036 m (ORB-SLAM2 measured here: 0.031-0.041 m with 88-90% of frames).
-// KITTI 00 first 200: initialised at frame 1, 200/200 frames, ATE 0.95 m
-// (ORB-SLAM2 here: 0.75-0.90 m paced, 1.01-1.14 m unpaced).
+// before), then every frame tracked: 523/585 = 0.894 of the frames, 122
+// keyframes, ATE 0.0312 m (ORB-SLAM2 measured here: 0.031-0.041 m with
+// 88-90% of frames).
+// KITTI 00 first 200: initialised at frame 1, 200/200 frames, 101 keyframes,
+// ATE 0.893 m (ORB-SLAM2 here: 0.75-0.90 m paced, 1.01-1.14 m unpaced).
+// Both with the shipped vocabulary; neither segment revisits a place, so no
+// loop is closed and the figures equal those without one.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -29,9 +32,9 @@ void runDataset(const std::string& folder, int features, double maxAte, double m
     EXPECT_LT(s.ate, maxAte);
 }
 
-TEST(DatasetTracking, EurocMH05Segment) { runDataset("euroc_MH_05_difficult_seg", 1000, 0.06, 0.87); }
+TEST(DatasetTracking, EurocMH05Segment) { runDataset("euroc_MH_05_difficult_seg", 1000, 0.045, 0.87); }
 
-TEST(DatasetTracking, Kitti00First200) { runDataset("kitti00_first200", 2000, 1.3, 0.98); }
+TEST(DatasetTracking, Kitti00First200) { runDataset("kitti00_first200", 2000, 1.1, 0.98); }
 
 }  // namespace
 }  // namespace slam
