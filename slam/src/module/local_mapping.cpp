@@ -7,6 +7,7 @@
 #include "kpn/log.h"
 #include "map_matching.h"
 #include "slam/camera/pinhole_camera.h"
+#include "slam/module/place_recognition.h"
 #include "slam/optimize/bundle_adjuster.h"
 #include "two_view_geometry.h"
 
@@ -135,7 +136,11 @@ int LocalMapping::createNewPoints(const KeyFramePtr& kf) {
         if (medianDepth <= 0 || baseline / medianDepth < 0.01) continue;
         const SE3 T2 = kf2->pose();
         const Eigen::Matrix3d F21 = fundamental21(T1, T2, K);
-        const auto pairs = matching::searchForTriangulation(*kf, *kf2, F21);
+        const bool byWords = places_ && params_.bowTriangulation;
+        const BowDescription* words1 = byWords ? places_->find(kf->id()) : nullptr;
+        const BowDescription* words2 = byWords ? places_->find(kf2->id()) : nullptr;
+        const auto pairs = matching::searchForTriangulation(*kf, *kf2, F21, words1 ? &words1->features : nullptr,
+                                                            words2 ? &words2->features : nullptr);
         for (const auto& [i1, i2] : pairs) {
             if (kf->mapPoint(i1) || kf2->mapPoint(i2)) continue;
             const auto& kp1 = kf->keysUn()[static_cast<size_t>(i1)];

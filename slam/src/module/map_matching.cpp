@@ -174,7 +174,8 @@ int fuse(const KeyFramePtr& kf, const std::vector<MapPointPtr>& points, double t
 }
 
 std::vector<std::pair<int, int>> searchForTriangulation(const KeyFrame& kf1, const KeyFrame& kf2,
-                                                        const Eigen::Matrix3d& F21) {
+                                                        const Eigen::Matrix3d& F21, const FeatureVector* fv1,
+                                                        const FeatureVector* fv2) {
     auto skipOf = [](const KeyFrame& kf) {
         std::vector<char> skip(static_cast<size_t>(kf.numFeatures()), 0);
         for (int i = 0; i < kf.numFeatures(); ++i)
@@ -183,9 +184,31 @@ std::vector<std::pair<int, int>> searchForTriangulation(const KeyFrame& kf1, con
     };
     const auto& levels = kf2.levels();
     std::vector<std::pair<size_t, size_t>> pairs;
+    std::optional<std::vector<std::vector<size_t>>> candidates;
+    if (fv1 && fv2) {
+        // Both sorted by node: a merge.
+        candidates.emplace(static_cast<size_t>(kf1.numFeatures()));
+        auto a = fv1->begin(), b = fv2->begin();
+        while (a != fv1->end() && b != fv2->end()) {
+            if (a->node < b->node) {
+                ++a;
+            } else if (b->node < a->node) {
+                ++b;
+            } else {
+                std::vector<size_t> pool(b->features.begin(), b->features.end());
+                for (int i1 : a->features) (*candidates)[static_cast<size_t>(i1)] = pool;
+                ++a;
+                ++b;
+            }
+        }
+    }
+    // The ratio test stays on within a node too: without it KITTI-200 reset
+    // its map once during initialisation (measured).
+    const TriangulationSearchParams params;
     // The matcher's F maps view-2 points to view-1 lines (x1^T F x2 = 0).
     slam::searchForTriangulation(kf1.keysUn(), kf1.descriptors(), skipOf(kf1), kf2.keysUn(), kf2.descriptors(),
-                                 skipOf(kf2), kf2.grid(), F21.transpose(), levels.scale, levels.sigma2, pairs);
+                                 skipOf(kf2), kf2.grid(), F21.transpose(), levels.scale, levels.sigma2, pairs, params,
+                                 candidates ? &*candidates : nullptr);
     std::vector<std::pair<int, int>> out;
     out.reserve(pairs.size());
     for (const auto& [a, b] : pairs) out.emplace_back(static_cast<int>(a), static_cast<int>(b));

@@ -12,6 +12,7 @@
 #include "slam/data/frame.h"
 #include "slam/data/keyframe.h"
 #include "slam/match/rotation_histogram.h"
+#include "slam/vocab/feature_vector.h"
 
 namespace slam::matching {
 
@@ -35,8 +36,13 @@ int fuse(const KeyFramePtr& kf, const std::vector<MapPointPtr>& points, double t
 
 // Pairs (idx1, idx2) of features without map points satisfying the epipolar
 // constraint x2^T F21 x1 = 0 (slam/match's grid search along the line).
+// With both keyframes' feature vectors, only features under the same
+// vocabulary node are compared (ORB-SLAM2's SearchForTriangulation; see
+// LocalMappingParams::bowTriangulation for what it costs in accuracy).
 std::vector<std::pair<int, int>> searchForTriangulation(const KeyFrame& kf1, const KeyFrame& kf2,
-                                                        const Eigen::Matrix3d& F21);
+                                                        const Eigen::Matrix3d& F21,
+                                                        const FeatureVector* fv1 = nullptr,
+                                                        const FeatureVector* fv2 = nullptr);
 
 // Brute-force matching of frame descriptors against the keyframe's map points
 // (relocalisation without a vocabulary); returns matches (frame idx -> point).

@@ -32,6 +32,7 @@ SlamSystem::SlamSystem(const PinholeCamera& camera, SlamConfig config, std::shar
     if (vocabulary_) {
         places_ = std::make_unique<PlaceRecognition>(map_, *vocabulary_);
         tracking_.setPlaceRecognition(places_.get());
+        mapping_.setPlaceRecognition(places_.get());
         LoopClosingParams lp = config.loop;
         lp.seed ^= config.tracking.seed;
         loop_ = std::make_unique<LoopClosing>(map_, *places_, levels_, lp);
@@ -86,6 +87,8 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
         loop_->reset();
     }
     for (const auto& kf : r.newKeyFrames) {
+        // Described first: mapping's triangulation search uses its words.
+        if (places_) places_->add(*kf);
         auto job = mapping_.process(kf, frameId + static_cast<uint64_t>(std::max(0, config_.baLagFrames)));
         if (job) {
             auto shared = std::make_shared<const BaJob>(std::move(*job));
@@ -93,7 +96,6 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
             out.baJobs.push_back(shared);
         }
         if (!places_ || kf->isBad()) continue;
-        places_->add(*kf);
         if (auto loop = loop_->detect(kf)) {
             for (auto& p : pending_) p.apply = false;
             out.loops.push_back(loop_->correct(*loop));

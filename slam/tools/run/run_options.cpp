@@ -14,7 +14,9 @@ const char* runUsage() {
            "  --paced             feed frames at the camera rate (default: as fast as possible)\n"
            "  --out DIR           output folder (default out/<sequence>)\n"
            "  --max-frames N      stop after N frames\n"
-           "  --keyframe-gap N    at least N frames between keyframes (default: see docs)\n"
+           "  --keyframe-gap N    at least N frames between keyframes (default 2)\n"
+           "  --bow-triangulation triangulation candidates from vocabulary nodes: about 3x\n"
+           "                      faster mapping, less accurate with the shipped vocabulary\n"
            "  --seed N            RANSAC seed (default 0)\n"
            "  --vocabulary FILE   BoW vocabulary for relocalisation and loop closing\n"
            "                      (default $KPNSLAM_VOCABULARY, else the shipped one)\n"
@@ -65,6 +67,8 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             auto n = number("--max-frames");
             if (!n) return n.error();
             o.maxFrames = static_cast<long>(*n);
+        } else if (a == "--bow-triangulation") {
+            o.bowTriangulation = true;
         } else if (a == "--keyframe-gap") {
             auto n = number("--keyframe-gap");
             if (!n) return n.error();

@@ -18,6 +18,7 @@ struct RunOptions {
     bool progress = true;
     long maxFrames = -1;
     std::optional<int> keyframeGap;  // minimum frames between keyframes
+    bool bowTriangulation = false;   // LocalMappingParams::bowTriangulation
     unsigned long long seed = 0;
     std::optional<std::string> vocabulary;  // default: slam::defaultVocabularyPath()
     bool loopClosing = true;                // false: no vocabulary, no loops

@@ -72,6 +72,7 @@ int run(const slam::run::RunOptions& opt) {
     config.tracking.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround(intrinsics.fps)));
     config.tracking.seed = opt.seed;
     if (opt.keyframeGap) config.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
+    config.mapping.bowTriangulation = opt.bowTriangulation;
     auto camera = slam::PinholeCamera::create(intrinsics);
     if (!camera) {
         std::fprintf(stderr, "slam-run: %s: %s\n", opt.settings.value_or(sequence.name()).c_str(),

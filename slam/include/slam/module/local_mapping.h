@@ -18,6 +18,7 @@
 namespace slam {
 
 class PinholeCamera;
+class PlaceRecognition;
 
 struct LocalMappingParams {
     int triangulationNeighbours = 20;   // ORB-SLAM2 monocular
@@ -28,6 +29,14 @@ struct LocalMappingParams {
     double redundantFraction = 0.9;     // keyframe culling
     bool localBundleAdjustment = true;
     bool cullKeyFrames = true;
+    // Triangulation candidates from the vocabulary's nodes (ORB-SLAM2)
+    // instead of the epipolar band over the whole image. The band search is a
+    // third of all CPU time on KITTI-200 (perf), but the shipped vocabulary,
+    // trained on procedural images only, splits true matches across nodes:
+    // measured, BoW candidates gave tracking median 68 vs 196 ms per frame on
+    // KITTI-200 but ATE 1.04 vs 0.89 m, and 0.041 vs 0.031 m on MH05. Off by
+    // default until a vocabulary trained on real imagery closes that gap.
+    bool bowTriangulation = false;
 };
 
 // A local bundle adjustment, copied out of the map at a defined point so it
@@ -72,6 +81,9 @@ public:
     // point culling, triangulation, fusion, keyframe culling); returns the
     // local bundle adjustment to solve, if any.
     std::optional<BaJob> process(const KeyFramePtr& kf, uint64_t applyAtFrame);
+    // Guides the triangulation search by vocabulary nodes (borrowed; null:
+    // the epipolar band over the whole image).
+    void setPlaceRecognition(const PlaceRecognition* places) { places_ = places; }
     // Writes a solved adjustment back: poses and positions of what is still
     // in the map, and removal of the outlier observations still present.
     int apply(const BaJob& job, const BaSolution& solution);
@@ -89,6 +101,7 @@ private:
     Map& map_;
     const ScaleLevels& levels_;
     LocalMappingParams params_;
+    const PlaceRecognition* places_ = nullptr;
     std::list<MapPointPtr> recentPoints_;
     LocalMappingStats totals_;
 };
