@@ -102,7 +102,17 @@ if [ ! -e /dev/video0 ]; then
     step v4l2-capture FAIL "no /dev/video0 (see the vivid step)"
 else
     run_with --set capture.source=v4l2 --set v4l2.device=/dev/video0 $common
-    if ! systemctl restart slam.service; then
+    # The restart stops the replay run, which writes its trajectory: shown
+    # here, since the V4L2 run overwrites it (with backend = kpn the few
+    # frames of vivid's test pattern processed under emulation gave no pose,
+    # so an empty trajectory, in the run of 13 Dec 2026).
+    replay_stamp=$(mktemp)
+    restarted=0
+    systemctl restart slam.service && restarted=1
+    replay_traj=$(find "$(state_dir)" -name '*traj*' -newer "$replay_stamp" 2>/dev/null | head -1)
+    rm -f "$replay_stamp"
+    say "KPNSLAM-INFO replay run's trajectory: ${replay_traj:-none written}${replay_traj:+, $(wc -l <"$replay_traj") lines}"
+    if [ $restarted -eq 0 ]; then
         step v4l2-capture FAIL "restart on V4L2: $(journal)"
     else
         # Frames counted within 60 s, then 10 s more of capture for the count.
@@ -133,7 +143,9 @@ if systemctl stop slam.service; then
     if [ -n "$traj" ]; then
         step slam-stop PASS "stopped in $(ms_since "$t0") ms; $traj, $(wc -l <"$traj") lines"
     else
-        step slam-stop FAIL "stopped, but no new non-empty trajectory under '$dir': $(journal 3)"
+        written=$(find "$dir" -name '*traj*' -newer "$stamp" 2>/dev/null | head -1)
+        if [ -n "$written" ]; then why="$written is empty (no poses)"; else why="no new trajectory under '$dir'"; fi
+        step slam-stop FAIL "stopped in $(ms_since "$t0") ms, but $why: $(journal 3)"
     fi
 else
     step slam-stop FAIL "systemctl stop slam failed: $(journal)"
