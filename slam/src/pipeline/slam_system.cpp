@@ -1,5 +1,7 @@
 #include "slam/pipeline/slam_system.h"
 
+#include <chrono>
+
 #include <opencv2/core/utility.hpp>
 
 #include "slam/data/map_file.h"
@@ -74,7 +76,12 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
     if (tracking_.state() == TrackingState::NotInitialized && config_.initFeatureFactor > 1 && !features.image.empty())
         features = extract(features.image, initExtractor_);
     auto frame = std::make_unique<Frame>(frameId, timestamp, camera_, levels_, std::move(features));
+    using Clock = std::chrono::steady_clock;
+    auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+    const auto t0 = Clock::now();
     TrackingResult r = tracking_.track(std::move(frame));
+    stages_.tracking += since(t0);
+    stages_.keyFrames += r.newKeyFrames.size();
     FrameOutcome out;
     out.frameId = frameId;
     out.state = r.state;
@@ -87,20 +94,24 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
         loop_->reset();
     }
     for (const auto& kf : r.newKeyFrames) {
+        const auto tm = Clock::now();
         // Described first: mapping's triangulation search uses its words.
         if (places_) places_->add(*kf);
         auto job = mapping_.process(kf, frameId + static_cast<uint64_t>(std::max(0, config_.baLagFrames)));
+        stages_.mapping += since(tm);
         if (job) {
             auto shared = std::make_shared<const BaJob>(std::move(*job));
             pending_.push_back({shared, true});
             out.baJobs.push_back(shared);
         }
         if (!places_ || kf->isBad()) continue;
+        const auto tl = Clock::now();
         if (auto loop = loop_->detect(kf)) {
             for (auto& p : pending_) p.apply = false;
             out.loops.push_back(loop_->correct(*loop));
             tracking_.onMapCorrected();
         }
+        stages_.loopClosing += since(tl);
     }
     if (config_.baLagFrames == 0)
         if (auto s = applyDue(frameId, results); !s) return s.error();
@@ -133,6 +144,11 @@ kpn::Status SlamSystem::loadMap(const std::string& path) {
 }
 
 kpn::Status SlamSystem::finish() { return finish(inline_); }
+
+SlamSystem::StageSeconds SlamSystem::stageSeconds() const {
+    std::lock_guard lock(stateMutex_);
+    return stages_;
+}
 
 Trajectory SlamSystem::trajectory() const {
     std::lock_guard lock(stateMutex_);

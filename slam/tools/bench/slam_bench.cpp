@@ -46,6 +46,8 @@ struct Options {
     bool fold = true;
     size_t maxFrames = 0;
     std::string vocabularyPath;  // empty: slam::defaultVocabularyPath()
+    std::string serviceTimes;    // write the sequential run's costs for slam-dse
+    double referenceCapacity = 0;
     bool loopClosing = true;
     std::shared_ptr<const slam::Vocabulary> vocabulary;
 };
@@ -109,6 +111,80 @@ public:
     double seconds = 0;
 };
 
+std::string cpuModel() {
+    std::FILE* f = std::fopen("/proc/cpuinfo", "r");
+    if (!f) return "unknown CPU";
+    char line[512];
+    std::string model = "unknown CPU";
+    while (std::fgets(line, sizeof line, f)) {
+        std::string l(line);
+        const auto colon = l.find(':');
+        if (colon == std::string::npos) continue;
+        const std::string key = l.substr(0, l.find_last_not_of(" \t", colon - 1) + 1);
+        if (key == "model name" || key == "Model") {
+            model = l.substr(l.find_first_not_of(' ', colon + 1));
+            while (!model.empty() && (model.back() == '\n' || model.back() == ' ')) model.pop_back();
+            break;
+        }
+    }
+    std::fclose(f);
+    return model;
+}
+
+int cpuMhz() {
+    // The core's maximum frequency from cpufreq, else what /proc/cpuinfo
+    // reports (virtual machines have no cpufreq); 0 when neither says.
+    std::FILE* f = std::fopen("/sys/devices/system/cpu/cpu0/cpufreq/cpuinfo_max_freq", "r");
+    long khz = 0;
+    if (f) {
+        if (std::fscanf(f, "%ld", &khz) != 1) khz = 0;
+        std::fclose(f);
+    }
+    if (khz > 0) return static_cast<int>(khz / 1000);
+    f = std::fopen("/proc/cpuinfo", "r");
+    if (!f) return 0;
+    char line[512];
+    double mhz = 0;
+    while (std::fgets(line, sizeof line, f))
+        if (std::sscanf(line, "cpu MHz : %lf", &mhz) == 1 || std::sscanf(line, "cpu MHz\t: %lf", &mhz) == 1) break;
+    std::fclose(f);
+    return static_cast<int>(mhz);
+}
+
+// The sequential run's per-process costs in slam-dse's service-time format
+// (docs/dse.md): LI = reading frames, T = extraction + tracking, LM = local
+// mapping's structural work + bundle adjustment per keyframe, LC = loop
+// detection and correction per keyframe.
+void writeServiceTimes(const Options& opt, const slam::Sequence& seq, const slam::SlamSystem& sys, int features,
+                       double loadSec, double featSec, double baSec, size_t frames) {
+    const auto st = sys.stageSeconds();
+    const double n = static_cast<double>(frames);
+    const double kfs = std::max<double>(1.0, static_cast<double>(st.keyFrames));
+    std::FILE* f = std::fopen(opt.serviceTimes.c_str(), "w");
+    if (!f) {
+        std::fprintf(stderr, "slam-bench: %s: cannot open for writing\n", opt.serviceTimes.c_str());
+        return;
+    }
+    const int mhz = cpuMhz();
+    std::fprintf(f,
+                 "# Per-process service times measured by slam-bench (sequential run, one core)\n"
+                 "# on %s, %zu frames, %d features, %llu keyframes created.\n"
+                 "# freq_mhz: the core's frequency (cpufreq maximum, else /proc/cpuinfo)%s; capacity: given with\n"
+                 "# --reference-capacity (the XU4's A15 at 2.0 GHz is 1024).\n",
+                 seq.name().c_str(), frames, features,
+                 static_cast<unsigned long long>(st.keyFrames), mhz > 0 ? "" : " (not in sysfs here: 1 written)");
+    std::fprintf(f, "version: 1\nsource: slam-bench\nreference:\n  machine: \"%s\"\n  capacity: %g\n  freq_mhz: %d\n",
+                 cpuModel().c_str(), opt.referenceCapacity, mhz > 0 ? mhz : 1);
+    std::fprintf(f, "keyframe_ratio: %.4f\n", std::min(1.0, static_cast<double>(st.keyFrames) / n));
+    std::fprintf(f, "processes:\n");
+    std::fprintf(f, "  LI: {ms_per_frame: %.3f}\n", std::max(1e-3, 1e3 * loadSec / n));
+    std::fprintf(f, "  T:  {ms_per_frame: %.3f}\n", std::max(1e-3, 1e3 * (featSec + st.tracking) / n));
+    std::fprintf(f, "  LM: {ms_per_keyframe: %.3f}\n", std::max(1e-3, 1e3 * (st.mapping + baSec) / kfs));
+    std::fprintf(f, "  LC: {ms_per_keyframe: %.3f}\n", std::max(1e-3, 1e3 * st.loopClosing / kfs));
+    std::fclose(f);
+    std::printf("slam-bench: service times written to %s\n", opt.serviceTimes.c_str());
+}
+
 ModeResult runSequential(const slam::Sequence& seq, const slam::PinholeCamera& cam, const slam::SlamConfig& cfg,
                          const Options& opt) {
     ModeResult r;
@@ -167,6 +243,7 @@ ModeResult runSequential(const slam::Sequence& seq, const slam::PinholeCamera& c
                  {"T-track+LM-structure", 1e3 * (seqSec - solver.seconds) / n},
                  {"LM-BA", 1e3 * solver.seconds / n}};
     finishResult(r, sys, seq, frames);
+    if (!opt.serviceTimes.empty() && frames > 0) writeServiceTimes(opt, seq, sys, cfg.orb.nFeatures, loadSec, featSec, solver.seconds, frames);
     return r;
 }
 
@@ -236,7 +313,7 @@ int usage(const char* msg) {
     std::fprintf(stderr,
                  "usage: slam-bench [SEQUENCE] [--config FILE]... [--config-dir DIR] [--features N]\n"
                  "                  [--paced] [--strict] [--max-frames N] [--vocabulary FILE]\n"
-                 "                  [--no-loop-closing]\n"
+                 "                  [--no-loop-closing] [--service-times FILE --reference-capacity C]\n"
                  "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n");
     return msg ? 2 : 0;
 }
@@ -273,6 +350,14 @@ int main(int argc, char** argv) {
             const char* v = val();
             if (!v) return usage("--vocabulary needs a file");
             opt.vocabularyPath = v;
+        } else if (a == "--service-times") {
+            const char* v = val();
+            if (!v) return usage("--service-times needs a file");
+            opt.serviceTimes = v;
+        } else if (a == "--reference-capacity") {
+            const char* v = val();
+            if (!v || std::atof(v) < 1) return usage("--reference-capacity needs a number >= 1");
+            opt.referenceCapacity = std::atof(v);
         } else if (a == "--no-loop-closing") {
             opt.loopClosing = false;
         } else if (a == "--strict") {
@@ -284,6 +369,8 @@ int main(int argc, char** argv) {
         }
     }
     kpn::log::setLevel(kpn::log::Level::Warning);
+    if (!opt.serviceTimes.empty() && opt.referenceCapacity < 1)
+        return usage("--service-times needs --reference-capacity: this core's capacity on the platform's scale");
     if (opt.loopClosing) {
         const std::string path = opt.vocabularyPath.empty() ? slam::defaultVocabularyPath() : opt.vocabularyPath;
         const auto t0 = Clock::now();

@@ -109,6 +109,14 @@ public:
     const Map& map() const { return map_; }
     TrackingState state() const { return tracking_.state(); }
     int loopsClosed() const { return loop_ ? loop_->loopsClosed() : 0; }
+    // Seconds spent so far in each stage of the sequential part (steady
+    // clock on the calling thread; on one core that is its CPU time).
+    // Adjustments solved elsewhere are not in here.
+    struct StageSeconds {
+        double tracking = 0, mapping = 0, loopClosing = 0;
+        uint64_t keyFrames = 0;  // created by tracking
+    };
+    StageSeconds stageSeconds() const;
     bool hasVocabulary() const { return vocabulary_ != nullptr; }
     const ScaleLevels& levels() const { return levels_; }
     const PinholeCamera& camera() const { return camera_; }
@@ -134,6 +142,7 @@ private:
         bool apply = true;
     };
     std::deque<Pending> pending_;
+    StageSeconds stages_;
     InlineBaSolver inline_;
 
     kpn::Status applyDue(uint64_t frameId, BaResultSource& results);
