@@ -48,6 +48,7 @@ struct Options {
     std::string vocabularyPath;  // empty: slam::defaultVocabularyPath()
     std::string serviceTimes;    // write the sequential run's costs for slam-dse
     double referenceCapacity = 0;
+    bool sequentialOnly = false;
     bool loopClosing = true;
     std::shared_ptr<const slam::Vocabulary> vocabulary;
 };
@@ -314,6 +315,7 @@ int usage(const char* msg) {
                  "usage: slam-bench [SEQUENCE] [--config FILE]... [--config-dir DIR] [--features N]\n"
                  "                  [--paced] [--strict] [--max-frames N] [--vocabulary FILE]\n"
                  "                  [--no-loop-closing] [--service-times FILE --reference-capacity C]\n"
+                 "                  [--sequential-only]\n"
                  "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n");
     return msg ? 2 : 0;
 }
@@ -358,6 +360,8 @@ int main(int argc, char** argv) {
             const char* v = val();
             if (!v || std::atof(v) < 1) return usage("--reference-capacity needs a number >= 1");
             opt.referenceCapacity = std::atof(v);
+        } else if (a == "--sequential-only") {
+            opt.sequentialOnly = true;
         } else if (a == "--no-loop-closing") {
             opt.loopClosing = false;
         } else if (a == "--strict") {
@@ -405,8 +409,10 @@ int main(int argc, char** argv) {
     std::vector<ModeResult> results;
     results.push_back(runSequential(**seq, *cam, cfg, opt));
     std::vector<std::string> configs;
-    for (const char* m : {"map1", "map2", "map3"}) configs.push_back(opt.configDir + "/kpn/" + m + ".yaml");
-    for (const auto& c : opt.configs) configs.push_back(c);
+    if (!opt.sequentialOnly) {
+        for (const char* m : {"map1", "map2", "map3"}) configs.push_back(opt.configDir + "/kpn/" + m + ".yaml");
+        for (const auto& c : opt.configs) configs.push_back(c);
+    }
     for (const auto& c : configs) results.push_back(runNetwork(c, **seq, *cam, cfg, opt));
     const double baseFps = results[0].wall > 0 ? static_cast<double>(results[0].frames) / results[0].wall : 0;
     bool allIdentical = true;
