@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "kpn/log.h"
 #include "sysfs_file.h"
 
 namespace slamd {
@@ -61,7 +62,15 @@ kpn::Status CpufreqControl::setFrequency(long khz, SysfsWriter& writer) {
     }
     // The kernel rejects min > max, so widen in the direction of travel first.
     auto curMax = readLong(dir_ + "/scaling_max_freq");
-    if (!curMax) return curMax.error();
+    if (!curMax) {
+        // Unreadable maximum (seen: a fake tree whose file a killed writer
+        // had just truncated): the order cannot be chosen, so try both.
+        KPN_LOG_WARN("policy") << curMax.error().message << "; writing both bounds";
+        if (writeVerified("scaling_max_freq", khz, writer) && writeVerified("scaling_min_freq", khz, writer))
+            return {};
+        if (auto st = writeVerified("scaling_min_freq", khz, writer); !st) return st;
+        return writeVerified("scaling_max_freq", khz, writer);
+    }
     if (khz > *curMax) {
         if (auto st = writeVerified("scaling_max_freq", khz, writer); !st) return st;
         return writeVerified("scaling_min_freq", khz, writer);

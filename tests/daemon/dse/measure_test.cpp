@@ -161,12 +161,13 @@ std::vector<std::string> lines(const std::string& path) {
     return out;
 }
 
+// stderr goes to `log`, so a failing run can say why.
 pid_t spawnMeasure(const std::string& config, const std::string& results,
-                   const std::string& profiles) {
+                   const std::string& profiles, const std::string& log) {
     const pid_t pid = fork();
     if (pid == 0) {
         std::freopen("/dev/null", "w", stdout);
-        std::freopen("/dev/null", "w", stderr);
+        std::freopen(log.c_str(), "w", stderr);
         execl(SLAM_DSE_BIN, SLAM_DSE_BIN, "measure", "--config", config.c_str(), "--results",
               results.c_str(), "--out", profiles.c_str(), static_cast<char*>(nullptr));
         _exit(127);
@@ -181,7 +182,7 @@ TEST(SlamDseMeasure, ResumesAfterAKillWithoutRepeatingAPoint) {
     const std::string results = b.root + "/results.jsonl";
     const std::string profiles = b.root + "/profiles.yaml";
 
-    const pid_t first = spawnMeasure(config, results, profiles);
+    const pid_t first = spawnMeasure(config, results, profiles, b.root + "/first.log");
     ASSERT_GT(first, 0);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
     while (lines(results).size() < 3 && std::chrono::steady_clock::now() < deadline)
@@ -196,10 +197,14 @@ TEST(SlamDseMeasure, ResumesAfterAKillWithoutRepeatingAPoint) {
     // A record cut short by the kill must be dropped, not parsed.
     std::ofstream(results, std::ios::app) << "{\"key\":\"map3/big=2000/lit";
 
-    const pid_t second = spawnMeasure(config, results, profiles);
+    const pid_t second = spawnMeasure(config, results, profiles, b.root + "/second.log");
     waitpid(second, &status, 0);
     ASSERT_TRUE(WIFEXITED(status));
-    ASSERT_EQ(WEXITSTATUS(status), 0);
+    ASSERT_EQ(WEXITSTATUS(status), 0) << "slam-dse measure (resumed) said:\n"
+                                      << [&] {
+                                             std::ifstream in(b.root + "/second.log");
+                                             return std::string(std::istreambuf_iterator<char>(in), {});
+                                         }();
 
     const auto after = lines(results);
     ASSERT_EQ(after.size(), 18u);
