@@ -23,10 +23,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "slamd_process.h"
 #include "sysfs_file.h"
 #include "temp_dir.h"
 
-extern char** environ;
 
 namespace slamd {
 namespace {
@@ -87,101 +87,11 @@ std::string writeConfig(const TempDir& t) {
                        "[control]\nsocket = " + (t / "slamd.sock") + "\n");
 }
 
-// A datagram socket standing in for systemd's notify socket. Like PID 1 it
-// reads all the time (a full datagram queue would block sd_notify).
-class NotifySocket {
-public:
-    explicit NotifySocket(const std::string& path) {
-        fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-        sockaddr_un a{};
-        a.sun_family = AF_UNIX;
-        std::strncpy(a.sun_path, path.c_str(), sizeof a.sun_path - 1);
-        EXPECT_EQ(::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-        reader_ = std::thread([this] {
-            while (!stop_) {
-                pollfd p{fd_, POLLIN, 0};
-                if (::poll(&p, 1, 20) <= 0) continue;
-                char buf[4096];
-                const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-                if (n <= 0) continue;
-                std::lock_guard<std::mutex> lock(mutex_);
-                messages_.emplace_back(buf, static_cast<std::size_t>(n));
-            }
-        });
-    }
-    ~NotifySocket() {
-        stop_ = true;
-        reader_.join();
-        ::close(fd_);
-    }
-    // True once a message containing `what` arrived, within the timeout.
-    bool waitFor(const std::string& what, int timeoutMs) {
-        for (int waited = 0; waited <= timeoutMs; waited += 10) {
-            if (count(what) > 0) return true;
-            std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        }
-        return false;
-    }
-    int count(const std::string& what) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        int n = 0;
-        for (const auto& m : messages_) n += m.find(what) != std::string::npos;
-        return n;
-    }
-
-private:
-    int fd_;
-    std::atomic<bool> stop_{false};
-    std::thread reader_;
-    std::mutex mutex_;
-    std::vector<std::string> messages_;
-};
-
-pid_t spawnSlamd(const std::vector<std::string>& args, const std::vector<std::string>& extraEnv, const std::string& log) {
-    std::vector<std::string> env;
-    for (char** e = environ; *e; ++e)
-        if (std::strncmp(*e, "NOTIFY_SOCKET=", 14) && std::strncmp(*e, "WATCHDOG_", 9) && std::strncmp(*e, "LISTEN_", 7))
-            env.emplace_back(*e);
-    env.insert(env.end(), extraEnv.begin(), extraEnv.end());
-    std::vector<char*> argv{const_cast<char*>(SLAMD_BIN)}, envp;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    for (auto& e : env) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = -1;
-    EXPECT_EQ(posix_spawn(&pid, SLAMD_BIN, &fa, nullptr, argv.data(), envp.data()), 0);
-    posix_spawn_file_actions_destroy(&fa);
-    return pid;
-}
-
-int waitExit(pid_t pid, int timeoutMs) {
-    for (int waited = 0; waited < timeoutMs; waited += 10) {
-        int status = 0;
-        if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, nullptr, 0);
-    return -1;
-}
-
-struct CtlRun {
-    int rc;
-    std::string out;
-};
-
-CtlRun slamctl(const std::string& socket, const std::string& args) {
-    const std::string cmd = std::string(SLAMCTL_BIN) + " --socket " + socket + " " + args + " 2>&1";
-    FILE* p = ::popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) out += buf;
-    const int st = ::pclose(p);
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+using test::CtlRun;
+using test::NotifySocket;
+using test::slamctl;
+using test::spawnSlamd;
+using test::waitExit;
 
 // Cpus_allowed_list of the thread named `name` in process `pid`.
 std::string threadCpus(pid_t pid, const std::string& name) {
