@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/SVD>
 
@@ -22,6 +23,111 @@ bool epipole(const Eigen::Matrix3d& F12, Eigen::Vector2d& e2) {
     e2 = e.head<2>() / e.z();
     return true;
 }
+
+// View-2 features indexed by the epipolar line they lie on. Every epipolar
+// line of view 2 passes through the epipole e2, so a feature's line is given
+// by its orientation theta around e2 (modulo pi: a line, not a ray). A
+// feature at radius r from e2 lies within w of the line of orientation phi
+// only if |sin(theta - phi)| < w / r. Features are kept in rings of radius
+// [R, sqrt(2) R), each sorted by theta, so one line query is a binary search
+// per ring for |theta - phi| < asin(w / R): the candidates found are a
+// superset of the band's (at most sqrt(2) times its width), and the exact
+// point-to-line test decides. Compared to walking grid cells along the line
+// this visits about a third of the features, without allocating or sorting.
+class EpipolarIndex {
+public:
+    EpipolarIndex(const std::vector<cv::KeyPoint>& kps, const std::vector<char>& skip,
+                  const Eigen::Vector2d& e2)
+        : e2_(e2) {
+        std::vector<std::pair<int, Entry>> all;
+        all.reserve(kps.size());
+        for (size_t i = 0; i < kps.size(); ++i) {
+            if (skip[i]) continue;
+            const Eigen::Vector2d d(static_cast<double>(kps[i].pt.x) - e2.x(),
+                                  static_cast<double>(kps[i].pt.y) - e2.y());
+            const double r = d.norm();
+            int ring = 0;
+            if (r >= kInnerRadius) ring = 1 + static_cast<int>(2.0 * std::log2(r / kInnerRadius));
+            all.push_back({ring, {orientation(d.y(), d.x()), static_cast<uint32_t>(i)}});
+        }
+        std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) {
+            return x.first != y.first ? x.first < y.first : x.second.theta < y.second.theta;
+        });
+        entries_.reserve(all.size());
+        for (const auto& [ring, entry] : all) {
+            if (rings_.empty() || rings_.back().ring != ring)
+                rings_.push_back({ring, innerRadius(ring), entries_.size(), entries_.size()});
+            entries_.push_back(entry);
+            rings_.back().end = entries_.size();
+        }
+    }
+
+    // Calls visit(index) for every indexed feature that may lie closer than
+    // w to the line a x + b y + c = 0, (a, b) != 0.
+    template <typename Visit>
+    void near(const Eigen::Vector3d& line, double w, Visit&& visit) const {
+        const double norm = line.head<2>().norm();
+        // The line passes through e2 up to rounding; widen by what it misses.
+        const double offset = std::fabs(line.x() * e2_.x() + line.y() * e2_.y() + line.z()) / norm;
+        const double width = w + offset;
+        const double phi = orientation(-line.x(), line.y());  // direction (b, -a)
+        for (const Ring& ring : rings_) {
+            const double s = ring.radius > 0.0 ? width / ring.radius : 2.0;
+            if (s >= 1.0) {
+                for (size_t k = ring.begin; k < ring.end; ++k) visit(entries_[k].index);
+                continue;
+            }
+            const double alpha = std::asin(s) + kAngleSlack;
+            const double lo = phi - alpha, hi = phi + alpha;
+            if (lo < 0.0) {
+                visitRange(ring, 0.0, hi, visit);
+                visitRange(ring, lo + M_PI, M_PI, visit);
+            } else if (hi >= M_PI) {
+                visitRange(ring, lo, M_PI, visit);
+                visitRange(ring, 0.0, hi - M_PI, visit);
+            } else {
+                visitRange(ring, lo, hi, visit);
+            }
+        }
+    }
+
+private:
+    struct Entry {
+        double theta;
+        uint32_t index;
+    };
+    struct Ring {
+        int ring;
+        double radius;  // inner radius; 0 for the disc around the epipole
+        size_t begin, end;
+    };
+    static constexpr double kInnerRadius = 8.0;  // pixels
+    static constexpr double kAngleSlack = 1e-9;  // radians, covers atan2/asin rounding
+
+    static double innerRadius(int ring) {
+        // Shrunk a little so that log2's rounding at a ring's edge stays covered.
+        return ring == 0 ? 0.0 : kInnerRadius * std::exp2(0.5 * (ring - 1)) * (1.0 - 1e-9);
+    }
+    // Orientation of the direction (x, y) as a line, in [0, pi).
+    static double orientation(double y, double x) {
+        double t = std::atan2(y, x);
+        if (t < 0.0) t += M_PI;
+        if (t >= M_PI) t -= M_PI;
+        return t;
+    }
+    template <typename Visit>
+    void visitRange(const Ring& ring, double lo, double hi, Visit& visit) const {
+        const auto first = entries_.begin() + static_cast<std::ptrdiff_t>(ring.begin);
+        const auto last = entries_.begin() + static_cast<std::ptrdiff_t>(ring.end);
+        auto it = std::lower_bound(first, last, lo,
+                                   [](const Entry& e, double v) { return e.theta < v; });
+        for (; it != last && it->theta <= hi; ++it) visit(it->index);
+    }
+
+    Eigen::Vector2d e2_;
+    std::vector<Ring> rings_;
+    std::vector<Entry> entries_;
+};
 
 }  // namespace
 
@@ -55,6 +161,13 @@ int searchForTriangulation(
     std::vector<char> taken = skip2.empty() ? std::vector<char>(kps2.size(), 0) : skip2;
     RotationHistogram histogram;
 
+    // Candidates (from the BoW nodes, or near the epipolar line) all pass
+    // the same tests, and the best is the smallest distance with the lowest
+    // index, the second the next distance: the result does not depend on
+    // the order in which candidates are visited.
+    std::optional<EpipolarIndex> index;
+    if (candidates == nullptr && hasEpipole) index.emplace(kps2, taken, e2);
+    const double bandD = std::sqrt(kChi2OneDof * static_cast<double>(maxSigma2)) * (1.0 + 1e-9);
     std::vector<size_t> pool;
     for (size_t i1 = 0; i1 < kps1.size(); ++i1) {
         if (!skip1.empty() && skip1[i1]) continue;
@@ -63,33 +176,39 @@ int searchForTriangulation(
         const double den = line.head<2>().squaredNorm();
         if (!(den > 0.0)) continue;
 
-        if (candidates != nullptr) {
-            pool = (*candidates)[i1];
-            std::sort(pool.begin(), pool.end());
-        } else {
-            pool = grid2.featuresNearLine(line.cast<float>(), band);
-        }
         const uint8_t* d1 = desc1.ptr<uint8_t>(static_cast<int>(i1));
         int bestDist = INT_MAX, secondDist = INT_MAX, bestIdx = -1;
-        for (size_t i2 : pool) {
-            if (i2 >= kps2.size() || taken[i2]) continue;
-            const int dist = descriptorDistance(d1, desc2.ptr<uint8_t>(static_cast<int>(i2)));
-            if (dist > params.thLow || dist >= secondDist) continue;
+        auto consider = [&](size_t i2) {
+            if (i2 >= kps2.size() || taken[i2]) return;
             const cv::KeyPoint& kp2 = kps2[i2];
             const Eigen::Vector2d x2(kp2.pt.x, kp2.pt.y);
-            const float exclusion =
-                params.epipoleExclusion2 * detail::levelValue(&scaleFactors, kp2.octave);
-            if (hasEpipole && (x2 - e2).squaredNorm() < static_cast<double>(exclusion)) continue;
             const double num = line.x() * x2.x() + line.y() * x2.y() + line.z();
             const double sigma2 = static_cast<double>(detail::levelValue(&levelSigma2, kp2.octave));
-            if (num * num / den >= kChi2OneDof * sigma2) continue;
+            if (num * num / den >= kChi2OneDof * sigma2) return;
+            const float exclusion =
+                params.epipoleExclusion2 * detail::levelValue(&scaleFactors, kp2.octave);
+            if (hasEpipole && (x2 - e2).squaredNorm() < static_cast<double>(exclusion)) return;
+            const int dist = descriptorDistance(d1, desc2.ptr<uint8_t>(static_cast<int>(i2)));
+            if (dist > params.thLow || dist > secondDist) return;
+            const int i = static_cast<int>(i2);
             if (dist < bestDist) {
                 secondDist = bestDist;
                 bestDist = dist;
-                bestIdx = static_cast<int>(i2);
+                bestIdx = i;
+            } else if (dist == bestDist) {
+                secondDist = dist;
+                bestIdx = std::min(bestIdx, i);
             } else {
                 secondDist = dist;
             }
+        };
+        if (candidates != nullptr) {
+            for (size_t i2 : (*candidates)[i1]) consider(i2);
+        } else if (index) {
+            index->near(line, bandD, consider);
+        } else {
+            pool = grid2.featuresNearLine(line.cast<float>(), band);
+            for (size_t i2 : pool) consider(i2);
         }
         if (bestIdx < 0) continue;
         if (params.nnRatio < 1.0f &&

@@ -34,7 +34,10 @@ void flipBits(uint8_t* d, int n, cv::RNG& rng) {
     }
 }
 
-EpipolarScene makeScene(const Eigen::Vector3d& centre2, uint64_t seed) {
+// decoysInBand: the decoys lie just inside the epipolar band of their level
+// (95 % of its half-width) with descriptors closer than the true match's, so
+// that a search which misses the band's edge picks a different feature.
+EpipolarScene makeScene(const Eigen::Vector3d& centre2, uint64_t seed, bool decoysInBand = false) {
     EpipolarScene s;
     s.K << 450, 0, 376, 0, 450, 240, 0, 0, 1;
     for (int l = 0; l < 8; ++l) {
@@ -94,9 +97,16 @@ EpipolarScene makeScene(const Eigen::Vector3d& centre2, uint64_t seed) {
             const Eigen::Vector3d line = s.F12.transpose() * Eigen::Vector3d(k1.pt.x, k1.pt.y, 1);
             const Eigen::Vector2d n = line.head<2>().normalized();
             std::vector<uint8_t> dd = d;
-            flipBits(dd.data(), 4, rng);
+            flipBits(dd.data(), decoysInBand ? 7 : 4, rng);
             cv::KeyPoint kd = k2;
-            kd.pt += cv::Point2f(static_cast<float>(15 * n.x()), static_cast<float>(15 * n.y()));
+            // The line's distance at k2 itself (noise) plus the decoy's offset.
+            const double onLine = line.x() * static_cast<double>(k2.pt.x) +
+                                  line.y() * static_cast<double>(k2.pt.y) + line.z();
+            const double offset = decoysInBand
+                                      ? 0.95 * std::sqrt(3.84) * static_cast<double>(s.scales[static_cast<size_t>(octave)]) -
+                                            onLine / line.head<2>().norm()
+                                      : 15.0;
+            kd.pt += cv::Point2f(static_cast<float>(offset * n.x()), static_cast<float>(offset * n.y()));
             view2.push_back(kd);
             desc2Rows.push_back(dd);
             owner2.push_back(-1);
@@ -148,6 +158,49 @@ TEST(SearchForTriangulation, FindsTheTrueMatchesAlongEpipolarLines) {
     searchForTriangulation(s.kps1, s.desc1, {}, s.kps2, s.desc2, {}, s.grid2, s.F12, s.scales,
                            s.sigma2, viaCandidates, {}, &candidates);
     EXPECT_EQ(viaCandidates, pairs);
+}
+
+// The line search must find exactly what an exhaustive search finds (every
+// view-2 feature a candidate of every view-1 feature), wherever the epipole
+// lies: inside the image (forward motion, KITTI's case), far outside it
+// (sideways), and with descriptor look-alikes that make ties and ratio
+// rejections frequent.
+TEST(SearchForTriangulation, LineSearchEqualsExhaustiveSearch) {
+    const std::vector<Eigen::Vector3d> centres = {
+        {0.6, 0.1, 0.05}, {0.02, 0.01, 0.9}, {-0.05, 0.3, -0.6}, {0.4, -0.4, 0.4}, {1e-4, 0.5, 0}};
+    for (size_t c = 0; c < centres.size(); ++c) {
+        for (int ties = 0; ties < 2; ++ties) {
+            EpipolarScene s = makeScene(centres[c], 40 + c, true);
+            // Only the four levels in use: the widest band is then that of
+            // the coarsest features, whose decoys sit at its very edge.
+            s.scales.resize(4);
+            s.sigma2.resize(4);
+            if (ties) {
+                // Groups of five view-2 features share one descriptor.
+                for (int r = 0; r < s.desc2.rows; ++r) s.desc2.row(r / 5 * 5).copyTo(s.desc2.row(r));
+            }
+            std::vector<char> skip2(s.kps2.size(), 0);
+            for (size_t i = 0; i < skip2.size(); i += 7) skip2[i] = 1;
+            TriangulationSearchParams params;
+            params.checkOrientation = false;
+            std::vector<std::pair<size_t, size_t>> viaLine, exhaustive;
+            searchForTriangulation(s.kps1, s.desc1, {}, s.kps2, s.desc2, skip2, s.grid2, s.F12,
+                                   s.scales, s.sigma2, viaLine, params);
+            std::vector<size_t> everyone(s.kps2.size());
+            std::iota(everyone.begin(), everyone.end(), 0);
+            const std::vector<std::vector<size_t>> candidates(s.kps1.size(), everyone);
+            searchForTriangulation(s.kps1, s.desc1, {}, s.kps2, s.desc2, skip2, s.grid2, s.F12,
+                                   s.scales, s.sigma2, exhaustive, params, &candidates);
+            EXPECT_EQ(viaLine, exhaustive) << "camera 2 at " << centres[c].transpose()
+                                           << (ties ? ", with ties" : "");
+            EXPECT_GE(exhaustive.size(), ties ? 50u : 300u);
+            if (!ties) {
+                int decoys = 0;
+                for (const auto& [i1, i2] : exhaustive) decoys += s.decoy2[i2];
+                EXPECT_GE(decoys, 100) << "the decoys inside the band are the best matches";
+            }
+        }
+    }
 }
 
 TEST(SearchForTriangulation, HonoursSkipMasks) {

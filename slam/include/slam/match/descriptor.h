@@ -14,6 +14,22 @@ namespace slam {
 inline constexpr int kDescriptorBytes = 32;
 inline constexpr int kMaxDescriptorDistance = 256;
 
+// Bits set in a 64-bit word. Where the target has a population-count
+// instruction std::popcount is that instruction; baseline x86-64 (no
+// -mpopcnt) and 32-bit ARM would call libgcc's generic __popcountdi2 instead
+// (2.4 % of all CPU on KITTI, measured), so there the classic SWAR sum is
+// inlined.
+inline int popcount64(uint64_t v) {
+#if defined(__POPCNT__) || defined(__aarch64__)
+    return std::popcount(v);
+#else
+    v = v - ((v >> 1) & 0x5555555555555555ULL);
+    v = (v & 0x3333333333333333ULL) + ((v >> 2) & 0x3333333333333333ULL);
+    v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
+    return static_cast<int>((v * 0x0101010101010101ULL) >> 56);
+#endif
+}
+
 // a, b: 32 bytes each. memcpy keeps unaligned rows legal and compiles to
 // plain 64-bit loads.
 inline int descriptorDistance(const uint8_t* a, const uint8_t* b) {
@@ -22,7 +38,7 @@ inline int descriptorDistance(const uint8_t* a, const uint8_t* b) {
         uint64_t x, y;
         std::memcpy(&x, a + 8 * w, 8);
         std::memcpy(&y, b + 8 * w, 8);
-        distance += std::popcount(x ^ y);
+        distance += popcount64(x ^ y);
     }
     return distance;
 }
