@@ -290,6 +290,16 @@ kpn::Result<DseConfig> loadDseConfig(const std::string& path) {
     cfg.platformPath = resolve(cfg.platformPath);
     cfg.serviceTimesPath = resolve(cfg.serviceTimesPath);
     cfg.mappingsPath = resolve(cfg.mappingsPath);
+    // A missing model file is this file's error: name the key that points at it.
+    using KeyFile = std::pair<const char*, const std::string*>;
+    for (const auto& [key, file] : {KeyFile{"platform", &cfg.platformPath},
+                                    KeyFile{"service_times", &cfg.serviceTimesPath},
+                                    KeyFile{"mappings", &cfg.mappingsPath}}) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(*file, ec))
+            return top.child(key).error("no such file '" + *file + "'" +
+                                        " (relative paths are taken from this file's folder)");
+    }
 
     const std::pair<const char*, Reader> sections[] = {
         {"flight", [&](const YAML::Node& n, const YamlWhere& w) {

@@ -2,6 +2,7 @@
 // (docs/dse.md). Tables go to stdout; diagnostics to stderr through kpn::log.
 
 #include <cstdio>
+#include <string>
 
 #include "dse/cli_options.h"
 #include "dse/measure_command.h"
@@ -9,6 +10,11 @@
 #include "kpn/log.h"
 
 int main(int argc, char** argv) {
+    if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
+                      std::string(argv[1]) == "help")) {
+        std::printf("%s", dse::cliUsage());
+        return 0;
+    }
     auto options = dse::parseCli(argc, argv);
     if (!options) {
         KPN_LOG_ERROR("slam-dse") << options.error().message;

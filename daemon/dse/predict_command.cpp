@@ -1,6 +1,8 @@
 #include "dse/predict_command.h"
 
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "dse/calibration.h"
 #include "dse/dse_config.h"
@@ -32,7 +34,7 @@ int runPredict(const CliOptions& o) {
         std::vector<FreeParameter> free = o.noCalibrate ? std::vector<FreeParameter>{}
                                                         : config->freeParameters;
         auto cal = calibrate(*model, config->calibrationPoints, free);
-        if (!cal) return fail(cal.error());
+        if (!cal) return fail(kpn::Error(cal.error()).context(config->file + ": key 'calibration'"));
         std::printf("## Calibration against %zu points\n\n%s\n", config->calibrationPoints.size(),
                     formatCalibration(*cal).c_str());
     }
@@ -45,7 +47,22 @@ int runPredict(const CliOptions& o) {
     const Analysis a = analyse(std::move(points), config->box, config->flight, config->choice,
                                config->profileNames);
     std::printf("%s", formatReport(a, *config).c_str());
-    auto s = writeOutputs(a, *config, model->platform(), "predicted", o.outProfiles, o.plotPath,
+    std::vector<std::string> args = {"slam-dse", "predict", "--config", o.configPath};
+    if (o.noCalibrate) args.push_back("--no-calibrate");
+    args.insert(args.end(), {"--out", o.outProfiles});
+    const bool calibrated = !o.noCalibrate && !config->calibrationPoints.empty() &&
+                            !config->freeParameters.empty();
+    Provenance from{"predicted", commandLine(args),
+                    std::string("expected_fps and expected_power_w are PREDICTIONS of that file's "
+                                "platform\nmodel, ") +
+                        (calibrated ? "its free parameters fitted to that file's calibration "
+                                      "points (the\nresidual of each is in slam-dse predict's "
+                                      "report), "
+                                    : "uncalibrated, ") +
+                        "not measurements of a board.\n`slam-dse measure` on the board, then "
+                        "`slam-dse analyze --out`, replace them\nwith measured points "
+                        "(docs/dse.md).\n"};
+    auto s = writeOutputs(a, *config, model->platform(), from, o.outProfiles, o.plotPath,
                           o.csvPath);
     if (!s) return fail(s.error());
     return 0;
@@ -66,10 +83,20 @@ int runAnalyze(const CliOptions& o) {
     std::printf("# slam-dse analyze: %s (%zu measured points from %s)\n\n",
                 platform->name.c_str(), a.points.size(), o.resultsPath.c_str());
     std::printf("%s", formatReport(a, *config).c_str());
+    int throttled = 0;
     for (const auto& r : log->records())
-        if (r.throttled)
+        if (r.throttled) {
+            ++throttled;
             std::printf("warning: %s throttled while measured\n", r.point.config.key().c_str());
-    auto s = writeOutputs(a, *config, *platform, "measured", o.outProfiles, o.plotPath, o.csvPath);
+        }
+    Provenance from{"measured",
+                    commandLine({"slam-dse", "analyze", "--config", o.configPath, "--results",
+                                 o.resultsPath, "--out", o.outProfiles}),
+                    "expected_fps and expected_power_w were measured on the board by\n"
+                    "`slam-dse measure` (" + std::to_string(log->records().size()) +
+                        " configurations in " + o.resultsPath + ", " + std::to_string(throttled) +
+                        " of them throttled).\n"};
+    auto s = writeOutputs(a, *config, *platform, from, o.outProfiles, o.plotPath, o.csvPath);
     if (!s) return fail(s.error());
     return 0;
 }

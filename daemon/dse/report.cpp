@@ -1,5 +1,6 @@
 #include "dse/report.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -96,23 +97,56 @@ ProfileSet chosenProfiles(const Analysis& a, const PlatformModel& platform) {
     return set;
 }
 
+std::string profilesComment(const PlatformModel& platform, const DseConfig& config,
+                            const Provenance& provenance) {
+    std::string s = "Power profiles for " + platform.name + ", as slamd's governor chooses among them.\n"
+                    "Format version 1 (docs/profiles.md). Written by slam-dse (" + provenance.how +
+                    ") from\n" + config.file + " (exploration and choice rule: docs/dse.md).\n";
+    if (!provenance.regenerate.empty())
+        s += "Regenerate this file with\n  " + provenance.regenerate + "\n";
+    return s + provenance.note;
+}
+
+std::string commandLine(const std::vector<std::string>& args) {
+    static const std::string kPlain = "/._-+=:,@%";
+    std::string s;
+    for (const auto& a : args) {
+        bool plain = !a.empty();
+        for (char c : a)
+            plain = plain && (std::isalnum(static_cast<unsigned char>(c)) ||
+                              kPlain.find(c) != std::string::npos);
+        if (!s.empty()) s += ' ';
+        if (plain) {
+            s += a;
+            continue;
+        }
+        s += '\'';
+        for (char c : a) {
+            if (c == '\'')
+                s += "'\\''";
+            else
+                s += c;
+        }
+        s += '\'';
+    }
+    return s;
+}
+
 kpn::Status writeOutputs(const Analysis& a, const DseConfig& config,
-                         const PlatformModel& platform, const std::string& how,
+                         const PlatformModel& platform, const Provenance& provenance,
                          const std::string& profilesPath, const std::string& plotPath,
                          const std::string& csvPath) {
     if (!profilesPath.empty()) {
         if (a.chosen.empty())
             return kpn::Error(profilesPath + ": no Pareto point lies inside the constraint box of " +
                               config.file + "; no profiles to write");
-        const std::string comment =
-            "Pareto power profiles for " + platform.name + ", as slamd's governor chooses among\n"
-            "them. Format version 1 (docs/profiles.md). Written by slam-dse (" + how + ") from\n" +
-            config.file + "; the rule and the exploration are in docs/dse.md.";
-        if (auto s = writeProfiles(profilesPath, chosenProfiles(a, platform), comment); !s)
+        if (auto s = writeProfiles(profilesPath, chosenProfiles(a, platform),
+                                   profilesComment(platform, config, provenance));
+            !s)
             return s;
     }
     if (!plotPath.empty()) {
-        if (auto s = savePlot(a, config.box, platform.name + ": " + how, plotPath); !s) return s;
+        if (auto s = savePlot(a, config.box, platform.name + ": " + provenance.how, plotPath); !s) return s;
     }
     if (!csvPath.empty()) {
         std::ofstream out(csvPath, std::ios::trunc);

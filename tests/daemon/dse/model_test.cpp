@@ -126,5 +126,21 @@ TEST(ModelLoader, ShippedXu4ConfigExploresEightyFourConfigurations) {
     EXPECT_EQ(model->mappings().find("map1")->replicas("T"), 1);
 }
 
+TEST(ModelLoader, MissingModelFileNamesTheConfigAndItsKey) {
+    const std::string src = std::string(KPNSLAM_SOURCE_DIR) + "/config/platforms/";
+    const std::string path = ::testing::TempDir() + "/dse_missing_times.yaml";
+    std::ofstream(path) << "version: 1\nplatform: " << src << "odroid-xu4.yaml\n"
+                        << "service_times: no-such-times.yaml\nmappings: " << src
+                        << "odroid-xu4-mappings.yaml\n";
+    auto cfg = loadDseConfig(path);
+    ASSERT_FALSE(cfg.ok());
+    EXPECT_NE(cfg.error().message.find(path + ": key 'service_times': no such file '" +
+                                       ::testing::TempDir()),
+              std::string::npos)
+        << cfg.error().message;
+    EXPECT_NE(cfg.error().message.find("no-such-times.yaml'"), std::string::npos)
+        << cfg.error().message;
+}
+
 }  // namespace
 }  // namespace dse
