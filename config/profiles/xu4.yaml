@@ -1,6 +1,13 @@
-# Pareto power profiles for the ODROID-XU4 (Exynos5422), as slamd's governor
-# chooses among them. Format version 1 (docs/profiles.md). slam-dse writes files
-# of exactly this shape; A/B/C are the paper's design-space exploration points.
+# Power profiles for odroid-xu4, as slamd's governor chooses among them.
+# Format version 1 (docs/profiles.md). Written by slam-dse (predicted) from
+# config/platforms/odroid-xu4-dse.yaml (exploration and choice rule: docs/dse.md).
+# Regenerate this file with
+#   slam-dse predict --config config/platforms/odroid-xu4-dse.yaml --out config/profiles/xu4.yaml
+# expected_fps and expected_power_w are PREDICTIONS of that file's platform
+# model, its free parameters fitted to that file's calibration points (the
+# residual of each is in slam-dse predict's report), not measurements of a board.
+# `slam-dse measure` on the board, then `slam-dse analyze --out`, replace them
+# with measured points (docs/dse.md).
 version: 1
 platform:
   name: odroid-xu4
@@ -11,16 +18,16 @@ platform:
 profiles:
   - name: A
     mapping: map3          # a KPN topology under config/kpn/<mapping>.yaml
-    freq_khz: {big: 1800000, little: 1000000}
-    expected_fps: 17.24
-    expected_power_w: 11.70
+    freq_khz: {big: 2000000, little: 1000000}
+    expected_fps: 18.36
+    expected_power_w: 11.03
   - name: B
     mapping: map3
-    freq_khz: {big: 1800000, little: 800000}
-    expected_fps: 16.70
-    expected_power_w: 11.00
+    freq_khz: {big: 1800000, little: 1000000}
+    expected_fps: 17.33
+    expected_power_w: 9.84
   - name: C
     mapping: map3
-    freq_khz: {big: 1600000, little: 800000}
-    expected_fps: 15.60
-    expected_power_w: 9.57
+    freq_khz: {big: 1800000, little: 800000}
+    expected_fps: 16.07
+    expected_power_w: 9.30

@@ -78,20 +78,32 @@ else
     step slamctl-status FAIL "tracking='$tracking' fps='$fps' in: $(head -5 <<<"$status" | tr '\n' ' ')"
 fi
 
-# profile-c: the paper's C point, big 1.6 GHz / LITTLE 0.8 GHz, in the fake
-# tree (scaling_setspeed under the userspace governor, else min = max).
+# profile-c: the shipped profile C (slam-dse's choice, config/profiles/xu4.yaml;
+# its frequencies read from the installed file) in the fake tree
+# (scaling_setspeed under the userspace governor, else min = max).
+profiles=/etc/kpnslam/profiles/xu4.yaml
+profile_khz() {  # profile_khz <profile> <cluster>: its freq_khz in $profiles
+    awk -v p="$1" -v c="$2" '
+        /^  - name: / { cur = $3 }
+        cur == p && /freq_khz:/ && match($0, c ": *[0-9]+") {
+            s = substr($0, RSTART, RLENGTH); sub(/.*: */, "", s); print s; exit
+        }' "$profiles"
+}
 khz() {  # khz <policy>: the frequency the policy is pinned to
     local p="$sysfs/devices/system/cpu/cpufreq/$1"
     if [ "$(cat "$p/scaling_governor")" = userspace ]; then cat "$p/scaling_setspeed"
     elif [ "$(cat "$p/scaling_min_freq")" = "$(cat "$p/scaling_max_freq")" ]; then cat "$p/scaling_max_freq"
     else echo "$(cat "$p/scaling_min_freq")-$(cat "$p/scaling_max_freq")"; fi
 }
-if out=$(slamctl profile set C 2>&1); then
+want_big=$(profile_khz C big) want_little=$(profile_khz C little)
+if [ -z "$want_big" ] || [ -z "$want_little" ]; then
+    step profile-c FAIL "no freq_khz for profile C in $profiles"
+elif out=$(slamctl profile set C 2>&1); then
     big=$(khz policy4) little=$(khz policy0)
-    if [ "$big" = 1600000 ] && [ "$little" = 800000 ]; then
+    if [ "$big" = "$want_big" ] && [ "$little" = "$want_little" ]; then
         step profile-c PASS "policy4=$big kHz policy0=$little kHz; $(slamctl status 2>&1 | grep -i '^ *profile' | head -1)"
     else
-        step profile-c FAIL "fake sysfs has policy4=$big policy0=$little after 'slamctl profile set C' ($out)"
+        step profile-c FAIL "fake sysfs has policy4=$big policy0=$little after 'slamctl profile set C' ($out), $profiles says $want_big / $want_little"
     fi
 else
     step profile-c FAIL "slamctl profile set C: $out"

@@ -129,7 +129,9 @@ TEST(DaemonConfig, CommandLineOverridesWin) {
     EXPECT_EQ(bad.error().message, "command line: key 'bogus.key': unknown key");
 }
 
-TEST(Profiles, ShippedXu4FileHasThePaperPoints) {
+// The shipped file is slam-dse predict's choice on the XU4 model (test_dse_shipped
+// reruns the command in its header); these are the values it wrote.
+TEST(Profiles, ShippedXu4FileHasTheDseChoice) {
     auto p = loadProfiles(sourceDir() + "/config/profiles/xu4.yaml");
     ASSERT_TRUE(p) << p.error().message;
     EXPECT_EQ(p->platform, "odroid-xu4");
@@ -137,10 +139,10 @@ TEST(Profiles, ShippedXu4FileHasThePaperPoints) {
     ASSERT_EQ(p->profiles.size(), 3u);
     const Profile& a = p->profiles[static_cast<std::size_t>(p->find("A"))];
     EXPECT_EQ(a.mapping, "map3");
-    EXPECT_EQ(a.freqKhz.at("big"), 1800000);
+    EXPECT_EQ(a.freqKhz.at("big"), 2000000);
     EXPECT_EQ(a.freqKhz.at("little"), 1000000);
-    EXPECT_DOUBLE_EQ(a.expectedFps, 17.24);
-    EXPECT_DOUBLE_EQ(a.expectedPowerW, 11.70);
+    EXPECT_DOUBLE_EQ(a.expectedFps, 18.36);
+    EXPECT_DOUBLE_EQ(a.expectedPowerW, 11.03);
     EXPECT_EQ(p->bySpeed(), (std::vector<int>{0, 1, 2}));
     EXPECT_EQ(p->mostFrugal(), p->find("C"));
     EXPECT_EQ(p->allCpus(), (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
