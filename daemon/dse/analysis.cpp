@@ -11,7 +11,9 @@ Analysis analyse(std::vector<DesignPoint> points, const ConstraintBox& box,
     Analysis a;
     a.points = std::move(points);
     for (const auto& p : a.points) a.flightS.push_back(flightTimeSeconds(budget, p.powerW));
-    a.front = paretoFront(a.points);
+    for (const auto& p : a.points) a.throttled += p.throttled ? 1 : 0;
+    a.throttledAllowed = rule.allowThrottled;
+    a.front = paretoFront(a.points, eligiblePoints(a.points, rule));
     a.frontInBox = insideBox(a.points, a.front, box);
     a.chosen = chooseProfiles(a.points, box, budget, rule);
     for (size_t i = 0; i < a.chosen.size() && i < names.size(); ++i)
@@ -51,7 +53,12 @@ std::string row(const Analysis& a, size_t i, const ConstraintBox& box) {
                   p.config.mapping.c_str(), freqText(p.config).c_str(), p.fps, p.powerW,
                   formatFlightTime(a.flightS[i]).c_str(), onFront ? "yes" : "",
                   box.contains(p) ? "yes" : "", chosenName(a, i).c_str());
-    return buf;
+    std::string s = buf;
+    if (a.throttled > 0) {
+        s.pop_back();  // the newline
+        s += p.throttled ? " yes       |\n" : "           |\n";
+    }
+    return s;
 }
 
 std::string header(const Analysis& a) {
@@ -59,8 +66,16 @@ std::string header(const Analysis& a) {
     char buf[256];
     std::snprintf(buf, sizeof(buf), "| %-6s | %-22s | %6s | %6s | %-5s | %-6s | %-6s | %-7s |\n",
                   "map", freq.c_str(), "fps", "W", "fly", "pareto", "in box", "profile");
-    return std::string(buf) + "|--------|------------------------|--------|--------|-------|--------|" +
-           "--------|---------|\n";
+    std::string s = buf;
+    std::string rule = "|--------|------------------------|--------|--------|-------|--------|"
+                       "--------|---------|\n";
+    if (a.throttled > 0) {
+        s.pop_back();
+        s += " throttled |\n";
+        rule.pop_back();
+        rule += "-----------|\n";
+    }
+    return s + rule;
 }
 
 }  // namespace

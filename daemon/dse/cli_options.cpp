@@ -9,9 +9,13 @@ const char* cliUsage() {
            "                        [--csv POINTS.csv] [--no-calibrate]\n"
            "       slam-dse measure --config FILE --results RESULTS.jsonl [--out ...] [--plot ...]\n"
            "                        [--csv ...] [--sysfs-root DIR] [--warmup S] [--duration S]\n"
-           "                        [--no-pin] [--dry-run]\n"
+           "                        [--no-pin] [--dry-run] [--allow-throttled]\n"
            "       slam-dse analyze --config FILE --results RESULTS.jsonl [--out ...] [--plot ...]\n"
-           "                        [--csv ...]\n";
+           "                        [--csv ...] [--allow-throttled]\n"
+           "\n"
+           "Configurations measured throttled (frequency read back below the one asked for)\n"
+           "are listed but left out of the Pareto front and the profile choice;\n"
+           "--allow-throttled lets them be chosen.\n";
 }
 
 namespace {
@@ -64,11 +68,16 @@ kpn::Result<CliOptions> parseCli(int argc, char** argv) {
             o.noPin = true;
         } else if (a == "--dry-run") {
             o.dryRun = true;
+        } else if (a == "--allow-throttled") {
+            o.allowThrottled = true;
         } else {
             return kpn::Error("unknown option '" + a + "'");
         }
     }
     if (o.configPath.empty()) return kpn::Error("--config is required");
+    if (o.command == "predict" && o.allowThrottled)
+        return kpn::Error("--allow-throttled: only for measure and analyze (predicted points "
+                          "are never throttled)");
     if (o.command != "predict" && o.resultsPath.empty())
         return kpn::Error(o.command + ": --results is required");
     return o;

@@ -22,6 +22,7 @@ struct CliOptions {
     bool noCalibrate = false;
     bool noPin = false;
     bool dryRun = false;
+    bool allowThrottled = false;  // measure/analyze: throttled points may become profiles
 };
 
 kpn::Result<CliOptions> parseCli(int argc, char** argv);

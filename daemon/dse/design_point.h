@@ -21,6 +21,12 @@ struct DesignPoint {
     Configuration config;
     double fps = 0.0;
     double powerW = 0.0;
+    // Measured only: the board did not hold the configuration's frequencies
+    // while it was measured (read back below the target, or logged
+    // throttled), so fps and power belong to some lower frequency. Such a
+    // point is left out of the Pareto front and the profile choice unless the
+    // choice rule allows it (ChoiceRule::allowThrottled).
+    bool throttled = false;
 };
 
 }  // namespace dse

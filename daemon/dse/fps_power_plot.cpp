@@ -67,8 +67,16 @@ void plotFpsPower(const Analysis& a, const ConstraintBox& box, const std::string
     for (const auto& p : a.points)
         if (!colour.count(p.config.mapping))
             colour[p.config.mapping] = kColours[colour.size() % 5];
-    for (const auto& p : a.points)
-        svg.circle(X(p.powerW), Y(p.fps), 3.5, colour[p.config.mapping]);
+    for (const auto& p : a.points) {
+        if (!p.throttled) {
+            svg.circle(X(p.powerW), Y(p.fps), 3.5, colour[p.config.mapping]);
+            continue;
+        }
+        // Throttled while measured: a cross, so it reads as "not held".
+        const double x = X(p.powerW), y = Y(p.fps), d = 4.0;
+        svg.line(x - d, y - d, x + d, y + d, colour[p.config.mapping], 1.5);
+        svg.line(x - d, y + d, x + d, y - d, colour[p.config.mapping], 1.5);
+    }
 
     std::vector<std::pair<double, double>> curve;
     for (size_t i : a.front) curve.emplace_back(X(a.points[i].powerW), Y(a.points[i].fps));
@@ -96,6 +104,12 @@ void plotFpsPower(const Analysis& a, const ConstraintBox& box, const std::string
     ly += 18;
     svg.rect(lx - 6, ly - 6, 12, 12, "#9fd89f", "#2e8b2e", 0.25);
     svg.text(lx + 10, ly + 4, "constraints", 12);
+    if (a.throttled > 0) {
+        ly += 18;
+        svg.line(lx - 4, ly - 4, lx + 4, ly + 4, "#7f7f7f", 1.5);
+        svg.line(lx - 4, ly + 4, lx + 4, ly - 4, "#7f7f7f", 1.5);
+        svg.text(lx + 10, ly + 4, a.throttledAllowed ? "throttled" : "throttled (left out)", 12);
+    }
 }
 
 kpn::Status savePlot(const Analysis& analysis, const ConstraintBox& box, const std::string& title,

@@ -39,7 +39,8 @@ kpn::Result<int> MeasureRunner::run(const std::vector<Configuration>& configs, R
         auto r = measureOne(c);
         if (!r) return kpn::Error(r.error()).context(c.key());
         if (r->throttled)
-            KPN_LOG_WARN("slam-dse") << c.key() << ": throttled (frequency read back below target)";
+            KPN_LOG_WARN("slam-dse") << c.key() << ": throttled (" << throttleReason(*r)
+                                     << "); not chosen as a profile without --allow-throttled";
         if (auto s = log.append(*r); !s) return s.error();
         ++measured;
     }

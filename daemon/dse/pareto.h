@@ -24,8 +24,16 @@ struct ConstraintBox {
 bool dominates(const DesignPoint& a, const DesignPoint& b);
 
 // Indices of the non-dominated points, sorted by increasing power (and
-// increasing fps along the front). Exact duplicates are all kept.
+// increasing fps along the front). Of exact duplicates (equal fps and equal
+// power: e.g. map1 predicted at every LITTLE frequency, since map1 leaves the
+// LITTLE cores idle) the front keeps one, the first in `points` (exploration
+// order), which is also the one the profile choice would take.
 std::vector<size_t> paretoFront(const std::vector<DesignPoint>& points);
+
+// The same over the points at `candidates` only (the others neither join nor
+// dominate), e.g. the points that held their frequencies.
+std::vector<size_t> paretoFront(const std::vector<DesignPoint>& points,
+                                const std::vector<size_t>& candidates);
 
 // The subset of `indices` whose points lie inside the box, order kept.
 std::vector<size_t> insideBox(const std::vector<DesignPoint>& points,

@@ -76,26 +76,65 @@ int runAnalyze(const CliOptions& o) {
     auto log = ResultsLog::open(o.resultsPath);
     if (!log) return fail(log.error());
     std::vector<DesignPoint> points;
-    for (const auto& r : log->records()) points.push_back(r.point);
+    for (const auto& r : log->records()) {
+        points.push_back(r.point);
+        points.back().throttled = wasThrottled(r);
+    }
     if (points.empty()) return fail(kpn::Error(o.resultsPath + ": no measured points"));
-    const Analysis a = analyse(std::move(points), config->box, config->flight, config->choice,
-                               config->profileNames);
+    ChoiceRule rule = config->choice;
+    rule.allowThrottled = o.allowThrottled;
+    const Analysis a = analyse(points, config->box, config->flight, rule, config->profileNames);
     std::printf("# slam-dse analyze: %s (%zu measured points from %s)\n\n",
                 platform->name.c_str(), a.points.size(), o.resultsPath.c_str());
     std::printf("%s", formatReport(a, *config).c_str());
-    int throttled = 0;
-    for (const auto& r : log->records())
-        if (r.throttled) {
-            ++throttled;
-            std::printf("warning: %s throttled while measured\n", r.point.config.key().c_str());
+    if (a.throttled > 0) {
+        std::printf("\n## Throttled while measured (%zu of %zu)\n\n", a.throttled,
+                    a.points.size());
+        for (const auto& r : log->records()) {
+            if (!wasThrottled(r)) continue;
+            const std::string why = throttleReason(r);
+            std::printf("- %s: %s\n", r.point.config.key().c_str(), why.c_str());
+            KPN_LOG_WARN("slam-dse") << r.point.config.key() << " throttled while measured ("
+                                     << why << "): "
+                                     << (o.allowThrottled ? "may be chosen (--allow-throttled)"
+                                                          : "not chosen as a profile");
         }
-    Provenance from{"measured",
-                    commandLine({"slam-dse", "analyze", "--config", o.configPath, "--results",
-                                 o.resultsPath, "--out", o.outProfiles}),
+        // What the choice would be the other way, so the effect is visible.
+        ChoiceRule other = rule;
+        other.allowThrottled = !rule.allowThrottled;
+        const Analysis b = analyse(points, config->box, config->flight, other,
+                                   config->profileNames);
+        auto keys = [](const Analysis& x) {
+            std::vector<std::string> k;
+            for (size_t i : x.chosen) k.push_back(x.points[i].config.key());
+            return k;
+        };
+        if (keys(a) == keys(b)) {
+            std::printf("\nThe choice is the same %s --allow-throttled.\n",
+                        o.allowThrottled ? "without" : "with");
+        } else {
+            std::printf("\n%s --allow-throttled the choice would be:", o.allowThrottled ? "Without"
+                                                                                     : "With");
+            for (size_t k = 0; k < b.chosen.size() && k < b.chosenNames.size(); ++k) {
+                const auto& p = b.points[b.chosen[k]];
+                std::printf(" %s %s%s", b.chosenNames[k].c_str(), p.config.key().c_str(),
+                            p.throttled ? " (throttled)" : "");
+            }
+            std::printf("\n");
+        }
+    }
+    std::vector<std::string> args = {"slam-dse", "analyze", "--config", o.configPath,
+                                     "--results", o.resultsPath};
+    if (o.allowThrottled) args.push_back("--allow-throttled");
+    args.insert(args.end(), {"--out", o.outProfiles});
+    std::string throttledNote = std::to_string(a.throttled) + " of them throttled";
+    if (a.throttled > 0)
+        throttledNote += o.allowThrottled ? ", allowed in the choice by --allow-throttled"
+                                          : " and left out of the choice";
+    Provenance from{"measured", commandLine(args),
                     "expected_fps and expected_power_w were measured on the board by\n"
                     "`slam-dse measure` (" + std::to_string(log->records().size()) +
-                        " configurations in " + o.resultsPath + ", " + std::to_string(throttled) +
-                        " of them throttled).\n"};
+                        " configurations in " + o.resultsPath + ", " + throttledNote + ").\n"};
     auto s = writeOutputs(a, *config, *platform, from, o.outProfiles, o.plotPath, o.csvPath);
     if (!s) return fail(s.error());
     return 0;

@@ -42,6 +42,18 @@ std::string formatReport(const Analysis& a, const DseConfig& config) {
                   "%.1f-%.1f W)\n\n", a.front.size(), a.frontInBox.size(), config.box.minFps,
                   config.box.maxFps, config.box.minPowerW, config.box.maxPowerW);
     s += buf;
+    if (a.throttled > 0) {
+        std::snprintf(buf, sizeof(buf),
+                      a.throttledAllowed
+                          ? "%zu of the points were measured throttled (the board did not hold "
+                            "their frequencies); --allow-throttled lets them into the front and "
+                            "the choice.\n\n"
+                          : "%zu of the points were measured throttled (the board did not hold "
+                            "their frequencies): they are left out of the front and the choice "
+                            "(--allow-throttled keeps them).\n\n",
+                      a.throttled);
+        s += buf;
+    }
     s += formatFront(a, config.box);
     std::snprintf(buf, sizeof(buf),
                   "\n## Chosen profiles (fastest in the box, then steps of >= %.0f s more flight)"
@@ -59,7 +71,7 @@ std::string formatCsv(const Analysis& a, const DseConfig& config) {
             s += cluster;
             s += "_mhz";
         }
-    s += ",fps,power_w,flight_s,pareto,in_box,profile\n";
+    s += ",fps,power_w,flight_s,pareto,in_box,profile,throttled\n";
     for (size_t i = 0; i < a.points.size(); ++i) {
         const auto& p = a.points[i];
         s += p.config.mapping;
@@ -73,9 +85,9 @@ std::string formatCsv(const Analysis& a, const DseConfig& config) {
         for (size_t k = 0; k < a.chosen.size(); ++k)
             if (a.chosen[k] == i && k < a.chosenNames.size()) profile = a.chosenNames[k];
         char buf[160];
-        std::snprintf(buf, sizeof(buf), ",%.4f,%.4f,%.1f,%d,%d,%s\n", p.fps, p.powerW,
+        std::snprintf(buf, sizeof(buf), ",%.4f,%.4f,%.1f,%d,%d,%s,%d\n", p.fps, p.powerW,
                       a.flightS[i], front ? 1 : 0, config.box.contains(p) ? 1 : 0,
-                      profile.c_str());
+                      profile.c_str(), p.throttled ? 1 : 0);
         s += buf;
     }
     return s;
@@ -139,7 +151,12 @@ kpn::Status writeOutputs(const Analysis& a, const DseConfig& config,
     if (!profilesPath.empty()) {
         if (a.chosen.empty())
             return kpn::Error(profilesPath + ": no Pareto point lies inside the constraint box of " +
-                              config.file + "; no profiles to write");
+                              config.file + "; no profiles to write" +
+                              (a.throttled > 0 && !a.throttledAllowed
+                                   ? " (" + std::to_string(a.throttled) +
+                                         " throttled points left out; --allow-throttled keeps "
+                                         "them)"
+                                   : std::string()));
         if (auto s = writeProfiles(profilesPath, chosenProfiles(a, platform),
                                    profilesComment(platform, config, provenance));
             !s)

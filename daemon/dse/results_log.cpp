@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +50,34 @@ MeasuredRecord fromJson(const nlohmann::json& j) {
 }
 
 }  // namespace
+
+bool wasThrottled(const MeasuredRecord& r) {
+    if (r.throttled) return true;
+    for (const auto& [cluster, khz] : r.targetKhz) {
+        auto it = r.minCurKhz.find(cluster);
+        if (it != r.minCurKhz.end() && it->second < khz) return true;
+    }
+    return false;
+}
+
+std::string throttleReason(const MeasuredRecord& r) {
+    if (!wasThrottled(r)) return "";
+    std::string s;
+    for (const auto& [cluster, khz] : r.targetKhz) {
+        auto it = r.minCurKhz.find(cluster);
+        if (it == r.minCurKhz.end() || it->second >= khz) continue;
+        if (!s.empty()) s += ", ";
+        s += cluster + " read back " + std::to_string(it->second / 1000) +
+             " MHz at the lowest, " + std::to_string(khz / 1000) + " MHz asked";
+    }
+    if (s.empty()) s = "logged as throttled (every frequency read back at its target)";
+    if (r.maxTempC > 0.0) {
+        char buf[64];
+        std::snprintf(buf, sizeof(buf), "; hottest zone %.1f C", r.maxTempC);
+        s += buf;
+    }
+    return s;
+}
 
 kpn::Result<ResultsLog> ResultsLog::open(const std::string& path) {
     ResultsLog log(path);

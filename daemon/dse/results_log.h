@@ -26,6 +26,14 @@ struct MeasuredRecord {
     bool throttled = false;
 };
 
+// Whether the board did not hold the record's configuration: logged
+// throttled, or a cluster's frequency read back below its target.
+bool wasThrottled(const MeasuredRecord& record);
+
+// Why, in words, e.g. "big read back 1800 MHz at the lowest, 2000 MHz asked;
+// hottest zone 61.5 C". Empty when not throttled.
+std::string throttleReason(const MeasuredRecord& record);
+
 class ResultsLog {
 public:
     static kpn::Result<ResultsLog> open(const std::string& path);

@@ -25,6 +25,10 @@ TEST(CliOptions, ParsesEachCommand) {
     EXPECT_DOUBLE_EQ(*m->durationS, 2.0);
     EXPECT_EQ(*m->sysfsRoot, "/tmp/sys");
     EXPECT_TRUE(m->noPin);
+    EXPECT_FALSE(m->allowThrottled);
+    auto a = parse({"analyze", "--config", "c.yaml", "--results", "r.jsonl", "--allow-throttled"});
+    ASSERT_TRUE(a.ok()) << a.error().message;
+    EXPECT_TRUE(a->allowThrottled);
 }
 
 TEST(CliOptions, RejectsWhatItCannotRun) {
@@ -37,6 +41,7 @@ TEST(CliOptions, RejectsWhatItCannotRun) {
     EXPECT_NE(bad.error().message.find("--frobnicate"), std::string::npos);
     EXPECT_FALSE(parse({"measure", "--config", "c", "--results", "r", "--duration", "-1"}).ok());
     EXPECT_FALSE(parse({"predict", "--config"}).ok());
+    EXPECT_FALSE(parse({"predict", "--config", "c", "--allow-throttled"}).ok());
 }
 
 }  // namespace

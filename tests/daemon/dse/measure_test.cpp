@@ -1,5 +1,6 @@
 // slam-dse measure end to end on a fake sysfs tree with a scripted power
-// meter, and resuming after a real SIGKILL of the slam-dse process.
+// meter, resuming after a real SIGKILL of the slam-dse process, and
+// slam-dse analyze on a hand-made log with throttled points.
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -222,6 +224,106 @@ TEST(SlamDseMeasure, ResumesAfterAKillWithoutRepeatingAPoint) {
     ASSERT_TRUE(set.ok()) << set.error().message;
     EXPECT_FALSE(set->profiles.empty());
     EXPECT_EQ(set->platform, "odroid-xu4");
+}
+
+// One line of measure's JSONL log, as measure writes it.
+std::string logLine(const std::string& mapping, int big, int little, double fps, double watts,
+                    int minBigMhz, double maxTempC, bool throttled) {
+    char buf[512];
+    std::snprintf(buf, sizeof(buf),
+                  "{\"key\":\"%s/big=%d/little=%d\",\"mapping\":\"%s\","
+                  "\"freq_mhz\":{\"big\":%d,\"little\":%d},\"fps\":%.2f,\"power_w\":%.2f,"
+                  "\"duration_s\":60.0,\"frames\":%d,\"power_samples\":120,"
+                  "\"target_khz\":{\"big\":%d000,\"little\":%d000},"
+                  "\"min_cur_khz\":{\"big\":%d000,\"little\":%d000},"
+                  "\"max_temp_c\":%.1f,\"throttled\":%s}\n",
+                  mapping.c_str(), big, little, mapping.c_str(), big, little, fps, watts,
+                  static_cast<int>(fps * 60), big, little, minBigMhz, little, maxTempC,
+                  throttled ? "true" : "false");
+    return buf;
+}
+
+// Runs `slam-dse analyze` on `results`; stdout to `report`, stderr to `log`.
+int runAnalyze(const std::string& config, const std::string& results, const std::string& out,
+               const std::string& plot, const std::string& report, const std::string& log,
+               bool allowThrottled) {
+    const std::string cmd = std::string("'") + SLAM_DSE_BIN + "' analyze --config '" + config +
+                            "' --results '" + results + "'" +
+                            (allowThrottled ? " --allow-throttled" : "") + " --out '" + out +
+                            "' --plot '" + plot + "' >'" + report + "' 2>'" + log + "'";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(SlamDseAnalyze, LeavesThrottledPointsOutOfTheFrontAndTheChoice) {
+    const FakeBoard b = test::makeFakeBoard("analyze-throttled");
+    const std::string config = test::writeDseConfig(b, kSmallSpace);
+    const std::string results = b.root + "/measured.jsonl";
+    // map3 at 2.0/1.4 GHz is the fastest point: it would be A, but the board
+    // held big at 1.8 GHz (logged throttled, 85 C). 2.0/1.2 GHz read back
+    // 1.8 GHz too, not flagged in the log (the read-back alone counts); it
+    // dominates 1.8/1.4 GHz, which must still be on the front once the
+    // throttled points are left out, and so become A.
+    std::ofstream(results) << logLine("map3", 2000, 1400, 19.00, 11.80, 1800, 85.0, true)
+                           << logLine("map3", 2000, 1200, 18.50, 10.90, 1800, 80.0, false)
+                           << logLine("map3", 1800, 1400, 18.00, 11.00, 1800, 70.0, false)
+                           << logLine("map3", 1800, 1000, 17.00, 10.00, 1800, 66.0, false)
+                           << logLine("map3", 1600, 800, 15.00, 9.00, 1600, 60.0, false)
+                           << logLine("map1", 2000, 1400, 7.00, 9.50, 2000, 60.0, false);
+    const std::string out = b.root + "/profiles.yaml", plot = b.root + "/plot.svg";
+    const std::string report = b.root + "/report.md", log = b.root + "/stderr.txt";
+
+    ASSERT_EQ(runAnalyze(config, results, out, plot, report, log, false), 0) << b.read(log);
+    auto set = slamd::loadProfiles(out);
+    ASSERT_TRUE(set.ok()) << set.error().message;
+    ASSERT_EQ(set->profiles.size(), 3u);
+    EXPECT_EQ(set->profiles[0].name, "A");
+    EXPECT_EQ(set->profiles[0].mapping, "map3");
+    EXPECT_EQ(set->profiles[0].freqKhz.at("big"), 1800000) << b.read(out);
+    EXPECT_EQ(set->profiles[0].freqKhz.at("little"), 1400000) << b.read(out);
+    EXPECT_DOUBLE_EQ(set->profiles[0].expectedFps, 18.0);
+    for (const auto& p : set->profiles) EXPECT_LE(p.freqKhz.at("big"), 1800000) << p.name;
+    const std::string text = b.read(out);
+    EXPECT_NE(text.find("2 of them throttled and left out of the choice"), std::string::npos)
+        << text;
+    EXPECT_EQ(text.find("--allow-throttled"), std::string::npos) << text;
+
+    const std::string r = b.read(report);
+    EXPECT_NE(r.find("| throttled |"), std::string::npos) << r;  // the table's column
+    // Listed under all points, marked, not on the front, not chosen.
+    const std::string all = r.substr(r.find("## All"), r.find("## Pareto") - r.find("## All"));
+    const size_t row = all.find("| map3   | 2.0 / 1.4 ");
+    ASSERT_NE(row, std::string::npos) << r;
+    const std::string line = all.substr(row, all.find('\n', row) - row);
+    EXPECT_NE(line.find("|        | yes    |         | yes       |"), std::string::npos) << line;
+    const size_t frontAt = r.find("## Pareto");
+    const std::string front = r.substr(frontAt, r.find("## Chosen") - frontAt);
+    EXPECT_EQ(front.find("| 2.0 / 1.4 "), std::string::npos) << front;
+    EXPECT_NE(front.find("| 1.8 / 1.4 "), std::string::npos) << front;
+    EXPECT_NE(r.find("## Throttled while measured (2 of 6)"), std::string::npos) << r;
+    EXPECT_NE(r.find("- map3/big=2000/little=1400: big read back 1800 MHz at the lowest, "
+                     "2000 MHz asked; hottest zone 85.0 C"),
+              std::string::npos)
+        << r;
+    EXPECT_NE(r.find("With --allow-throttled the choice would be: A map3/big=2000/little=1400 "
+                     "(throttled)"),
+              std::string::npos)
+        << r;
+    EXPECT_NE(b.read(log).find("not chosen as a profile"), std::string::npos) << b.read(log);
+    EXPECT_NE(b.read(plot).find("throttled (left out)"), std::string::npos);
+
+    // Allowed explicitly: the throttled point is A again, and the header's
+    // command says so.
+    ASSERT_EQ(runAnalyze(config, results, out, plot, report, log, true), 0) << b.read(log);
+    auto allowed = slamd::loadProfiles(out);
+    ASSERT_TRUE(allowed.ok()) << allowed.error().message;
+    EXPECT_EQ(allowed->profiles[0].freqKhz.at("big"), 2000000);
+    EXPECT_EQ(allowed->profiles[0].freqKhz.at("little"), 1400000);
+    const std::string allowedText = b.read(out);
+    EXPECT_NE(allowedText.find("--results " + results + " --allow-throttled --out " + out),
+              std::string::npos)
+        << allowedText;
+    EXPECT_NE(allowedText.find("allowed in the choice by --allow-throttled"), std::string::npos);
 }
 
 }  // namespace

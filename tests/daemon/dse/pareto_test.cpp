@@ -30,10 +30,20 @@ TEST(Pareto, KeepsOnlyNonDominatedPointsSortedByPower) {
     EXPECT_EQ(pts[front[3]].config.mapping, "e");
 }
 
-TEST(Pareto, EqualPointsDoNotDominateEachOther) {
-    const std::vector<DesignPoint> pts = {pt("a", 10, 5), pt("b", 10, 5)};
-    EXPECT_FALSE(dominates(pts[0], pts[1]));
-    EXPECT_EQ(paretoFront(pts).size(), 2u);
+TEST(Pareto, KeepsOneOfExactDuplicatesTheFirst) {
+    // Like map1 predicted at every LITTLE frequency: equal fps and power.
+    const std::vector<DesignPoint> pts = {pt("x", 4, 3), pt("a", 10, 5), pt("b", 10, 5),
+                                          pt("c", 10, 5), pt("d", 10, 5.0001)};
+    EXPECT_FALSE(dominates(pts[1], pts[2]));
+    EXPECT_FALSE(dominates(pts[2], pts[1]));
+    const auto front = paretoFront(pts);
+    ASSERT_EQ(front.size(), 2u);
+    EXPECT_EQ(pts[front[0]].config.mapping, "x");
+    EXPECT_EQ(pts[front[1]].config.mapping, "a");
+    // Over a subset without the first duplicate, the next one stands for it.
+    const auto sub = paretoFront(pts, {0, 2, 3});
+    ASSERT_EQ(sub.size(), 2u);
+    EXPECT_EQ(pts[sub[1]].config.mapping, "b");
     EXPECT_TRUE(paretoFront({}).empty());
 }
 
@@ -69,6 +79,55 @@ TEST(ProfileChoice, FastestInBoxThenStepsThatBuyFlightTime) {
     EXPECT_EQ(pts[chosen[0]].config.mapping, "A");
     EXPECT_EQ(pts[chosen[1]].config.mapping, "B");
     EXPECT_EQ(pts[chosen[2]].config.mapping, "C");
+}
+
+DesignPoint throttled(DesignPoint p) {
+    p.throttled = true;
+    return p;
+}
+
+TEST(ProfileChoice, LeavesThrottledPointsOutUnlessAllowed) {
+    const FlightBudget budget{1.8, 14.8, 71.0};
+    const std::vector<DesignPoint> pts = {
+        throttled(pt("T1", 19.0, 11.8)),  // fastest in the box, frequencies not held
+        throttled(pt("T2", 18.5, 10.9)),  // dominates A
+        pt("A", 18.0, 11.0), pt("B", 17.0, 10.0), pt("C", 15.0, 9.2)};
+    const ConstraintBox box{10, 20, 9, 12};
+    const auto chosen = chooseProfiles(pts, box, budget, {3, 1.0});
+    ASSERT_EQ(chosen.size(), 3u);
+    EXPECT_EQ(pts[chosen[0]].config.mapping, "A");
+    EXPECT_EQ(pts[chosen[1]].config.mapping, "B");
+    EXPECT_EQ(pts[chosen[2]].config.mapping, "C");
+    EXPECT_EQ(eligiblePoints(pts, {3, 1.0}), (std::vector<size_t>{2, 3, 4}));
+
+    ChoiceRule allow{3, 1.0};
+    allow.allowThrottled = true;
+    const auto withThrottled = chooseProfiles(pts, box, budget, allow);
+    ASSERT_EQ(withThrottled.size(), 3u);
+    EXPECT_EQ(pts[withThrottled[0]].config.mapping, "T1");
+    EXPECT_EQ(pts[withThrottled[1]].config.mapping, "T2");  // A is dominated by T2
+    EXPECT_EQ(pts[withThrottled[2]].config.mapping, "B");
+
+    // Nothing but throttled points in the box: no profiles.
+    EXPECT_TRUE(chooseProfiles({pts[0], pts[1]}, box, budget, {3, 1.0}).empty());
+}
+
+TEST(Analysis, ListsThrottledPointsOffTheFrontAndMarksThem) {
+    const std::vector<DesignPoint> pts = {throttled(pt("T", 19.0, 11.8)), pt("A", 18.0, 11.0),
+                                          pt("C", 15.6, 9.57)};
+    const Analysis a = analyse(pts, {10, 20, 9, 12}, {1.8, 14.8, 71.0}, {3, 5.0}, {"A", "B", "C"});
+    EXPECT_EQ(a.throttled, 1u);
+    EXPECT_FALSE(a.throttledAllowed);
+    EXPECT_EQ(a.front, (std::vector<size_t>{2, 1}));
+    EXPECT_EQ(a.chosen, (std::vector<size_t>{1, 2}));
+    const std::string table = formatAllPoints(a, {10, 20, 9, 12});
+    EXPECT_NE(table.find("| profile | throttled |\n"), std::string::npos) << table;
+    EXPECT_NE(table.find("| T      | 1.0 "), std::string::npos) << table;
+    EXPECT_NE(table.find("| yes    |         | yes       |\n"), std::string::npos) << table;
+    // Without throttled points the table keeps its usual columns.
+    const Analysis plain = analyse({pts[1], pts[2]}, {10, 20, 9, 12}, {1.8, 14.8, 71.0},
+                                   {3, 5.0}, {"A", "B", "C"});
+    EXPECT_EQ(formatAllPoints(plain, {10, 20, 9, 12}).find("throttled"), std::string::npos);
 }
 
 TEST(ProfileChoice, EmptyWhenNothingIsInTheBox) {

@@ -24,6 +24,12 @@ Analysis sample() {
     return analyse(pts, {10, 20, 9, 12}, {1.8, 14.8, 71}, {3, 5.0}, {"A", "B", "C"});
 }
 
+std::string svgOfSample() {
+    SvgWriter svg(kPlotWidth, kPlotHeight);
+    plotFpsPower(sample(), {10, 20, 9, 12}, "test", svg);
+    return svg.str();
+}
+
 TEST(SvgWriter, EscapesTextAndWrapsTheDocument) {
     SvgWriter svg(100, 50);
     svg.text(1, 2, "a<b & \"c\"");
@@ -46,6 +52,21 @@ TEST(FpsPowerPlot, DrawsEveryPointTheFrontTheBoxAndTheChoice) {
     EXPECT_NE(s.find(">B</text>"), std::string::npos);
     EXPECT_NE(s.find("Average power (W)"), std::string::npos);
     EXPECT_NE(s.find("fill=\"#9fd89f\""), std::string::npos);  // the constraint box
+}
+
+TEST(FpsPowerPlot, DrawsThrottledPointsAsCrossesWithALegendEntry) {
+    std::vector<DesignPoint> pts = {{{"map1", {{"big", 800}}}, 7.0, 6.0},
+                                    {{"map3", {{"big", 2000}}}, 19.0, 11.8},
+                                    {{"map3", {{"big", 1600}}}, 15.6, 9.57}};
+    pts[1].throttled = true;
+    const Analysis a = analyse(pts, {10, 20, 9, 12}, {1.8, 14.8, 71}, {3, 5.0}, {"A", "B", "C"});
+    SvgWriter svg(kPlotWidth, kPlotHeight);
+    plotFpsPower(a, {10, 20, 9, 12}, "test", svg);
+    const std::string s = svg.str();
+    // 2 plain points + 1 chosen ring (C; the throttled point is not chosen) + legend.
+    EXPECT_EQ(count(s, "<circle"), 2u + 1u + 3u) << s;
+    EXPECT_NE(s.find(">throttled (left out)</text>"), std::string::npos);
+    EXPECT_EQ(svgOfSample().find("throttled"), std::string::npos);
 }
 
 TEST(FpsPowerPlot, SavesSvgAndPng) {
