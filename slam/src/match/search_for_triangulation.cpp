@@ -36,9 +36,10 @@ bool epipole(const Eigen::Matrix3d& F12, Eigen::Vector2d& e2) {
 // this visits about a third of the features, without allocating or sorting.
 class EpipolarIndex {
 public:
+    // w: the widest band that queries will use.
     EpipolarIndex(const std::vector<cv::KeyPoint>& kps, const std::vector<char>& skip,
-                  const Eigen::Vector2d& e2)
-        : e2_(e2) {
+                  const Eigen::Vector2d& e2, double w)
+        : e2_(e2), w_(w) {
         std::vector<std::pair<int, Entry>> all;
         all.reserve(kps.size());
         for (size_t i = 0; i < kps.size(); ++i) {
@@ -55,29 +56,32 @@ public:
         });
         entries_.reserve(all.size());
         for (const auto& [ring, entry] : all) {
-            if (rings_.empty() || rings_.back().ring != ring)
-                rings_.push_back({ring, innerRadius(ring), entries_.size(), entries_.size()});
+            if (rings_.empty() || rings_.back().ring != ring) {
+                const double radius = innerRadius(ring);
+                rings_.push_back({ring, radius, halfAngle(w_ * (1.0 + kWidthSlack), radius),
+                                  entries_.size(), entries_.size()});
+            }
             entries_.push_back(entry);
             rings_.back().end = entries_.size();
         }
     }
 
     // Calls visit(index) for every indexed feature that may lie closer than
-    // w to the line a x + b y + c = 0, (a, b) != 0.
+    // the constructor's w to the line a x + b y + c = 0, (a, b) != 0.
     template <typename Visit>
-    void near(const Eigen::Vector3d& line, double w, Visit&& visit) const {
+    void near(const Eigen::Vector3d& line, Visit&& visit) const {
         const double norm = line.head<2>().norm();
-        // The line passes through e2 up to rounding; widen by what it misses.
+        // The line passes through e2 up to rounding; widen by what it misses
+        // (the rings' angles allow for a little of it).
         const double offset = std::fabs(line.x() * e2_.x() + line.y() * e2_.y() + line.z()) / norm;
-        const double width = w + offset;
+        const bool exact = offset <= w_ * kWidthSlack;
         const double phi = orientation(-line.x(), line.y());  // direction (b, -a)
         for (const Ring& ring : rings_) {
-            const double s = ring.radius > 0.0 ? width / ring.radius : 2.0;
-            if (s >= 1.0) {
+            const double alpha = exact ? ring.alpha : halfAngle(w_ + offset, ring.radius);
+            if (alpha >= M_PI_2) {
                 for (size_t k = ring.begin; k < ring.end; ++k) visit(entries_[k].index);
                 continue;
             }
-            const double alpha = std::asin(s) + kAngleSlack;
             const double lo = phi - alpha, hi = phi + alpha;
             if (lo < 0.0) {
                 visitRange(ring, 0.0, hi, visit);
@@ -99,10 +103,18 @@ private:
     struct Ring {
         int ring;
         double radius;  // inner radius; 0 for the disc around the epipole
+        double alpha;   // half-angle of the window for the width w (pi/2: all)
         size_t begin, end;
     };
     static constexpr double kInnerRadius = 8.0;  // pixels
     static constexpr double kAngleSlack = 1e-9;  // radians, covers atan2/asin rounding
+    static constexpr double kWidthSlack = 1e-6;  // relative, for the line's miss of e2
+
+    // Half-angle of the orientations within width of a line at radii >= radius.
+    static double halfAngle(double width, double radius) {
+        if (!(radius > width)) return M_PI_2;
+        return std::asin(width / radius) + kAngleSlack;
+    }
 
     static double innerRadius(int ring) {
         // Shrunk a little so that log2's rounding at a ring's edge stays covered.
@@ -125,6 +137,7 @@ private:
     }
 
     Eigen::Vector2d e2_;
+    double w_;
     std::vector<Ring> rings_;
     std::vector<Entry> entries_;
 };
@@ -165,16 +178,20 @@ int searchForTriangulation(
     // the same tests, and the best is the smallest distance with the lowest
     // index, the second the next distance: the result does not depend on
     // the order in which candidates are visited.
-    std::optional<EpipolarIndex> index;
-    if (candidates == nullptr && hasEpipole) index.emplace(kps2, taken, e2);
     const double bandD = std::sqrt(kChi2OneDof * static_cast<double>(maxSigma2)) * (1.0 + 1e-9);
+    std::optional<EpipolarIndex> index;
+    if (candidates == nullptr && hasEpipole) index.emplace(kps2, taken, e2, bandD);
     std::vector<size_t> pool;
+    std::vector<double> lineLimit(levelSigma2.size());
     for (size_t i1 = 0; i1 < kps1.size(); ++i1) {
         if (!skip1.empty() && skip1[i1]) continue;
         const Eigen::Vector3d x1(kps1[i1].pt.x, kps1[i1].pt.y, 1.0);
         const Eigen::Vector3d line = F12.transpose() * x1;  // a x2 + b y2 + c = 0
         const double den = line.head<2>().squaredNorm();
         if (!(den > 0.0)) continue;
+        // Squared point-to-line distance < chi2 sigma^2 of the level, times den.
+        for (size_t l = 0; l < lineLimit.size(); ++l)
+            lineLimit[l] = kChi2OneDof * static_cast<double>(levelSigma2[l]) * den;
 
         const uint8_t* d1 = desc1.ptr<uint8_t>(static_cast<int>(i1));
         int bestDist = INT_MAX, secondDist = INT_MAX, bestIdx = -1;
@@ -183,8 +200,8 @@ int searchForTriangulation(
             const cv::KeyPoint& kp2 = kps2[i2];
             const Eigen::Vector2d x2(kp2.pt.x, kp2.pt.y);
             const double num = line.x() * x2.x() + line.y() * x2.y() + line.z();
-            const double sigma2 = static_cast<double>(detail::levelValue(&levelSigma2, kp2.octave));
-            if (num * num / den >= kChi2OneDof * sigma2) return;
+            const size_t level = std::min(static_cast<size_t>(std::max(0, kp2.octave)), lineLimit.size() - 1);
+            if (num * num >= lineLimit[level]) return;
             const float exclusion =
                 params.epipoleExclusion2 * detail::levelValue(&scaleFactors, kp2.octave);
             if (hasEpipole && (x2 - e2).squaredNorm() < static_cast<double>(exclusion)) return;
@@ -205,7 +222,7 @@ int searchForTriangulation(
         if (candidates != nullptr) {
             for (size_t i2 : (*candidates)[i1]) consider(i2);
         } else if (index) {
-            index->near(line, bandD, consider);
+            index->near(line, consider);
         } else {
             pool = grid2.featuresNearLine(line.cast<float>(), band);
             for (size_t i2 : pool) consider(i2);
