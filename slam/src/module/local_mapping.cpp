@@ -37,6 +37,7 @@ std::optional<BaJob> LocalMapping::process(const KeyFramePtr& kf, uint64_t apply
 BaSolution solveBaJob(const BaJob& job) {
     BaSolution sol;
     sol.keyFrameId = job.keyFrameId;
+    sol.global = job.global;
     sol.poses = job.poses;
     sol.points = job.points;
     const BAResult r = bundleAdjust(sol.poses, sol.points, job.observations, job.K, job.options);

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <string>
 
 #include "slam/pipeline/slam_system.h"
 
@@ -17,17 +18,19 @@ public:
     void put(BaSolution solution) {
         {
             std::lock_guard lock(mutex_);
-            solutions_[solution.keyFrameId] = std::move(solution);
+            solutions_[baJobKey(solution.keyFrameId, solution.global)] = std::move(solution);
         }
         cv_.notify_all();
     }
 
     kpn::Result<BaSolution> await(const BaJob& job) override {
         std::unique_lock lock(mutex_);
-        cv_.wait(lock, [&] { return closed_ || solutions_.count(job.keyFrameId); });
-        auto it = solutions_.find(job.keyFrameId);
+        const uint64_t key = baJobKey(job.keyFrameId, job.global);
+        cv_.wait(lock, [&] { return closed_ || solutions_.count(key); });
+        auto it = solutions_.find(key);
         if (it == solutions_.end())
-            return kpn::Error("local mapping stopped before the adjustment of keyframe " +
+            return kpn::Error(std::string("local mapping stopped before the ") +
+                              (job.global ? "global" : "local") + " adjustment of keyframe " +
                               std::to_string(job.keyFrameId) + " was solved");
         BaSolution s = std::move(it->second);
         solutions_.erase(it);

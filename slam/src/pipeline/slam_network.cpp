@@ -2,6 +2,8 @@
 
 #include <optional>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 #include "ba_mailbox.h"
 #include "kpn/port.h"
@@ -86,7 +88,9 @@ public:
             ~CloseOnExit() { m.close(); }
         } guard{mailbox_};
         while (auto t = in.read()) {
-            for (const auto& job : (*t)->baJobs) mailbox_.put(solveBaJob(*job));
+            // Global adjustments are LoopClosing's.
+            for (const auto& job : (*t)->baJobs)
+                if (!job->global) mailbox_.put(solveBaJob(*job));
             if (!out.write(std::move(*t))) return;
         }
     }
@@ -95,18 +99,46 @@ private:
     BaMailbox& mailbox_;
 };
 
+// Delivers each frame's outcome, and solves the global bundle adjustments
+// that follow loop closures. A global adjustment takes many frames' time, so
+// it runs on a worker thread started here (on this process's core, whose
+// affinity it inherits, as ORB-SLAM2 starts a thread from LoopClosing):
+// reading outcomes never waits for it, so LocalMapping is never blocked on
+// a full channel while tracking goes on to the frame where the result is due.
 class LoopClosingProcess final : public kpn::Process {
 public:
-    explicit LoopClosingProcess(const SlamNetwork::FrameCallback& onFrame) : onFrame_(onFrame) {}
+    LoopClosingProcess(const SlamNetwork::FrameCallback& onFrame, BaMailbox& mailbox)
+        : onFrame_(onFrame), mailbox_(mailbox) {}
     kpn::InPort<TrackedToken> in{*this, "in"};
 
     void run() override {
-        while (auto t = in.read())
+        struct JoinOnExit {
+            std::vector<std::thread>& workers;
+            BaMailbox& m;
+            ~JoinOnExit() {
+                for (auto& w : workers) w.join();
+                // A worker that died leaves its waiter to the close.
+                m.close();
+            }
+        } guard{workers_, mailbox_};
+        while (auto t = in.read()) {
+            for (const auto& job : (*t)->baJobs)
+                if (job->global)
+                    workers_.emplace_back([this, job] {
+                        try {
+                            mailbox_.put(solveBaJob(*job));
+                        } catch (...) {
+                            mailbox_.close();  // the waiter reports the missing solution
+                        }
+                    });
             if (onFrame_) onFrame_(**t);
+        }
     }
 
 private:
     const SlamNetwork::FrameCallback& onFrame_;
+    BaMailbox& mailbox_;
+    std::vector<std::thread> workers_;
 };
 
 }  // namespace
@@ -161,7 +193,7 @@ kpn::Status SlamNetwork::run(FrameSource& source, FrameCallback onFrame) {
         return std::unique_ptr<kpn::Process>(std::make_unique<LocalMappingReplica>(sh.mailbox));
     });
     (void)registry.add("loop_closing", [&](const kpn::ProcessSpec&, int) -> Made {
-        return std::unique_ptr<kpn::Process>(std::make_unique<LoopClosingProcess>(sh.onFrame));
+        return std::unique_ptr<kpn::Process>(std::make_unique<LoopClosingProcess>(sh.onFrame, sh.mailbox));
     });
 
     kpn::Graph graph;

@@ -1,5 +1,6 @@
 #include "slam/pipeline/slam_system.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include <opencv2/core/utility.hpp>
@@ -58,13 +59,32 @@ FrameFeatures SlamSystem::extract(const cv::Mat& gray, const OrbExtractor& extra
     return f;
 }
 
-kpn::Status SlamSystem::applyDue(uint64_t frameId, BaResultSource& results) {
+void SlamSystem::addPending(std::shared_ptr<const BaJob> job) {
+    // Global adjustments are due later than the local ones created after
+    // them; those must not wait behind it.
+    auto at = std::upper_bound(pending_.begin(), pending_.end(), job->applyAtFrame,
+                               [](uint64_t due, const Pending& p) { return due < p.job->applyAtFrame; });
+    pending_.insert(at, {std::move(job), true});
+}
+
+kpn::Status SlamSystem::applyDue(uint64_t frameId, BaResultSource& results, std::optional<GlobalBaMerge>* global) {
     while (!pending_.empty() && pending_.front().job->applyAtFrame <= frameId) {
         auto [job, apply] = pending_.front();
         auto sol = results.await(*job);
         if (!sol) return sol.error();
-        if (apply) mapping_.apply(*job, *sol);
         pending_.pop_front();
+        if (!apply) continue;
+        if (!job->global) {
+            mapping_.apply(*job, *sol);
+            continue;
+        }
+        const GlobalBaMerge merge = applyGlobalBa(map_, levels_, *job, *sol);
+        ++globalAdjustments_;
+        // Local adjustments still pending were copied from the map before
+        // this merge: applying them would undo part of it.
+        for (auto& p : pending_) p.apply = false;
+        tracking_.onMapCorrected();
+        if (global) *global = merge;
     }
     return {};
 }
@@ -72,7 +92,8 @@ kpn::Status SlamSystem::applyDue(uint64_t frameId, BaResultSource& results) {
 kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double timestamp, FrameFeatures features,
                                                    BaResultSource& results) {
     std::lock_guard lock(stateMutex_);
-    if (auto s = applyDue(frameId, results); !s) return s.error();
+    std::optional<GlobalBaMerge> merged;
+    if (auto s = applyDue(frameId, results, &merged); !s) return s.error();
     if (tracking_.state() == TrackingState::NotInitialized && config_.initFeatureFactor > 1 && !features.image.empty())
         features = extract(features.image, initExtractor_);
     auto frame = std::make_unique<Frame>(frameId, timestamp, camera_, levels_, std::move(features));
@@ -84,6 +105,7 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
     stages_.keyFrames += r.newKeyFrames.size();
     FrameOutcome out;
     out.frameId = frameId;
+    out.globalBa = merged;
     out.state = r.state;
     out.Tcw = r.Tcw;
     out.inliers = r.inliers;
@@ -101,7 +123,7 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
         stages_.mapping += since(tm);
         if (job) {
             auto shared = std::make_shared<const BaJob>(std::move(*job));
-            pending_.push_back({shared, true});
+            addPending(shared);
             out.baJobs.push_back(shared);
         }
         if (!places_ || kf->isBad()) continue;
@@ -110,6 +132,15 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
             for (auto& p : pending_) p.apply = false;
             out.loops.push_back(loop_->correct(*loop));
             tracking_.onMapCorrected();
+            if (config_.globalBa.enabled) {
+                const uint64_t due = frameId + static_cast<uint64_t>(std::max(1, config_.globalBaLagFrames));
+                BaJob global = makeGlobalBaJob(map_, levels_, kf->id(), due, config_.globalBa);
+                if (!global.poses.empty()) {
+                    auto shared = std::make_shared<const BaJob>(std::move(global));
+                    addPending(shared);
+                    out.baJobs.push_back(shared);
+                }
+            }
         }
         stages_.loopClosing += since(tl);
     }

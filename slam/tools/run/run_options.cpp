@@ -22,6 +22,8 @@ const char* runUsage() {
            "                      (default $KPNSLAM_VOCABULARY, else the shipped one)\n"
            "  --no-loop-closing   run without a vocabulary: no loops closed, relocalisation\n"
            "                      only against the most recent keyframes\n"
+           "  --no-global-ba      close loops with the pose graph only, without the global\n"
+           "                      bundle adjustment that follows it\n"
            "  --no-plot           do not draw the trajectory image\n"
            "  --quiet             no progress bar\n";
 }
@@ -83,6 +85,8 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             o.vocabulary = *v;
         } else if (a == "--no-loop-closing") {
             o.loopClosing = false;
+        } else if (a == "--no-global-ba") {
+            o.globalBa = false;
         } else if (a == "--no-plot") {
             o.plot = false;
         } else if (a == "--quiet") {

@@ -19,6 +19,7 @@ struct RunOptions {
     long maxFrames = -1;
     std::optional<int> keyframeGap;  // minimum frames between keyframes
     bool bowTriangulation = false;   // LocalMappingParams::bowTriangulation
+    bool globalBa = true;            // global bundle adjustment after loops
     unsigned long long seed = 0;
     std::optional<std::string> vocabulary;  // default: slam::defaultVocabularyPath()
     bool loopClosing = true;                // false: no vocabulary, no loops

@@ -73,6 +73,7 @@ int run(const slam::run::RunOptions& opt) {
     config.tracking.seed = opt.seed;
     if (opt.keyframeGap) config.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
     config.mapping.bowTriangulation = opt.bowTriangulation;
+    config.globalBa.enabled = opt.globalBa;
     auto camera = slam::PinholeCamera::create(intrinsics);
     if (!camera) {
         std::fprintf(stderr, "slam-run: %s: %s\n", opt.settings.value_or(sequence.name()).c_str(),
@@ -157,8 +158,9 @@ int run(const slam::run::RunOptions& opt) {
     std::printf("frames        %zu in trajectory (%.1f%%), %zu tracked, %zu map resets, %d unreadable\n",
                 traj.size(), total ? 100.0 * static_cast<double>(traj.size()) / static_cast<double>(total) : 0.0,
                 tracked, resets, failures);
-    std::printf("map           %zu keyframes, %zu points, %d loops closed%s\n", system.map().numKeyFrames(),
-                system.map().numMapPoints(), system.loopsClosed(), system.hasVocabulary() ? "" : " (loop closing off)");
+    std::printf("map           %zu keyframes, %zu points, %d loops closed, %d global adjustments%s\n",
+                system.map().numKeyFrames(), system.map().numMapPoints(), system.loopsClosed(),
+                system.globalAdjustments(), system.hasVocabulary() ? "" : " (loop closing off)");
     std::printf("time          %.2f s wall, %.1f fps, per-frame median %.1f ms\n", wall,
                 wall > 0 ? static_cast<double>(total) / wall : 0.0, median);
     std::printf("peak RSS      %.0f MB\n", peakRssMb());

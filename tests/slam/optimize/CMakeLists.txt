@@ -1,6 +1,6 @@
 kpnslam_add_test(test_slam_optimize
     SOURCES lie_manifolds_test.cpp pose_optimizer_test.cpp bundle_adjuster_test.cpp pose_graph_test.cpp
-            sim3_optimizer_test.cpp
+            sim3_optimizer_test.cpp global_bundle_adjustment_test.cpp
     LIBS slam::slam Ceres::ceres
     LABELS unit)
 # Jacobian checks reach the private cost functions; scenes come from the

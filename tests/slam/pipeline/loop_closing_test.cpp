@@ -1,8 +1,10 @@
 // Place recognition end to end on the synthetic scenes (exact ground truth):
-// measured on room_loop: a loop closed at frame 439 (keyframe 401 with 0),
-// ATE 0.0062 m with loop closing against 0.0176 m without;
 // a loop flown around the room is detected and closed, blanked frames are
 // recovered by relocalisation, and a saved map is tracked in again.
+// Measured on room_loop: the loop closes at frame 440 (keyframe 206 with 0)
+// and its global adjustment is merged at frame 460; ATE 0.0063 m, against
+// 0.0081 m with the pose graph alone (slam-run --no-global-ba) and 0.0222 m
+// without loop closing.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -47,12 +49,21 @@ TEST(LoopClosingEndToEnd, RoomLoopIsClosedAndTheDriftRemoved) {
     SlamSystem sys(*c.cam, c.config, test::shippedVocabulary());
     Trajectory beforeLoop;
     std::vector<LoopReport> loops;
+    int globalMerges = 0;
     for (size_t i = 0; i < (*seq)->size(); ++i) {
         auto img = (*seq)->image(i);
         ASSERT_TRUE(img.ok());
         // What the trajectory was just before the first correction.
         if (loops.empty()) beforeLoop = sys.trajectory();
         auto out = sys.processFrame(i, (*seq)->timestamp(i), sys.features(*img));
+        if (out.globalBa) {
+            ++globalMerges;
+            std::printf("frame %zu: global adjustment merged: %d keyframes and %d points adjusted, %d keyframes and "
+                        "%d points created meanwhile moved with it\n",
+                        i, out.globalBa->adjustedKeyFrames, out.globalBa->adjustedPoints,
+                        out.globalBa->propagatedKeyFrames, out.globalBa->propagatedPoints);
+            EXPECT_GT(out.globalBa->adjustedKeyFrames, 50);
+        }
         for (const auto& l : out.loops) {
             std::printf("frame %zu: loop keyframe %llu -> %llu, %d matches, scale %.3f, %d keyframes moved, "
                         "graph %d keyframes / %d edges\n",
@@ -64,6 +75,8 @@ TEST(LoopClosingEndToEnd, RoomLoopIsClosedAndTheDriftRemoved) {
     }
     ASSERT_TRUE(sys.finish().ok());
     ASSERT_FALSE(loops.empty()) << "no loop closed on room_loop";
+    EXPECT_EQ(globalMerges, static_cast<int>(loops.size())) << "each loop is followed by a global adjustment";
+    EXPECT_EQ(sys.globalAdjustments(), globalMerges);
     EXPECT_GT(loops.front().currentKeyFrame, loops.front().loopKeyFrame + 100) << "a loop must join distant keyframes";
     const Trajectory after = sys.trajectory();
     const double ateBefore = ateOf(beforeLoop, **seq);
@@ -85,20 +98,26 @@ TEST(LoopClosingEndToEnd, RoomLoopIsClosedAndTheDriftRemoved) {
     std::printf("room_loop whole run: ATE %.4f m with loop closing, %.4f m without (%zu poses)\n", ateWhole,
                 ateWithout, noLoop.trajectory().size());
     EXPECT_LT(ateWhole, 0.6 * ateWithout);
-    EXPECT_LT(ateWhole, 0.012);
+    EXPECT_LT(ateWhole, 0.010);
     EXPECT_GE(static_cast<double>(after.size()), 0.95 * static_cast<double>((*seq)->size()));
 
     // The same run as the paper's map3 network (replicated tracking and
-    // mapping, adjustments solved on other threads, the ones the loop made
-    // stale dropped): bit for bit the sequential result.
+    // mapping, local adjustments solved by LM replicas, the global one by
+    // LC's worker, the ones the loop made stale dropped), with every channel
+    // at capacity 1 to make hand-offs as tight as they get: bit for bit the
+    // sequential result. (The shipped capacities are covered without loops
+    // by network_test.cpp and by slam-bench.)
     auto topo = loadSlamTopology(std::string(KPNSLAM_SOURCE_DIR) + "/config/kpn/map3.yaml");
     ASSERT_TRUE(topo.ok()) << topo.error().message;
     topo->policy = kpn::CorePolicy::Fold;
+    for (auto& ch : topo->channels) ch.options.capacity = 1;
+    for (auto& p : topo->processes) p.fan.capacity = 1;
     SlamSystem netSys(*c.cam, c.config, test::shippedVocabulary());
     SlamNetwork net(netSys, *topo);
     auto src = makeSequenceSource(**seq, false);
     ASSERT_TRUE(net.run(*src).ok());
     EXPECT_EQ(netSys.loopsClosed(), static_cast<int>(loops.size()));
+    EXPECT_EQ(netSys.globalAdjustments(), globalMerges);
     const Trajectory netTraj = netSys.trajectory();
     ASSERT_EQ(netTraj.size(), after.size());
     for (size_t i = 0; i < after.size(); ++i) {
@@ -139,6 +158,30 @@ TEST(LoopClosingEndToEnd, BlankedFramesAreRecoveredByRelocalisation) {
     std::printf("blank 110-121: relocalised at frame %zu, ATE %.4f m over %zu poses\n", relocalisedAt, ate,
                 sys.trajectory().size());
     EXPECT_LT(ate, 0.015);
+
+    // Losing and relocalising inside a network of two tracking replicas and
+    // one mapping process, capacity 1 everywhere: the sequential result, bit
+    // for bit.
+    auto topo = kpn::parseTopology("policy: fold\n"
+                                   "defaults: {capacity: 1, wait: blocking}\n"
+                                   "processes:\n"
+                                   "  - {name: LI, type: load_images, cores: [4]}\n"
+                                   "  - {name: T, type: tracking, replicas: 2}\n"
+                                   "  - {name: LM, type: local_mapping, replicas: 1}\n"
+                                   "  - {name: LC, type: loop_closing, cores: [7]}\n"
+                                   "channels:\n"
+                                   "  - {from: LI.out, to: T.in}\n"
+                                   "  - {from: T.out, to: LM.in}\n"
+                                   "  - {from: LM.out, to: LC.in}\n",
+                                   "t2-lm1-capacity1");
+    ASSERT_TRUE(topo.ok()) << topo.error().message;
+    SlamSystem netSys(*c.cam, c.config, test::shippedVocabulary());
+    SlamNetwork net(netSys, *topo);
+    auto src = makeSequenceSource(**seq, false);
+    ASSERT_TRUE(net.run(*src).ok());
+    const Trajectory a = sys.trajectory(), b = netSys.trajectory();
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].Twc.matrix(), b[i].Twc.matrix()) << "pose " << i;
 }
 
 TEST(LoopClosingEndToEnd, SavedMapIsTrackedInAgainAfterARestart) {

@@ -45,6 +45,9 @@ struct LocalMappingParams {
 // the whole run independent of where and when the solve happens.
 struct BaJob {
     uint64_t keyFrameId = 0;
+    // A global adjustment after a loop (module/global_bundle_adjustment.h)
+    // rather than the local one of keyFrameId.
+    bool global = false;
     uint64_t applyAtFrame = 0;  // applied before tracking this frame
     Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
     BAOptions options;
@@ -55,8 +58,13 @@ struct BaJob {
     std::vector<uint64_t> pointIds;  // map point id per point
 };
 
+// Identifies a job among those in flight: a keyframe can have both a local
+// and a global adjustment pending.
+inline uint64_t baJobKey(uint64_t keyFrameId, bool global) { return keyFrameId * 2 + (global ? 1 : 0); }
+
 struct BaSolution {
     uint64_t keyFrameId = 0;
+    bool global = false;
     std::vector<BAPose> poses;
     std::vector<BAPoint> points;
     std::vector<char> outlierObservation;

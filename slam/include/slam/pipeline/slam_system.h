@@ -22,6 +22,7 @@
 #include "slam/feature/orb_extractor.h"
 #include "slam/feature/orb_params.h"
 #include "slam/io/trajectory.h"
+#include "slam/module/global_bundle_adjustment.h"
 #include "slam/module/local_mapping.h"
 #include "slam/module/loop_closing.h"
 #include "slam/module/place_recognition.h"
@@ -41,6 +42,11 @@ struct SlamConfig {
     LocalMappingParams mapping;
     // Used when the system has a vocabulary.
     LoopClosingParams loop;
+    // After each loop correction; applied this many frames after the loop's
+    // frame, solved meanwhile off the tracking path (the network's
+    // LoopClosing process). Part of the result's definition like baLagFrames.
+    GlobalBaParams globalBa;
+    int globalBaLagFrames = 20;
 };
 
 // Where the results of local bundle adjustments come from: solved inline by
@@ -67,8 +73,11 @@ struct FrameOutcome {
     bool mapReset = false;
     // Loops closed at this frame's keyframes.
     std::vector<LoopReport> loops;
-    // Adjustments created by this frame's keyframes, to hand to a solver.
+    // Adjustments created by this frame's keyframes, to hand to a solver
+    // (global ones after a loop among them).
     std::vector<std::shared_ptr<const BaJob>> baJobs;
+    // A global adjustment merged into the map before this frame was tracked.
+    std::optional<GlobalBaMerge> globalBa;
 };
 
 class SlamSystem {
@@ -109,6 +118,9 @@ public:
     const Map& map() const { return map_; }
     TrackingState state() const { return tracking_.state(); }
     int loopsClosed() const { return loop_ ? loop_->loopsClosed() : 0; }
+    // Global adjustments merged into the map (a later loop drops one still
+    // in flight, as ORB-SLAM2 aborts it).
+    int globalAdjustments() const { return globalAdjustments_; }
     // Seconds spent so far in each stage of the sequential part (steady
     // clock on the calling thread; on one core that is its CPU time).
     // Adjustments solved elsewhere are not in here.
@@ -141,11 +153,14 @@ private:
         // result is dropped.
         bool apply = true;
     };
-    std::deque<Pending> pending_;
+    std::deque<Pending> pending_;  // by due frame, then creation
+    int globalAdjustments_ = 0;
+    void addPending(std::shared_ptr<const BaJob> job);
     StageSeconds stages_;
     InlineBaSolver inline_;
 
-    kpn::Status applyDue(uint64_t frameId, BaResultSource& results);
+    // Applies the adjustments due by frameId; reports a merged global one.
+    kpn::Status applyDue(uint64_t frameId, BaResultSource& results, std::optional<GlobalBaMerge>* global = nullptr);
 
     // Held by the sequential part for each frame, and by readers from other
     // threads; frame order itself comes from the network's ring.

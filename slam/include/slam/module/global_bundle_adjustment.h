@@ -1,0 +1,43 @@
+#pragma once
+// Global bundle adjustment after a loop closure (ORB-SLAM2's last step of
+// loop correction): every keyframe and map point refined together, the first
+// keyframe held fixed, so that the essential graph's pose-only correction is
+// followed by a correction of the structure too.
+//
+// Like the local adjustments it is a BaJob: copied out of the map right
+// after the loop correction, solved anywhere (a LocalMapping replica in the
+// network, inline in the sequential baseline) and applied at a defined later
+// frame, so tracking goes on meanwhile and the result does not depend on
+// timing. The map has grown by then: keyframes created after the copy are
+// moved with their spanning-tree parent's correction, and points the job did
+// not hold with their reference keyframe's (ORB-SLAM2's merge rule).
+
+#include <cstdint>
+
+#include "slam/data/map.h"
+#include "slam/data/scale_levels.h"
+#include "slam/module/local_mapping.h"
+
+namespace slam {
+
+struct GlobalBaParams {
+    bool enabled = true;
+    int iterations = 10;  // ORB-SLAM2's, Huber kernel, one pass
+};
+
+// The job for the map as it is now; `keyFrameId` names the loop's current
+// keyframe. Empty (no poses) when the map has fewer than two good keyframes.
+BaJob makeGlobalBaJob(const Map& map, const ScaleLevels& levels, uint64_t keyFrameId, uint64_t applyAtFrame,
+                      const GlobalBaParams& params);
+
+struct GlobalBaMerge {
+    int adjustedKeyFrames = 0;   // given the solution's pose
+    int propagatedKeyFrames = 0; // created after the copy, moved with their parent
+    int adjustedPoints = 0;
+    int propagatedPoints = 0;    // moved with their reference keyframe
+};
+
+// Merges the solution into the map as it is at the due frame.
+GlobalBaMerge applyGlobalBa(Map& map, const ScaleLevels& levels, const BaJob& job, const BaSolution& sol);
+
+}  // namespace slam

@@ -1,0 +1,113 @@
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+#include "../data/map_fixture.h"
+#include "slam/module/global_bundle_adjustment.h"
+
+namespace slam {
+namespace {
+
+// Mean reprojection error (pixels) over every observation of the map.
+double meanReprojection(const test::MapFixture& f) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& [id, mp] : f.map.mapPoints()) {
+        if (mp->isBad()) continue;
+        for (const auto& [kid, o] : mp->observations()) {
+            const auto& kp = o.keyframe->keysUn()[static_cast<size_t>(o.index)];
+            const Eigen::Vector2d uv = f.camera.project(o.keyframe->pose() * mp->position());
+            sum += (uv - Eigen::Vector2d(kp.pt.x, kp.pt.y)).norm();
+            ++n;
+        }
+    }
+    return n ? sum / n : 0.0;
+}
+
+// The fixture's map with its keyframes (except the first) and points
+// disturbed, as drift and a pose-graph-only loop correction leave them.
+void disturb(test::MapFixture& f, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (const auto& [id, kf] : f.map.keyframes()) {
+        if (id == 0) continue;
+        const Eigen::Quaterniond dq(Eigen::AngleAxisd(0.01 * n(rng), Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized()));
+        kf->setPose(SE3(dq, Eigen::Vector3d(0.02 * n(rng), 0.02 * n(rng), 0.02 * n(rng))) * kf->pose());
+    }
+    for (const auto& [id, mp] : f.map.mapPoints())
+        mp->setPosition(mp->position() + 0.03 * Eigen::Vector3d(n(rng), n(rng), n(rng)));
+}
+
+TEST(GlobalBundleAdjustment, RefinesEveryKeyFrameAndPointWithTheOldestFixed) {
+    test::MapFixture f(6, 300, 3);
+    disturb(f, 4);
+    const double before = meanReprojection(f);
+    const SE3 first = f.map.keyframes().at(0)->pose();
+
+    const BaJob job = makeGlobalBaJob(f.map, f.levels, 5, 40, {});
+    ASSERT_EQ(job.poses.size(), 6u);
+    EXPECT_TRUE(job.global);
+    EXPECT_EQ(job.applyAtFrame, 40u);
+    EXPECT_TRUE(job.poses[0].fixed);
+    for (size_t i = 1; i < job.poses.size(); ++i) EXPECT_FALSE(job.poses[i].fixed);
+    EXPECT_EQ(job.points.size(), 300u);
+
+    const BaSolution sol = solveBaJob(job);
+    EXPECT_TRUE(sol.global);
+    const GlobalBaMerge m = applyGlobalBa(f.map, f.levels, job, sol);
+    EXPECT_EQ(m.adjustedKeyFrames, 5);
+    EXPECT_EQ(m.adjustedPoints, 300);
+    EXPECT_EQ(m.propagatedKeyFrames, 0);
+    const double after = meanReprojection(f);
+    EXPECT_GT(before, 2.0);
+    EXPECT_LT(after, 0.05) << "before " << before;
+    EXPECT_TRUE(f.map.keyframes().at(0)->pose().matrix().isApprox(first.matrix()));
+}
+
+// Keyframes and points created while the adjustment was in flight follow the
+// correction of their parent / reference keyframe rigidly.
+TEST(GlobalBundleAdjustment, MergePropagatesToWhatWasCreatedMeanwhile) {
+    test::MapFixture f(6, 300, 5);
+    disturb(f, 6);
+    const BaJob job = makeGlobalBaJob(f.map, f.levels, 5, 40, {});
+    const BaSolution sol = solveBaJob(job);
+
+    // A keyframe made after the copy, child of keyframe 5, with a point of
+    // its own that the job does not hold.
+    const KeyFramePtr parent = f.map.keyframes().at(5);
+    KeyFrameData d;
+    d.id = f.map.nextKeyFrameId();
+    d.frameId = 99;
+    d.Tcw = SE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.1, 0, 0)) *
+            parent->pose();
+    d.keysUn.assign(1, cv::KeyPoint(320.f, 240.f, 31.f));
+    d.descriptors = cv::Mat::zeros(1, 32, CV_8U);
+    auto child = std::make_shared<KeyFrame>(d, f.camera, f.levels);
+    f.map.addKeyFrame(child);
+    child->changeParent(parent);
+    auto point = std::make_shared<MapPoint>(f.map.nextMapPointId(), child->pose().inverse() * Eigen::Vector3d(0.1, 0.2, 5.0),
+                                            child);
+    point->addObservation(child, 0);
+    child->setMapPoint(0, point);
+    f.map.addMapPoint(point);
+    const SE3 relBefore = child->pose() * parent->pose().inverse();
+
+    const GlobalBaMerge m = applyGlobalBa(f.map, f.levels, job, sol);
+    EXPECT_EQ(m.propagatedKeyFrames, 1);
+    EXPECT_EQ(m.propagatedPoints, 1);
+    const SE3 relAfter = child->pose() * parent->pose().inverse();
+    EXPECT_TRUE(relAfter.matrix().isApprox(relBefore.matrix(), 1e-9));
+    EXPECT_FALSE(child->pose().matrix().isApprox(d.Tcw.matrix(), 1e-6)) << "the parent moved, so must the child";
+    const Eigen::Vector3d inCamera = child->pose() * point->position();
+    EXPECT_NEAR((inCamera - Eigen::Vector3d(0.1, 0.2, 5.0)).norm(), 0.0, 1e-9);
+}
+
+TEST(GlobalBundleAdjustment, NoJobForAMapOfOneKeyFrame) {
+    test::MapFixture f(1, 50, 7);
+    EXPECT_TRUE(makeGlobalBaJob(f.map, f.levels, 0, 10, {}).poses.empty());
+}
+
+}  // namespace
+}  // namespace slam
