@@ -28,7 +28,10 @@ std::optional<BaJob> LocalMapping::process(const KeyFramePtr& kf, uint64_t apply
     totals_.culledPoints += s.culledPoints;
     totals_.fusedPoints += s.fusedPoints;
     totals_.culledKeyFrames += s.culledKeyFrames;
+    ++processed_;
     if (!params_.localBundleAdjustment || map_.numKeyFrames() <= 2) return std::nullopt;
+    if (params_.baEveryKeyFrames > 1 && processed_ % static_cast<uint64_t>(params_.baEveryKeyFrames) != 0)
+        return std::nullopt;
     BaJob job = makeBaJob(kf);
     job.applyAtFrame = applyAtFrame;
     return job;

@@ -15,6 +15,8 @@ const char* runUsage() {
            "  --out DIR           output folder (default out/<sequence>)\n"
            "  --max-frames N      stop after N frames\n"
            "  --keyframe-gap N    at least N frames between keyframes (default 2)\n"
+           "  --ba-every N        local bundle adjustment for every N-th keyframe only\n"
+           "                      (default 1): about a third less CPU at N=2, less accurate\n"
            "  --bow-triangulation triangulation candidates from vocabulary nodes: about 3x\n"
            "                      faster mapping, less accurate with the shipped vocabulary\n"
            "  --seed N            RANSAC seed (default 0)\n"
@@ -87,6 +89,11 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             o.loopClosing = false;
         } else if (a == "--no-global-ba") {
             o.globalBa = false;
+        } else if (a == "--ba-every") {
+            auto n = number("--ba-every");
+            if (!n) return n.error();
+            if (*n < 1) return kpn::Error("--ba-every needs a count of at least 1");
+            o.baEveryKeyFrames = static_cast<int>(*n);
         } else if (a == "--no-plot") {
             o.plot = false;
         } else if (a == "--quiet") {

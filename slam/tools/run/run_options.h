@@ -20,6 +20,7 @@ struct RunOptions {
     std::optional<int> keyframeGap;  // minimum frames between keyframes
     bool bowTriangulation = false;   // LocalMappingParams::bowTriangulation
     bool globalBa = true;            // global bundle adjustment after loops
+    int baEveryKeyFrames = 1;        // LocalMappingParams::baEveryKeyFrames
     unsigned long long seed = 0;
     std::optional<std::string> vocabulary;  // default: slam::defaultVocabularyPath()
     bool loopClosing = true;                // false: no vocabulary, no loops

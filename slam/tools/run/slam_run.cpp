@@ -74,6 +74,7 @@ int run(const slam::run::RunOptions& opt) {
     if (opt.keyframeGap) config.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
     config.mapping.bowTriangulation = opt.bowTriangulation;
     config.globalBa.enabled = opt.globalBa;
+    config.mapping.baEveryKeyFrames = opt.baEveryKeyFrames;
     auto camera = slam::PinholeCamera::create(intrinsics);
     if (!camera) {
         std::fprintf(stderr, "slam-run: %s: %s\n", opt.settings.value_or(sequence.name()).c_str(),

@@ -26,6 +26,13 @@ struct LocalMappingParams {
     int fuseSecondNeighbours = 5;
     int baIterations = 5;
     int baRefineIterations = 10;
+    // A local bundle adjustment for every n-th keyframe only (1: every one,
+    // as ORB-SLAM2 when mapping keeps up). Adjustment is most of the CPU;
+    // measured with n = 2 (slam-run --ba-every 2): KITTI-200 26.7 -> 16.9 s
+    // CPU, ATE 0.893 -> 0.939 m; MH05 64.0 -> 40.9 s, ATE 0.0312 -> 0.0362 m.
+    // A deterministic stand-in for ORB-SLAM2 aborting adjustments when
+    // keyframes come faster than mapping, for boards that cannot keep up.
+    int baEveryKeyFrames = 1;
     double redundantFraction = 0.9;     // keyframe culling
     bool localBundleAdjustment = true;
     bool cullKeyFrames = true;
@@ -112,6 +119,7 @@ private:
     const PlaceRecognition* places_ = nullptr;
     std::list<MapPointPtr> recentPoints_;
     LocalMappingStats totals_;
+    uint64_t processed_ = 0;
 };
 
 }  // namespace slam
