@@ -1,7 +1,13 @@
 #include "slam/module/tracking.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
 #include <map>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "kpn/log.h"
 #include "map_matching.h"
@@ -28,6 +34,39 @@ namespace {
 constexpr const char* kLog = "tracking";
 
 uint64_t mixSeed(uint64_t seed, uint64_t id) { return seed ^ (0x9E3779B97F4A7C15ull * (id + 1)); }
+
+// Standard deviation (map units, 1-pixel keypoint noise at level 0) of the
+// camera centre along its worst-determined direction, from the Gauss-Newton
+// information of the frame's inlier projections: the rotation is estimated
+// jointly, so a translation the rotation can mimic (all points far, or in
+// one corner of the image) shows as a large deviation however many inliers
+// there are. Infinite when the information is singular.
+double centreDeviation(const Frame& f, const ScaleLevels& levels, double fx, double fy) {
+    const Eigen::Matrix3d R = f.pose().rotationMatrix();
+    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+    for (size_t i = 0; i < f.mapPoints.size(); ++i) {
+        const auto& mp = f.mapPoints[i];
+        if (!mp || f.outlier[i]) continue;
+        const Eigen::Vector3d Xc = f.pose() * mp->position();
+        if (Xc.z() <= 0) continue;
+        const double iz = 1.0 / Xc.z();
+        Eigen::Matrix<double, 2, 3> dproj;
+        dproj << fx * iz, 0, -fx * Xc.x() * iz * iz, 0, fy * iz, -fy * Xc.y() * iz * iz;
+        // Xc = R (Xw - c): derivatives by the centre c (world) and by a
+        // rotation increment applied on the camera side.
+        Eigen::Matrix<double, 2, 6> J;
+        J.leftCols<3>() = -dproj * R;
+        J.rightCols<3>() = -dproj * skew(Xc);
+        const double w = static_cast<double>(levels.invSigma2[static_cast<size_t>(f.keysUn()[i].octave)]);
+        H.noalias() += w * J.transpose() * J;
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigH(H);
+    if (eigH.eigenvalues()(0) <= 1e-12 * std::max(1.0, eigH.eigenvalues()(5)))
+        return std::numeric_limits<double>::infinity();
+    const Eigen::Matrix3d C = H.inverse().topLeftCorner<3, 3>();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigC(C);
+    return std::sqrt(std::max(0.0, eigC.eigenvalues()(2)));
+}
 }  // namespace
 
 Tracking::Tracking(Map& map, const PinholeCamera& camera, const ScaleLevels& levels, TrackingParams params)
@@ -38,10 +77,12 @@ Tracking::~Tracking() = default;
 TrackingResult Tracking::track(std::unique_ptr<Frame> frame) {
     current_ = std::move(frame);
     TrackingResult out;
+    if (backlogIni_ && current_->id() >= backlogDue_) localiseBacklog();
 
     if (state_ == TrackingState::NotInitialized) {
         if (!initialise(out)) {
             out.state = state_;
+            keepForBacklog();
             last_ = std::move(current_);
             return out;
         }
@@ -65,6 +106,9 @@ TrackingResult Tracking::track(std::unique_ptr<Frame> frame) {
                 KPN_LOG_WARN(kLog) << "frame " << current_->id() << ": lost with " << map_.numKeyFrames()
                                    << " keyframes, resetting the map";
                 reset();
+                backlog_.clear();
+                backlogIni_.reset();
+                backlogCur_.reset();
                 out.mapReset = true;
                 out.state = state_;
                 last_.reset();
@@ -123,6 +167,7 @@ bool Tracking::initialise(TrackingResult& out) {
     const int n = searchForInitialization(initial_->keysUn(), initial_->descriptors(), current_->keysUn(),
                                           current_->descriptors(), current_->grid(), initPrevMatched_,
                                           initMatches_, 0.9f, true, 100);
+    KPN_LOG_DEBUG(kLog) << "init: ref " << initial_->id() << " cur " << current_->id() << " matches " << n;
     if (n < params_.minInitMatches) {
         initial_.reset();
         return false;
@@ -134,6 +179,8 @@ bool Tracking::initialise(TrackingResult& out) {
     tv.seed = mixSeed(params_.seed, current_->id());
     auto rec = reconstructTwoView(p1, p2, initMatches_, camera_.Keigen(), tv);
     if (!rec) return false;
+    KPN_LOG_DEBUG(kLog) << "init: reconstructed ref " << initial_->id() << " cur " << current_->id() << " H " << rec->usedHomography
+                        << " good " << rec->nGood << " parallax " << rec->parallaxDeg;
     createInitialMap(rec->points, rec->triangulated, rec->T21, out);
     return state_ == TrackingState::Ok;
 }
@@ -210,6 +257,11 @@ void Tracking::createInitialMap(const std::vector<Eigen::Vector3d>& points, cons
 
     // The initial frame's record, then the current one's (pushed by track()).
     records_.push_back({initial_->id(), initial_->timestamp(), kfIni, SE3()});
+    if (!backlog_.empty()) {
+        backlogIni_ = kfIni;
+        backlogCur_ = kfCur;
+        backlogDue_ = current_->id() + 1 + static_cast<uint64_t>(std::max(0, params_.backlogDelayFrames));
+    }
     lastKf_ = kfCur;
     referenceKf_ = kfCur;
     current_->referenceKeyFrame = kfCur;
@@ -225,25 +277,126 @@ void Tracking::createInitialMap(const std::vector<Eigen::Vector3d>& points, cons
     initial_.reset();
 }
 
-int Tracking::optimizeCurrentPose() {
+int Tracking::optimizeCurrentPose() { return optimizeFramePose(*current_); }
+
+int Tracking::optimizeFramePose(Frame& f) const {
     std::vector<PoseObservation> obs;
     std::vector<size_t> idx;
-    for (size_t i = 0; i < current_->mapPoints.size(); ++i) {
-        const auto& mp = current_->mapPoints[i];
+    for (size_t i = 0; i < f.mapPoints.size(); ++i) {
+        const auto& mp = f.mapPoints[i];
         if (!mp) continue;
-        const auto& kp = current_->keysUn()[i];
+        const auto& kp = f.keysUn()[i];
         obs.push_back({mp->position(), Eigen::Vector2d(kp.pt.x, kp.pt.y),
                        static_cast<double>(levels_.invSigma2[static_cast<size_t>(kp.octave)])});
         idx.push_back(i);
     }
     if (obs.size() < 3) return 0;
     std::vector<char> outl(obs.size(), 0);
-    SE3 T = current_->pose();
+    SE3 T = f.pose();
     const int inl = optimizePose(T, obs, camera_.Keigen(), outl);
-    current_->setPose(T);
-    std::fill(current_->outlier.begin(), current_->outlier.end(), 0);
-    for (size_t k = 0; k < idx.size(); ++k) current_->outlier[idx[k]] = outl[k];
+    f.setPose(T);
+    std::fill(f.outlier.begin(), f.outlier.end(), 0);
+    for (size_t k = 0; k < idx.size(); ++k) f.outlier[idx[k]] = outl[k];
     return inl;
+}
+
+void Tracking::keepForBacklog() {
+    if (params_.initBacklogFrames <= 0) return;
+    auto kept = std::make_unique<Frame>(*current_);
+    kept->releaseImage();
+    backlog_.push_back(std::move(kept));
+    if (backlog_.size() > static_cast<size_t>(params_.initBacklogFrames)) backlog_.erase(backlog_.begin());
+}
+
+int Tracking::localiseAgainst(Frame& f, const SE3& guess, const std::vector<KeyFramePtr>& kfs) const {
+    // Reads the map only: no visibility counters or tracking scratch of the
+    // points change, so what follows initialisation is as without it.
+    auto clear = [&f] {
+        std::fill(f.mapPoints.begin(), f.mapPoints.end(), nullptr);
+        std::fill(f.outlier.begin(), f.outlier.end(), 0);
+    };
+    auto dropOutliers = [&f] {
+        for (size_t i = 0; i < f.mapPoints.size(); ++i)
+            if (f.outlier[i]) {
+                f.mapPoints[i].reset();
+                f.outlier[i] = 0;
+            }
+    };
+    f.setPose(guess);
+    clear();
+    int n = 0;
+    for (const auto& kf : kfs) n += matching::searchFromKeyFrame(f, *kf, 15.0, matching::kThHigh);
+    if (n < 20) {
+        clear();
+        n = 0;
+        for (const auto& kf : kfs) n += matching::searchFromKeyFrame(f, *kf, 30.0, matching::kThHigh);
+    }
+    if (n < 20) return 0;
+    if (optimizeFramePose(f) < 10) return 0;
+    dropOutliers();
+    // With the refined pose, a narrow search picks up what the wide one missed.
+    for (const auto& kf : kfs) matching::searchFromKeyFrame(f, *kf, 3.0, matching::kThHigh);
+    const int good = optimizeFramePose(f);
+    dropOutliers();
+    return good;
+}
+
+void Tracking::localiseBacklog() {
+    const auto started = std::chrono::steady_clock::now();
+    const KeyFramePtr kfIni = backlogIni_, kfCur = backlogCur_;
+    backlogIni_.reset();
+    backlogCur_.reset();
+    const uint64_t ref = kfIni->frameId(), cur = kfCur->frameId();
+    std::vector<KeyFramePtr> kfs;
+    for (const auto& [id, kf] : map_.keyframes())
+        if (!kf->isBad()) kfs.push_back(kf);
+    std::vector<FrameRecord> found;
+    // The initial map's scale: its median depth seen from the reference frame.
+    const double depth = kfIni->sceneMedianDepth();
+    if (!(depth > 0)) {
+        backlog_.clear();
+        return;
+    }
+    // Outwards from the reference frame: each frame starts from its
+    // neighbour's estimate moved by the chain's last motion.
+    auto chain = [&](auto first, auto last) {
+        SE3 prev = keyFramePose(*kfIni);
+        std::optional<SE3> velocity;
+        for (auto it = first; it != last; ++it) {
+            Frame& f = **it;
+            const SE3 guess = velocity ? *velocity * prev : prev;
+            const int inliers = localiseAgainst(f, guess, kfs);
+            const double dev = inliers > 0 ? centreDeviation(f, levels_, camera_.fx(), camera_.fy()) / depth : 0;
+            KPN_LOG_DEBUG(kLog) << "backlog: frame " << f.id() << " " << inliers << " inliers, centre sd " << dev
+                                << " of the scene depth";
+            if (inliers < params_.minBacklogInliers || !(dev <= params_.maxBacklogCentreDeviation)) break;
+            velocity = f.pose() * prev.inverse();
+            prev = f.pose();
+            // Attached to the nearer keyframe of the pair, so it follows the
+            // map's later adjustments as tracked frames do.
+            const KeyFramePtr& r = (f.id() - std::min(f.id(), ref)) * 2 <= cur - ref ? kfIni : kfCur;
+            found.push_back({f.id(), f.timestamp(), r, f.pose() * keyFramePose(*r).inverse()});
+        }
+    };
+    // backlog_ is in frame order and holds the reference frame itself.
+    auto refIt = std::find_if(backlog_.begin(), backlog_.end(), [&](const auto& f) { return f->id() >= ref; });
+    auto nextIt = std::find_if(refIt, backlog_.end(), [&](const auto& f) { return f->id() > ref; });
+    auto endIt = std::find_if(nextIt, backlog_.end(), [&](const auto& f) { return f->id() >= cur; });
+    chain(std::make_reverse_iterator(refIt), backlog_.rend());
+    chain(nextIt, endIt);
+    const size_t candidates = static_cast<size_t>((refIt - backlog_.begin()) + (endIt - nextIt));
+    if (candidates > 0)
+        KPN_LOG_INFO(kLog) << "frame " << (current_ ? current_->id() : cur) << ": localised " << found.size() << " of "
+                           << candidates << " frames seen while initialising, against " << kfs.size() << " keyframes, in "
+                           << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count()
+                           << " ms";
+    backlog_.clear();
+    // Into the records in frame order.
+    std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.frameId < b.frameId; });
+    const auto mid = static_cast<std::ptrdiff_t>(records_.size());
+    records_.insert(records_.end(), found.begin(), found.end());
+    std::inplace_merge(records_.begin(), records_.begin() + mid, records_.end(),
+                       [](const auto& a, const auto& b) { return a.frameId < b.frameId; });
 }
 
 namespace {

@@ -1,9 +1,14 @@
 // End to end on the shared real sequences (skipped when absent). Bounds come
 // from measured runs, with a margin for other machines' floating point:
-// EuRoC MH_05 segment: initialised at frame 63 (the drone barely translates
-// before), then every frame tracked: 523/585 = 0.894 of the frames, 122
-// keyframes, ATE 0.0312 m (ORB-SLAM2 measured here: 0.031-0.041 m with
-// 88-90% of frames).
+// EuRoC MH_05 segment: initialised at frame 63 from frame 57 (the drone
+// barely translates before), then every frame tracked; the frames seen while
+// initialising are localised against the map at frame 74, back to frame 14
+// (frames 0-13, on the take-off planks, see only the far background and are
+// left out as too weakly determined; TrackingParams::maxBacklogCentreDeviation):
+// 571/585 = 0.976 of the frames, 122 keyframes, ATE 0.0311 m (before the
+// localisation of those frames: 523/585 = 0.894, ATE 0.0312 m; ORB-SLAM2
+// measured here: 0.031-0.041 m with 88-90% of frames). The bound 0.97 leaves
+// 3 frames of margin.
 // KITTI 00 first 200: initialised at frame 1, 200/200 frames, 101 keyframes,
 // ATE 0.893 m (ORB-SLAM2 here: 0.75-0.90 m paced, 1.01-1.14 m unpaced).
 // Both with the shipped vocabulary; neither segment revisits a place, so no
@@ -32,7 +37,7 @@ void runDataset(const std::string& folder, int features, double maxAte, double m
     EXPECT_LT(s.ate, maxAte);
 }
 
-TEST(DatasetTracking, EurocMH05Segment) { runDataset("euroc_MH_05_difficult_seg", 1000, 0.045, 0.87); }
+TEST(DatasetTracking, EurocMH05Segment) { runDataset("euroc_MH_05_difficult_seg", 1000, 0.045, 0.97); }
 
 TEST(DatasetTracking, Kitti00First200) { runDataset("kitti00_first200", 2000, 1.1, 0.98); }
 

@@ -14,11 +14,15 @@ TEST(SyntheticTracking, RoomShortTrackedWithTightAte) {
     std::printf("room_short: %zu/%zu frames in trajectory, %zu keyframes, ATE %.4f m, coverage %.3f\n",
                 s.trajectory.size(), s.frames, s.keyframes, s.ate, s.coverage);
     EXPECT_EQ(s.resets, 0);
-    // Monocular initialisation waits for parallax: about the first second
-    // (20 of 200 frames) has no pose; every frame after it must be tracked.
-    EXPECT_GE(s.coverage, 0.88);
+    // Monocular initialisation waits for parallax (initialised at frame 21
+    // from frame 15); the frames seen meanwhile are localised against the map
+    // afterwards, back to frame 2: 198/200 = 0.990 measured (180/200 without
+    // that localisation), every frame after initialisation tracked.
+    EXPECT_GE(s.coverage, 0.97);
     ASSERT_GE(s.ate, 0.0);
-    EXPECT_LT(s.ate, 0.015);  // metres, after Sim(3) alignment (measured 0.005)
+    // Metres, after Sim(3) alignment: measured 0.0098 (0.0094 over the 180
+    // frames without the localised ones).
+    EXPECT_LT(s.ate, 0.015);
 }
 
 TEST(SyntheticTracking, RepeatedRunsGiveIdenticalTrajectories) {

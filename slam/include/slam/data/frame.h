@@ -60,6 +60,10 @@ public:
     // angle with cos >= viewingCosLimit).
     bool isInFrustum(MapPoint& mp, double viewingCosLimit) const;
 
+    // Lets go of the image (features and grid stay): for frames kept only to
+    // be localised later.
+    void releaseImage() { features_.image.release(); }
+
 private:
     uint64_t id_;
     double timestamp_;

@@ -47,6 +47,29 @@ struct TrackingParams {
     // room_short with 12 blanked frames: lost again 12 frames later).
     int relocConfirmFrames = 5;       // lost with this many keyframes or fewer: reset
     int localKeyFrameLimit = 80;
+    // Frames seen while initialising are kept (features only, at most this
+    // many, the most recent) and, backlogDelayFrames after the map was
+    // initialised (when mapping has triangulated more points around the
+    // initial pair), localised against the map's keyframes: chained outwards
+    // from the initial reference frame, each one matched by projection of
+    // the keyframes' points from its neighbour's estimate and refined by
+    // pose-only optimisation. A frame enters the trajectory only with at
+    // least minBacklogInliers inliers and a well-determined position: the
+    // standard deviation of its camera centre along the worst direction
+    // (from the inliers' information, 1 pixel noise) at most
+    // maxBacklogCentreDeviation of the reference frame's median scene depth.
+    // The first frame short of either ends the chain. 0 frames: the
+    // trajectory starts at the initial pair, as ORB-SLAM2's does.
+    // Measured on the EuRoC MH_05 segment (initialised at frame 63 from
+    // frame 57, localised at frame 74, scene depth 0.93 map units): tracked
+    // frames have 0.0001-0.0006; frames 56 back to 14 0.0004-0.0014 with
+    // 40-60 mm ATE residuals; frame 13 0.0022: frames 0-13, the drone on
+    // its take-off planks with only the far background in the map, had
+    // 70-116 inliers but 0.1-0.36 m residuals when accepted.
+    int initBacklogFrames = 100;
+    int backlogDelayFrames = 10;
+    int minBacklogInliers = 50;
+    double maxBacklogCentreDeviation = 0.0015;
     uint64_t seed = 0;            // RANSAC seeds derive from it and the frame id
 };
 
@@ -98,6 +121,10 @@ private:
     void updateLocalMap();
     void searchLocalPoints();
     int optimizeCurrentPose();
+    int optimizeFramePose(Frame& f) const;
+    void keepForBacklog();
+    void localiseBacklog();
+    int localiseAgainst(Frame& f, const SE3& guess, const std::vector<KeyFramePtr>& kfs) const;
     bool needNewKeyFrame() const;
     KeyFramePtr createKeyFrame();
     void reset();
@@ -119,6 +146,11 @@ private:
     std::vector<KeyFramePtr> localKeyFrames_;
     std::vector<MapPointPtr> localPoints_;
     std::vector<FrameRecord> records_;
+    // Frames seen while initialising, in order; once initialised, localised
+    // at frame backlogDue_ against the map around the initial pair.
+    std::vector<std::unique_ptr<Frame>> backlog_;
+    uint64_t backlogDue_ = 0;
+    KeyFramePtr backlogIni_, backlogCur_;
 };
 
 }  // namespace slam
