@@ -27,7 +27,9 @@ const char* runUsage() {
            "  --no-global-ba      close loops with the pose graph only, without the global\n"
            "                      bundle adjustment that follows it\n"
            "  --no-plot           do not draw the trajectory image\n"
-           "  --quiet             no progress bar\n";
+           "  --quiet             no progress bar\n"
+           "  --verbose           debug log of every stage (initialisation attempts, bundle\n"
+           "                      adjustments with their timings, loops) on stderr\n";
 }
 
 kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
@@ -98,6 +100,8 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             o.plot = false;
         } else if (a == "--quiet") {
             o.progress = false;
+        } else if (a == "--verbose") {
+            o.verbose = true;
         } else if (!a.empty() && a[0] == '-') {
             return kpn::Error("unknown option '" + std::string(a) + "'");
         } else if (!positional) {

@@ -16,6 +16,7 @@ struct RunOptions {
     std::string outDir;                   // default: out/<sequence name>
     bool plot = true;
     bool progress = true;
+    bool verbose = false;            // debug log of every stage on stderr
     long maxFrames = -1;
     std::optional<int> keyframeGap;  // minimum frames between keyframes
     bool bowTriangulation = false;   // LocalMappingParams::bowTriangulation

@@ -203,6 +203,6 @@ int main(int argc, char** argv) {
         std::printf("%s", slam::run::runUsage());
         return 0;
     }
-    kpn::log::setLevel(kpn::log::Level::Warning);
+    kpn::log::setLevel(opt->verbose ? kpn::log::Level::Debug : kpn::log::Level::Warning);
     return run(*opt);
 }

@@ -37,12 +37,14 @@ struct LocalMappingParams {
     bool localBundleAdjustment = true;
     bool cullKeyFrames = true;
     // Triangulation candidates from the vocabulary's nodes (ORB-SLAM2)
-    // instead of the epipolar band over the whole image. The band search is a
-    // third of all CPU time on KITTI-200 (perf), but the shipped vocabulary,
+    // instead of the epipolar band over the whole image. The band search was
+    // a third of all CPU time on KITTI-200 (perf) when it walked grid cells;
+    // indexed by line orientation it is about 12%. The shipped vocabulary,
     // trained on procedural images only, splits true matches across nodes:
     // measured, BoW candidates gave tracking median 68 vs 196 ms per frame on
-    // KITTI-200 but ATE 1.04 vs 0.89 m, and 0.041 vs 0.031 m on MH05. Off by
-    // default until a vocabulary trained on real imagery closes that gap.
+    // KITTI-200 (before the index) but ATE 1.04 vs 0.89 m, and 0.041 vs
+    // 0.031 m on MH05. Off by default until a vocabulary trained on real
+    // imagery closes that gap.
     bool bowTriangulation = false;
 };
 
