@@ -287,9 +287,10 @@ void print(const ModeResult& r, double baseFps) {
     if (!r.error.empty()) std::printf("   ERROR: %s\n", r.error.c_str());
     std::printf("   %zu frames in %.2f s: %.1f fps (x%.2f vs sequential), CPU %.1f ms/frame\n", r.frames, r.wall, fps,
                 baseFps > 0 ? fps / baseFps : 1.0, r.frames ? 1e3 * r.cpu / static_cast<double>(r.frames) : 0.0);
+    char ate[32] = "n/a";
+    if (r.ate >= 0) std::snprintf(ate, sizeof ate, "%.4f m", r.ate);  // rounded as in the table
     std::printf("   tracked %zu/%zu, keyframes %zu, loops %d, ATE %s, identical to sequential: trajectory %s, keyframes %s\n",
-                r.trajectory, r.frames, r.keyframes, r.loops,
-                r.ate >= 0 ? (std::to_string(r.ate).substr(0, 6) + " m").c_str() : "n/a", r.identical ? "yes" : "NO",
+                r.trajectory, r.frames, r.keyframes, r.loops, ate, r.identical ? "yes" : "NO",
                 r.keyframesIdentical ? "yes" : "NO");
     std::printf("   CPU ms per frame by stage:");
     for (const auto& [k, v] : r.stageMs) std::printf("  %s %.2f", k.c_str(), v);
