@@ -111,9 +111,14 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
     out.inliers = r.inliers;
     out.mapReset = r.mapReset;
     out.newKeyFrames = static_cast<int>(r.newKeyFrames.size());
-    if (r.mapReset && places_) {
-        places_->clear();
-        loop_->reset();
+    if (r.mapReset) {
+        // Adjustments in flight belong to the map just cleared (a global one
+        // would otherwise count as merged and drop the new map's local ones).
+        for (auto& p : pending_) p.apply = false;
+        if (places_) {
+            places_->clear();
+            loop_->reset();
+        }
     }
     for (const auto& kf : r.newKeyFrames) {
         const auto tm = Clock::now();
