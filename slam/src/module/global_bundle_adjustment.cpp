@@ -1,5 +1,6 @@
 #include "slam/module/global_bundle_adjustment.h"
 
+#include <map>
 #include <unordered_map>
 #include <utility>
 
@@ -19,7 +20,7 @@ BaJob makeGlobalBaJob(const Map& map, const ScaleLevels& levels, uint64_t keyFra
     job.options.refineIterations = 0;
     job.options.removeOutliers = false;
 
-    std::unordered_map<uint64_t, int> poseIndex;
+    std::map<uint64_t, int> poseIndex;
     for (const auto& [id, kf] : map.keyframes()) {
         if (kf->isBad()) continue;
         if (job.poses.empty()) job.K = kf->camera().Keigen();
@@ -31,22 +32,8 @@ BaJob makeGlobalBaJob(const Map& map, const ScaleLevels& levels, uint64_t keyFra
     }
     if (job.poses.size() < 2) return BaJob{};
 
-    for (const auto& [id, mp] : map.mapPoints()) {
-        if (mp->isBad()) continue;
-        const int pi = static_cast<int>(job.points.size());
-        bool seen = false;
-        for (const auto& [kid, o] : mp->observations()) {
-            auto it = poseIndex.find(kid);
-            if (it == poseIndex.end()) continue;
-            const auto& kp = o.keyframe->keysUn()[static_cast<size_t>(o.index)];
-            job.observations.push_back({it->second, pi, Eigen::Vector2d(kp.pt.x, kp.pt.y),
-                                        static_cast<double>(levels.invSigma2[static_cast<size_t>(kp.octave)])});
-            seen = true;
-        }
-        if (!seen) continue;
-        job.points.push_back({mp->position(), false});
-        job.pointIds.push_back(id);
-    }
+    for (const auto& [id, mp] : map.mapPoints())
+        if (!mp->isBad()) addBaPoint(job, *mp, poseIndex, levels);
     return job;
 }
 

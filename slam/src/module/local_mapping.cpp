@@ -37,6 +37,23 @@ std::optional<BaJob> LocalMapping::process(const KeyFramePtr& kf, uint64_t apply
     return job;
 }
 
+bool addBaPoint(BaJob& job, const MapPoint& mp, const std::map<uint64_t, int>& poseIndex, const ScaleLevels& levels) {
+    const int pi = static_cast<int>(job.points.size());
+    bool seen = false;
+    for (const auto& [kid, o] : mp.observations()) {
+        auto it = poseIndex.find(kid);
+        if (it == poseIndex.end()) continue;
+        const auto& kp = o.keyframe->keysUn()[static_cast<size_t>(o.index)];
+        job.observations.push_back({it->second, pi, Eigen::Vector2d(kp.pt.x, kp.pt.y),
+                                    static_cast<double>(levels.invSigma2[static_cast<size_t>(kp.octave)])});
+        seen = true;
+    }
+    if (!seen) return false;
+    job.points.push_back({mp.position(), false});
+    job.pointIds.push_back(mp.id());
+    return true;
+}
+
 BaSolution solveBaJob(const BaJob& job) {
     BaSolution sol;
     sol.keyFrameId = job.keyFrameId;
@@ -261,18 +278,7 @@ BaJob LocalMapping::makeBaJob(const KeyFramePtr& kf) const {
     };
     for (const auto& k : local) addPose(k, k->id() == 0);
     for (const auto& k : fixed) addPose(k, true);
-    for (const auto& mp : points) {
-        const int pi = static_cast<int>(job.points.size());
-        job.points.push_back({mp->position(), false});
-        job.pointIds.push_back(mp->id());
-        for (const auto& [kid, o] : mp->observations()) {
-            auto it = poseIndex.find(kid);
-            if (it == poseIndex.end()) continue;
-            const auto& kp = o.keyframe->keysUn()[static_cast<size_t>(o.index)];
-            job.observations.push_back({it->second, pi, Eigen::Vector2d(kp.pt.x, kp.pt.y),
-                                        static_cast<double>(levels_.invSigma2[static_cast<size_t>(kp.octave)])});
-        }
-    }
+    for (const auto& mp : points) addBaPoint(job, *mp, poseIndex, levels_);
     return job;
 }
 

@@ -106,6 +106,8 @@ TrackingResult Tracking::track(std::unique_ptr<Frame> frame) {
                 KPN_LOG_WARN(kLog) << "frame " << current_->id() << ": lost with " << map_.numKeyFrames()
                                    << " keyframes, resetting the map";
                 reset();
+                // Not in reset(): a rejected initial map resets too, and
+                // the frames kept while initialising stay useful then.
                 backlog_.clear();
                 backlogIni_.reset();
                 backlogCur_.reset();

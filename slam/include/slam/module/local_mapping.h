@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <list>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -66,6 +67,11 @@ struct BaJob {
     std::vector<uint64_t> poseIds;   // keyframe id per pose
     std::vector<uint64_t> pointIds;  // map point id per point
 };
+
+// Appends a map point to a job with its observations by the job's poses
+// (poseIndex: keyframe id -> pose index); a point no pose observes is left
+// out. Returns whether it was added.
+bool addBaPoint(BaJob& job, const MapPoint& mp, const std::map<uint64_t, int>& poseIndex, const ScaleLevels& levels);
 
 // Identifies a job among those in flight: a keyframe can have both a local
 // and a global adjustment pending.
