@@ -25,16 +25,7 @@ stage() {  # stage <name> <command...>: runs it and prints how long it took
     return $rc
 }
 
-# A second run on the same machine recompiles only what changed: ccache keeps
-# the objects outside the clone (each CI run is a fresh clone).
-launcher=()
-if command -v ccache >/dev/null; then
-    export CCACHE_DIR=${CCACHE_DIR:-${KPNSLAM_CACHE:-/var/cache/kpnslam}/ccache}
-    export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-4G}
-    # Paths relative to the clone, so a clone in another folder still hits.
-    export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
-    launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-fi
+. scripts/ccache-env.sh
 
 for arch in $arches; do
     stage "$arch sysroot" scripts/sysroot.sh "$arch" >/dev/null

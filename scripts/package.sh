@@ -19,13 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 arch=${1:?usage: package.sh amd64|armhf|aarch64}
 jobs=${KPNSLAM_JOBS:-$(nproc)}
-launcher=()
-if command -v ccache >/dev/null; then
-    export CCACHE_DIR=${CCACHE_DIR:-${KPNSLAM_CACHE:-/var/cache/kpnslam}/ccache}
-    export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-4G}
-    export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
-    launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-fi
+. scripts/ccache-env.sh
 
 case "$arch" in
     amd64)
