@@ -41,7 +41,7 @@ GlobalBaMerge applyGlobalBa(Map& map, const ScaleLevels& levels, const BaJob& jo
     GlobalBaMerge merge;
     const auto& kfs = map.keyframes();
     // Each keyframe moved: its pose before and after.
-    std::unordered_map<uint64_t, std::pair<SE3, SE3>> moved;
+    MovedKeyFrames moved;
     for (size_t i = 0; i < job.poses.size() && i < sol.poses.size(); ++i) {
         auto it = kfs.find(job.poseIds[i]);
         if (it == kfs.end() || it->second->isBad()) continue;
@@ -52,45 +52,22 @@ GlobalBaMerge applyGlobalBa(Map& map, const ScaleLevels& levels, const BaJob& jo
         moved.emplace(kf->id(), std::make_pair(before, after));
         merge.adjustedKeyFrames += job.poses[i].fixed ? 0 : 1;
     }
-    // Keyframes created since the copy follow their parent: the pose
-    // relative to it is kept. Parents come first in id order almost always;
-    // the repeat covers one re-parented to a younger keyframe by culling.
-    for (bool progress = true; progress;) {
-        progress = false;
-        for (const auto& [id, kf] : kfs) {
-            if (kf->isBad() || moved.count(id) || !kf->parent()) continue;
-            auto p = moved.find(kf->parent()->id());
-            if (p == moved.end()) continue;
-            const SE3 before = kf->pose();
-            const SE3 after = before * p->second.first.inverse() * p->second.second;
-            kf->setPose(after);
-            moved.emplace(id, std::make_pair(before, after));
-            ++merge.propagatedKeyFrames;
-            progress = true;
-        }
-    }
-
     std::unordered_map<uint64_t, size_t> inJob;
     inJob.reserve(job.pointIds.size());
     for (size_t i = 0; i < job.pointIds.size() && i < sol.points.size(); ++i) inJob.emplace(job.pointIds[i], i);
-    for (const auto& [id, mp] : map.mapPoints()) {
-        if (mp->isBad()) continue;
-        if (auto it = inJob.find(id); it != inJob.end()) {
-            mp->setPosition(sol.points[it->second].Xw);
-            ++merge.adjustedPoints;
-        } else {
-            // Through the reference keyframe, else any keyframe observing it.
-            const std::pair<SE3, SE3>* m = nullptr;
-            if (const auto& ref = mp->referenceKeyFrame(); ref)
-                if (auto r = moved.find(ref->id()); r != moved.end()) m = &r->second;
-            for (auto o = mp->observations().begin(); !m && o != mp->observations().end(); ++o)
-                if (auto r = moved.find(o->first); r != moved.end()) m = &r->second;
-            if (!m) continue;
-            mp->setPosition(m->second.inverse() * (m->first * mp->position()));
-            ++merge.propagatedPoints;
-        }
-        mp->updateNormalAndDepth(levels);
+    for (const auto& [id, i] : inJob) {
+        auto it = map.mapPoints().find(id);
+        if (it == map.mapPoints().end() || it->second->isBad()) continue;
+        it->second->setPosition(sol.points[i].Xw);
+        it->second->updateNormalAndDepth(levels);
+        ++merge.adjustedPoints;
     }
+    // Keyframes created since the copy follow their parent, points the job
+    // did not hold their reference keyframe.
+    const Propagated p =
+        propagateCorrections(map, levels, moved, 0, 0, [&](uint64_t id) { return inJob.count(id) > 0; });
+    merge.propagatedKeyFrames = p.keyFrames;
+    merge.propagatedPoints = p.points;
     return merge;
 }
 

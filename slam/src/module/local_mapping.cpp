@@ -34,6 +34,8 @@ std::optional<BaJob> LocalMapping::process(const KeyFramePtr& kf, uint64_t apply
         return std::nullopt;
     BaJob job = makeBaJob(kf);
     job.applyAtFrame = applyAtFrame;
+    job.firstNewKeyFrameId = map_.peekNextKeyFrameId();
+    job.firstNewPointId = map_.peekNextMapPointId();
     return job;
 }
 
@@ -65,6 +67,44 @@ BaSolution solveBaJob(const BaJob& job) {
     return sol;
 }
 
+Propagated propagateCorrections(Map& map, const ScaleLevels& levels, MovedKeyFrames& moved, uint64_t firstKeyFrameId,
+                                uint64_t firstPointId, const std::function<bool(uint64_t)>& skipPoint) {
+    Propagated n;
+    const auto& kfs = map.keyframes();
+    // Parents come first in id order almost always; the repeat covers one
+    // re-parented to a younger keyframe by culling.
+    for (bool progress = true; progress;) {
+        progress = false;
+        for (auto it = kfs.lower_bound(firstKeyFrameId); it != kfs.end(); ++it) {
+            const auto& [id, kf] = *it;
+            if (kf->isBad() || moved.count(id) || !kf->parent()) continue;
+            auto p = moved.find(kf->parent()->id());
+            if (p == moved.end()) continue;
+            const SE3 before = kf->pose();
+            const SE3 after = before * p->second.first.inverse() * p->second.second;
+            kf->setPose(after);
+            moved.emplace(id, std::make_pair(before, after));
+            ++n.keyFrames;
+            progress = true;
+        }
+    }
+    const auto& mps = map.mapPoints();
+    for (auto it = mps.lower_bound(firstPointId); it != mps.end(); ++it) {
+        const auto& [id, mp] = *it;
+        if (mp->isBad() || (skipPoint && skipPoint(id))) continue;
+        const std::pair<SE3, SE3>* m = nullptr;
+        if (const auto& ref = mp->referenceKeyFrame(); ref)
+            if (auto r = moved.find(ref->id()); r != moved.end()) m = &r->second;
+        for (auto o = mp->observations().begin(); !m && o != mp->observations().end(); ++o)
+            if (auto r = moved.find(o->first); r != moved.end()) m = &r->second;
+        if (!m) continue;
+        mp->setPosition(m->second.inverse() * (m->first * mp->position()));
+        mp->updateNormalAndDepth(levels);
+        ++n.points;
+    }
+    return n;
+}
+
 int LocalMapping::apply(const BaJob& job, const BaSolution& sol) {
     const auto& kfs = map_.keyframes();
     const auto& mps = map_.mapPoints();
@@ -84,16 +124,27 @@ int LocalMapping::apply(const BaJob& job, const BaSolution& sol) {
         mp->eraseObservation(*kf);
         ++outliers;
     }
+    MovedKeyFrames moved;
     for (size_t i = 0; i < job.poses.size(); ++i) {
         if (job.poses[i].fixed) continue;
         auto kit = kfs.find(job.poseIds[i]);
-        if (kit != kfs.end() && !kit->second->isBad()) kit->second->setPose(sol.poses[i].Tcw);
+        if (kit == kfs.end() || kit->second->isBad()) continue;
+        const SE3 before = kit->second->pose();
+        kit->second->setPose(sol.poses[i].Tcw);
+        moved.emplace(job.poseIds[i], std::make_pair(before, sol.poses[i].Tcw));
     }
     for (size_t i = 0; i < job.points.size(); ++i) {
         auto mit = mps.find(job.pointIds[i]);
         if (mit == mps.end() || mit->second->isBad()) continue;
         mit->second->setPosition(sol.points[i].Xw);
         mit->second->updateNormalAndDepth(levels_);
+    }
+    // What was built on the old poses while the adjustment was in flight
+    // (keyframes and points of the frames up to its due frame) moves with it.
+    if (params_.propagateLocalBa) {
+        const Propagated p = propagateCorrections(map_, levels_, moved, job.firstNewKeyFrameId, job.firstNewPointId);
+        totals_.propagatedKeyFrames += p.keyFrames;
+        totals_.propagatedPoints += p.points;
     }
     totals_.baOutliers += outliers;
     map_.purgeBad();

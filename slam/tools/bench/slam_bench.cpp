@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,8 @@ struct Options {
     double referenceCapacity = 0;
     bool sequentialOnly = false;
     bool loopClosing = true;
+    std::optional<int> baLagFrames;  // SlamConfig::baLagFrames
+    std::optional<int> keyframeGap;  // TrackingParams::minFramesBetweenKeyFrames
     std::shared_ptr<const slam::Vocabulary> vocabulary;
 };
 
@@ -316,7 +319,7 @@ int usage(const char* msg) {
                  "usage: slam-bench [SEQUENCE] [--config FILE]... [--config-dir DIR] [--features N]\n"
                  "                  [--paced] [--strict] [--max-frames N] [--vocabulary FILE]\n"
                  "                  [--no-loop-closing] [--service-times FILE --reference-capacity C]\n"
-                 "                  [--sequential-only]\n"
+                 "                  [--sequential-only] [--ba-lag N] [--keyframe-gap N]\n"
                  "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n");
     return msg ? 2 : 0;
 }
@@ -361,6 +364,13 @@ int main(int argc, char** argv) {
             const char* v = val();
             if (!v || std::atof(v) < 1) return usage("--reference-capacity needs a number >= 1");
             opt.referenceCapacity = std::atof(v);
+        } else if (a == "--ba-lag" || a == "--keyframe-gap") {
+            const char* v = val();
+            char* end = nullptr;
+            const long n = v ? std::strtol(v, &end, 10) : -1;
+            if (!v || *end != '\0' || n < 0 || n > 1000)
+                return usage((a + " needs a number of frames from 0 to 1000").c_str());
+            (a == "--ba-lag" ? opt.baLagFrames : opt.keyframeGap) = static_cast<int>(n);
         } else if (a == "--sequential-only") {
             opt.sequentialOnly = true;
         } else if (a == "--no-loop-closing") {
@@ -401,6 +411,8 @@ int main(int argc, char** argv) {
     slam::SlamConfig cfg;
     if (opt.features) cfg.orb.nFeatures = opt.features;
     cfg.tracking.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround((*seq)->camera().fps)));
+    if (opt.baLagFrames) cfg.baLagFrames = *opt.baLagFrames;
+    if (opt.keyframeGap) cfg.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
 
     auto cpus = kpn::CpuInfo::current();
     std::printf("slam-bench: %s, %zu frames, %s, %d features; %zu cores allowed here%s\n", (*seq)->name().c_str(),

@@ -15,6 +15,9 @@ const char* runUsage() {
            "  --out DIR           output folder (default out/<sequence>)\n"
            "  --max-frames N      stop after N frames\n"
            "  --keyframe-gap N    at least N frames between keyframes (default 2)\n"
+           "  --ba-lag N          frames between a keyframe and its local bundle adjustment\n"
+           "                      entering the map (default 2): the window mapping replicas\n"
+           "                      solve it in while tracking goes on\n"
            "  --ba-every N        local bundle adjustment for every N-th keyframe only\n"
            "                      (default 1): about a third less CPU at N=2, less accurate\n"
            "  --bow-triangulation triangulation candidates from vocabulary nodes: about 3x\n"
@@ -79,6 +82,11 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             auto n = number("--keyframe-gap");
             if (!n) return n.error();
             o.keyframeGap = static_cast<int>(*n);
+        } else if (a == "--ba-lag") {
+            auto n = number("--ba-lag");
+            if (!n) return n.error();
+            if (*n > 1000) return kpn::Error("option --ba-lag: expected at most 1000 frames");
+            o.baLagFrames = static_cast<int>(*n);
         } else if (a == "--seed") {
             auto n = number("--seed");
             if (!n) return n.error();

@@ -72,6 +72,7 @@ int run(const slam::run::RunOptions& opt) {
     config.tracking.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround(intrinsics.fps)));
     config.tracking.seed = opt.seed;
     if (opt.keyframeGap) config.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
+    if (opt.baLagFrames) config.baLagFrames = *opt.baLagFrames;
     config.mapping.bowTriangulation = opt.bowTriangulation;
     config.globalBa.enabled = opt.globalBa;
     config.mapping.baEveryKeyFrames = opt.baEveryKeyFrames;

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -40,6 +41,27 @@ void disturb(test::MapFixture& f, unsigned seed) {
         mp->setPosition(mp->position() + 0.03 * Eigen::Vector3d(n(rng), n(rng), n(rng)));
 }
 
+// A keyframe made after a job was copied, child of `parent`, with a point of
+// its own (at depth 5 in front of it) that the job does not hold.
+std::pair<KeyFramePtr, MapPointPtr> addChild(test::MapFixture& f, const KeyFramePtr& parent) {
+    KeyFrameData d;
+    d.id = f.map.nextKeyFrameId();
+    d.frameId = 99;
+    d.Tcw = SE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.1, 0, 0)) *
+            parent->pose();
+    d.keysUn.assign(1, cv::KeyPoint(320.f, 240.f, 31.f));
+    d.descriptors = cv::Mat::zeros(1, 32, CV_8U);
+    auto child = std::make_shared<KeyFrame>(d, f.camera, f.levels);
+    f.map.addKeyFrame(child);
+    child->changeParent(parent);
+    auto point = std::make_shared<MapPoint>(f.map.nextMapPointId(), child->pose().inverse() * Eigen::Vector3d(0.1, 0.2, 5.0),
+                                            child);
+    point->addObservation(child, 0);
+    child->setMapPoint(0, point);
+    f.map.addMapPoint(point);
+    return {child, point};
+}
+
 TEST(GlobalBundleAdjustment, RefinesEveryKeyFrameAndPointWithTheOldestFixed) {
     test::MapFixture f(6, 300, 3);
     disturb(f, 4);
@@ -74,34 +96,65 @@ TEST(GlobalBundleAdjustment, MergePropagatesToWhatWasCreatedMeanwhile) {
     const BaJob job = makeGlobalBaJob(f.map, f.levels, 5, 40, {});
     const BaSolution sol = solveBaJob(job);
 
-    // A keyframe made after the copy, child of keyframe 5, with a point of
-    // its own that the job does not hold.
     const KeyFramePtr parent = f.map.keyframes().at(5);
-    KeyFrameData d;
-    d.id = f.map.nextKeyFrameId();
-    d.frameId = 99;
-    d.Tcw = SE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY())), Eigen::Vector3d(0.1, 0, 0)) *
-            parent->pose();
-    d.keysUn.assign(1, cv::KeyPoint(320.f, 240.f, 31.f));
-    d.descriptors = cv::Mat::zeros(1, 32, CV_8U);
-    auto child = std::make_shared<KeyFrame>(d, f.camera, f.levels);
-    f.map.addKeyFrame(child);
-    child->changeParent(parent);
-    auto point = std::make_shared<MapPoint>(f.map.nextMapPointId(), child->pose().inverse() * Eigen::Vector3d(0.1, 0.2, 5.0),
-                                            child);
-    point->addObservation(child, 0);
-    child->setMapPoint(0, point);
-    f.map.addMapPoint(point);
+    const auto [child, point] = addChild(f, parent);
     const SE3 relBefore = child->pose() * parent->pose().inverse();
+    const SE3 childBefore = child->pose();
 
     const GlobalBaMerge m = applyGlobalBa(f.map, f.levels, job, sol);
     EXPECT_EQ(m.propagatedKeyFrames, 1);
     EXPECT_EQ(m.propagatedPoints, 1);
     const SE3 relAfter = child->pose() * parent->pose().inverse();
     EXPECT_TRUE(relAfter.matrix().isApprox(relBefore.matrix(), 1e-9));
-    EXPECT_FALSE(child->pose().matrix().isApprox(d.Tcw.matrix(), 1e-6)) << "the parent moved, so must the child";
+    EXPECT_FALSE(child->pose().matrix().isApprox(childBefore.matrix(), 1e-6)) << "the parent moved, so must the child";
     const Eigen::Vector3d inCamera = child->pose() * point->position();
     EXPECT_NEAR((inCamera - Eigen::Vector3d(0.1, 0.2, 5.0)).norm(), 0.0, 1e-9);
+}
+
+// A local adjustment applied some frames after its copy (the lag) moves what
+// was built on the old poses meanwhile, as the global merge does; keyframes
+// and points that existed at the copy but were not in the job stay put.
+TEST(LocalBundleAdjustment, ApplyingMovesWhatWasCreatedWhileInFlight) {
+    for (const bool propagate : {true, false}) {
+        SCOPED_TRACE(propagate ? "propagating" : "not propagating");
+        test::MapFixture f(6, 300, 8);
+        disturb(f, 9);
+        // A local job: keyframes 0 and 1 fixed, the rest free.
+        BaJob job = makeGlobalBaJob(f.map, f.levels, 5, 40, {});
+        job.global = false;
+        job.poses[1].fixed = true;
+        job.firstNewKeyFrameId = f.map.peekNextKeyFrameId();
+        job.firstNewPointId = f.map.peekNextMapPointId();
+        const BaSolution sol = solveBaJob(job);
+
+        const KeyFramePtr parent = f.map.keyframes().at(4);
+        const auto [child, point] = addChild(f, parent);
+        // Created meanwhile too, but the child of a fixed keyframe.
+        const KeyFramePtr fixedParent = f.map.keyframes().at(1);
+        const auto [still, stillPoint] = addChild(f, fixedParent);
+        const SE3 relBefore = child->pose() * parent->pose().inverse();
+        const SE3 childBefore = child->pose(), stillBefore = still->pose();
+        const Eigen::Vector3d stillPointBefore = stillPoint->position();
+
+        LocalMappingParams params;
+        params.propagateLocalBa = propagate;
+        LocalMapping mapping(f.map, f.levels, params);
+        mapping.apply(job, sol);
+        EXPECT_TRUE(parent->pose().matrix().isApprox(sol.poses[4].Tcw.matrix(), 1e-12));
+        EXPECT_TRUE(still->pose().matrix().isApprox(stillBefore.matrix(), 1e-12));
+        EXPECT_TRUE(stillPoint->position().isApprox(stillPointBefore, 1e-12));
+        if (propagate) {
+            EXPECT_EQ(mapping.totals().propagatedKeyFrames, 1);
+            EXPECT_EQ(mapping.totals().propagatedPoints, 1);
+            const SE3 relAfter = child->pose() * parent->pose().inverse();
+            EXPECT_TRUE(relAfter.matrix().isApprox(relBefore.matrix(), 1e-9));
+            EXPECT_FALSE(child->pose().matrix().isApprox(childBefore.matrix(), 1e-6));
+            EXPECT_NEAR((child->pose() * point->position() - Eigen::Vector3d(0.1, 0.2, 5.0)).norm(), 0.0, 1e-9);
+        } else {
+            EXPECT_EQ(mapping.totals().propagatedKeyFrames, 0);
+            EXPECT_TRUE(child->pose().matrix().isApprox(childBefore.matrix(), 1e-12));
+        }
+    }
 }
 
 TEST(GlobalBundleAdjustment, NoJobForAMapOfOneKeyFrame) {

@@ -8,9 +8,12 @@
 // tracking, so every keyframe sees the map as of its predecessors.
 
 #include <cstdint>
+#include <functional>
 #include <list>
 #include <map>
 #include <optional>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "slam/data/map.h"
@@ -37,6 +40,9 @@ struct LocalMappingParams {
     double redundantFraction = 0.9;     // keyframe culling
     bool localBundleAdjustment = true;
     bool cullKeyFrames = true;
+    // Applying an adjustment also moves the keyframes and points created
+    // while it was in flight (see propagateCorrections()).
+    bool propagateLocalBa = true;
     // Triangulation candidates from the vocabulary's nodes (ORB-SLAM2)
     // instead of the epipolar band over the whole image. The band search was
     // a third of all CPU time on KITTI-200 (perf) when it walked grid cells;
@@ -66,12 +72,33 @@ struct BaJob {
     std::vector<BAObservation> observations;
     std::vector<uint64_t> poseIds;   // keyframe id per pose
     std::vector<uint64_t> pointIds;  // map point id per point
+    // The map's next ids when the job was copied: keyframes and points from
+    // these on were created while it was in flight.
+    uint64_t firstNewKeyFrameId = 0;
+    uint64_t firstNewPointId = 0;
 };
 
 // Appends a map point to a job with its observations by the job's poses
 // (poseIndex: keyframe id -> pose index); a point no pose observes is left
 // out. Returns whether it was added.
 bool addBaPoint(BaJob& job, const MapPoint& mp, const std::map<uint64_t, int>& poseIndex, const ScaleLevels& levels);
+
+// A keyframe pose changed by an adjustment: before and after.
+using MovedKeyFrames = std::unordered_map<uint64_t, std::pair<SE3, SE3>>;
+
+struct Propagated {
+    int keyFrames = 0;
+    int points = 0;
+};
+
+// Carries an adjustment's pose changes over to what the map gained while the
+// adjustment was in flight: keyframes from firstKeyFrameId on that are not in
+// `moved` keep their pose relative to their spanning-tree parent (and join
+// `moved`), and points from firstPointId on that `skipPoint` does not claim
+// keep their position relative to their reference keyframe (else the first
+// moved keyframe observing them). ORB-SLAM2 merges a global adjustment so.
+Propagated propagateCorrections(Map& map, const ScaleLevels& levels, MovedKeyFrames& moved, uint64_t firstKeyFrameId,
+                                uint64_t firstPointId, const std::function<bool(uint64_t)>& skipPoint = {});
 
 // Identifies a job among those in flight: a keyframe can have both a local
 // and a global adjustment pending.
@@ -94,6 +121,8 @@ struct LocalMappingStats {
     int fusedPoints = 0;
     int culledKeyFrames = 0;
     int baOutliers = 0;
+    int propagatedKeyFrames = 0;  // moved with their parent by an adjustment
+    int propagatedPoints = 0;     // moved with their reference keyframe
 };
 
 class LocalMapping {
