@@ -40,7 +40,7 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
         return kpn::Error("daemon.calibration: a camera settings file is needed for source = " + config.source);
     auto camera = slam::PinholeCamera::create(*intrinsics);
     if (!camera) return kpn::Error("daemon.calibration: " + camera.error().message);
-    slamConfig.tracking.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround(intrinsics->fps)));
+    slam::setCameraRate(slamConfig.tracking, intrinsics->fps);
     std::shared_ptr<const slam::Vocabulary> vocabulary;
     if (config.daemon.vocabulary != "none") {
         const std::string path =

@@ -607,6 +607,14 @@ void Tracking::onMapCorrected() {
     last_->setPose(r.Tcr * keyFramePose(*r.reference));
 }
 
+void setCameraRate(TrackingParams& params, double fps, double mappingBusySeconds) {
+    params.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround(fps)));
+    // Frames inside the busy time are skipped; the small epsilon keeps 0.1 s
+    // at 20 Hz two frames although 0.1 * 20 is not exactly 2 in binary.
+    const int busy = static_cast<int>(std::floor(mappingBusySeconds * fps + 1e-9));
+    params.minFramesBetweenKeyFrames = std::max(1, busy + 1);
+}
+
 bool Tracking::needNewKeyFrame() const {
     if (current_->id() < lastRelocFrameId_ + static_cast<uint64_t>(params_.relocConfirmFrames) &&
         map_.numKeyFrames() > static_cast<size_t>(params_.maxFramesBetweenKeyFrames))
@@ -614,8 +622,8 @@ bool Tracking::needNewKeyFrame() const {
     const int minObs = map_.numKeyFrames() <= 2 ? 2 : 3;
     const int refMatches = referenceKf_->trackedMapPoints(minObs);
     const bool c1a = current_->id() >= lastKfFrameId_ + static_cast<uint64_t>(params_.maxFramesBetweenKeyFrames);
-    // Local mapping is never "busy" here: the pipeline hands every keyframe
-    // to mapping in order, so the decision does not depend on timing.
+    // Local mapping is "busy" for a fixed number of frames after a keyframe
+    // (setCameraRate()), so the decision does not depend on timing.
     const bool c1b = current_->id() >= lastKfFrameId_ + static_cast<uint64_t>(params_.minFramesBetweenKeyFrames);
     const bool c2 = matchesInliers_ < static_cast<int>(static_cast<float>(refMatches) * params_.refRatio) &&
                     matchesInliers_ > 15;

@@ -410,7 +410,7 @@ int main(int argc, char** argv) {
     }
     slam::SlamConfig cfg;
     if (opt.features) cfg.orb.nFeatures = opt.features;
-    cfg.tracking.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround((*seq)->camera().fps)));
+    slam::setCameraRate(cfg.tracking, (*seq)->camera().fps);
     if (opt.baLagFrames) cfg.baLagFrames = *opt.baLagFrames;
     if (opt.keyframeGap) cfg.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
 

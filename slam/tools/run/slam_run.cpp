@@ -69,7 +69,7 @@ int run(const slam::run::RunOptions& opt) {
         config.orb = s->orb;
     }
     if (opt.features) config.orb.nFeatures = *opt.features;
-    config.tracking.maxFramesBetweenKeyFrames = std::max(1, static_cast<int>(std::lround(intrinsics.fps)));
+    slam::setCameraRate(config.tracking, intrinsics.fps);
     config.tracking.seed = opt.seed;
     if (opt.keyframeGap) config.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
     if (opt.baLagFrames) config.baLagFrames = *opt.baLagFrames;

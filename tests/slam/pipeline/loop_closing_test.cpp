@@ -38,7 +38,7 @@ struct Camera {
     SlamConfig config;
     explicit Camera(const Sequence& seq) {
         cam = *PinholeCamera::create(seq.camera());
-        config.tracking.maxFramesBetweenKeyFrames = static_cast<int>(std::lround(seq.camera().fps));
+        setCameraRate(config.tracking, seq.camera().fps);
     }
 };
 

@@ -36,7 +36,7 @@ struct Fixture {
         EXPECT_TRUE(s.ok()) << s.error().message;
         seq = std::move(*s);
         cam = *PinholeCamera::create(seq->camera());
-        config.tracking.maxFramesBetweenKeyFrames = 20;
+        setCameraRate(config.tracking, 20.0);
     }
 };
 

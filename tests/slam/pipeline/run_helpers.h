@@ -36,7 +36,7 @@ inline RunSummary runSequence(Sequence& seq, SlamConfig config, size_t maxFrames
                               std::shared_ptr<const Vocabulary> vocabulary = nullptr) {
     auto camera = PinholeCamera::create(seq.camera());
     EXPECT_TRUE(camera.ok());
-    config.tracking.maxFramesBetweenKeyFrames = static_cast<int>(std::lround(seq.camera().fps));
+    setCameraRate(config.tracking, seq.camera().fps);
     SlamSystem system(*camera, config, std::move(vocabulary));
     RunSummary s;
     s.frames = maxFrames ? std::min(maxFrames, seq.size()) : seq.size();

@@ -28,16 +28,23 @@ const char* toString(TrackingState s);
 struct TrackingParams {
     int minInitFeatures = 100;    // features a frame needs to start initialisation
     int minInitMatches = 100;     // matches between the two initial frames
-    int maxFramesBetweenKeyFrames = 20;  // fps (ORB-SLAM2: mMaxFrames)
+    // Both keyframe rates follow the camera's frame rate: setCameraRate().
+    // The defaults are a 20 Hz camera's.
+    int maxFramesBetweenKeyFrames = 20;  // a second (ORB-SLAM2: mMaxFrames = fps)
     // ORB-SLAM2 inserts a keyframe only while local mapping is idle, which
-    // depends on timing; here mapping counts as busy for the frame after a
-    // keyframe, which no timing changes. Measured (2000/1000 features):
-    //   gap  KITTI-200 keyframes / ATE   MH05-seg keyframes / ATE
-    //    0   197 / 0.951 m               146 / 0.036 m
-    //    2   101 / 0.893 m               122 / 0.031 m
-    //    3    66 / 1.04 m (a reset)          -
-    //    4        -                       98 / 0.036 m
-    int minFramesBetweenKeyFrames = 2;
+    // depends on timing; here mapping counts as busy for a fixed time of the
+    // sequence after a keyframe (kMappingBusySeconds), which no timing
+    // changes. Measured (2000/1000 features, MH05 ATE as the mean of seeds
+    // 0-4 since single runs spread by +-15 %):
+    //   gap  KITTI-200 (10 Hz) keyframes / ATE   MH05-seg (20 Hz) keyframes / ATE / CPU
+    //    1   197 / 0.951 m                       146 / 0.036 m (seed 0)
+    //    2   101 / 0.893 m                       122 / 0.0338 m / 64 s
+    //    3    66 / 1.04 m (a reset)              108 / 0.0351 m / 42 s
+    //    4    50 / 0.94 m (a reset)               98 / 0.0353 m (seed 0)
+    // 0.1 s gives gap 2 at 10 Hz and 3 at 20 Hz: a third less CPU on MH05
+    // for an ATE within the seeds' spread (room_loop: 0.0062 against
+    // 0.0064 m).
+    int minFramesBetweenKeyFrames = 3;
     float refRatio = 0.9f;        // monocular thRefRatio
     int minTrackedInliers = 30;
     int resetKeyFrames = 5;
@@ -72,6 +79,13 @@ struct TrackingParams {
     double maxBacklogCentreDeviation = 0.0015;
     uint64_t seed = 0;            // RANSAC seeds derive from it and the frame id
 };
+
+inline constexpr double kMappingBusySeconds = 0.1;
+
+// The keyframe rates for a camera running at `fps`: at most a second between
+// keyframes, and none while mapping counts as busy (mappingBusySeconds after
+// the last one, at least the next frame).
+void setCameraRate(TrackingParams& params, double fps, double mappingBusySeconds = kMappingBusySeconds);
 
 struct TrackingResult {
     TrackingState state = TrackingState::NotInitialized;
