@@ -34,12 +34,18 @@ Report makeReport(const GraphSnapshot& snapshot) {
         r.reason = "the graph has no process";
         return r;
     }
-    // Candidates: plain processes and replicated groups.
+    // Candidates: plain processes and replicated groups. Replicas are dealt
+    // tokens round-robin, so a group goes no faster than its busiest replica:
+    // that replica's share is the group's (the mean would hide a group whose
+    // work all lands on one replica).
     struct Unit {
         std::string name;
         double busySum = 0.0;
         int replicas = 0;
-        double busy() const { return replicas ? busySum / replicas : 0.0; }
+        double busiest = -1.0;
+        std::string busiestName;
+        double mean() const { return replicas ? busySum / replicas : 0.0; }
+        double busy() const { return replicas ? busiest : 0.0; }
     };
     std::vector<Unit> units;
     auto unitOf = [&](const ProcessStats& p) { return p.group.empty() ? p.name : p.group; };
@@ -50,12 +56,18 @@ Report makeReport(const GraphSnapshot& snapshot) {
             std::find_if(units.begin(), units.end(), [&](const Unit& x) { return x.name == name; });
         if (u == units.end()) u = units.insert(units.end(), Unit{name});
         if (p.helper) continue;
-        u->busySum += r.processes[i].busyShare;
+        const double busy = r.processes[i].busyShare;
+        u->busySum += busy;
         ++u->replicas;
+        if (busy > u->busiest) {
+            u->busiest = busy;
+            u->busiestName = p.name;
+        }
     }
     auto top = std::max_element(units.begin(), units.end(),
                                 [](const Unit& a, const Unit& b) { return a.busy() < b.busy(); });
     r.bottleneck = top->name;
+    r.bottleneckProcess = top->busiestName.empty() ? top->name : top->busiestName;
     r.bottleneckBusyShare = top->busy();
 
     auto inUnit = [&](const std::string& process) {
@@ -67,7 +79,10 @@ Report makeReport(const GraphSnapshot& snapshot) {
     // The paper's FIFO criterion: upstream waits on full to feed it and
     // downstream waits on empty for its output.
     std::ostringstream why;
-    why << top->name << " has the highest busy share (" << percent(top->busy()) << ")";
+    why << top->name << " has the highest busy share (" << percent(top->busy());
+    if (top->replicas > 1)
+        why << " on " << top->busiestName << ", its busiest replica; mean " << percent(top->mean());
+    why << ")";
     bool evidence = true;
     int sides = 0;
     for (std::size_t i = 0; i < snapshot.channels.size(); ++i) {

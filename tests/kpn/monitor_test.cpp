@@ -32,6 +32,23 @@ public:
     }
 };
 
+// Waits 3 ms per token for a result outside the channels (as tracking waits
+// for an adjustment in shared memory) and says so.
+class WaitsOutsideChannels : public Process {
+public:
+    InPort<std::int64_t> in{*this, "in"};
+    OutPort<std::int64_t> out{*this, "out"};
+    void run() override {
+        while (auto x = in.read()) {
+            const auto t0 = std::chrono::steady_clock::now();
+            std::this_thread::sleep_for(3ms);
+            addBlockedNs(static_cast<std::uint64_t>(
+                std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count()));
+            if (!out.write(*x)) return;
+        }
+    }
+};
+
 const ChannelStats& channel(const GraphSnapshot& s, const std::string& name) {
     for (const ChannelStats& c : s.channels) {
         if (c.name == name) return c;
@@ -44,6 +61,22 @@ const ProcessStats& process(const GraphSnapshot& s, const std::string& name) {
         if (p.name == name) return p;
     }
     throw std::runtime_error("no process " + name);
+}
+
+TEST(Monitoring, WaitsOutsideChannelsCountAsBlocked) {
+    constexpr int kTokens = 30;
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(kTokens)));
+    ASSERT_TRUE(g.add("waiter", std::make_unique<WaitsOutsideChannels>()));
+    ASSERT_TRUE(g.add("sink", std::make_unique<Sink>()));
+    ASSERT_TRUE(g.connect("src.out", "waiter.in", {.capacity = 4}));
+    ASSERT_TRUE(g.connect("waiter.out", "sink.in", {.capacity = 4}));
+    ASSERT_TRUE(g.start());
+    ASSERT_TRUE(g.wait());
+    const ProcessStats& w = process(g.snapshot(), "waiter");
+    EXPECT_GE(w.blockedNs, static_cast<std::uint64_t>(kTokens) * 3'000'000u);
+    EXPECT_EQ(w.busyNs + w.blockedNs, w.elapsedNs);
+    EXPECT_LT(w.busyNs, w.elapsedNs / 2);
 }
 
 TEST(Monitoring, CountersAndBottleneck) {
@@ -132,6 +165,22 @@ TEST(Monitoring, ReplicatedGroupIsOneCandidate) {
     EXPECT_TRUE(process(r.snapshot, "slow#merge.out").helper);
 }
 
+// Work that all lands on one replica (the others idle) makes the group the
+// bottleneck at that replica's share, not at the mean.
+TEST(Monitoring, UnbalancedGroupCountsByItsBusiestReplica) {
+    GraphSnapshot s;
+    s.elapsedNs = 1000;
+    s.processes.push_back({"T", "", false, {}, ProcessState::Finished, 1000, 400, 600});
+    for (const char* name : {"LM#0", "LM#1", "LM#2"})
+        s.processes.push_back({name, "LM", false, {}, ProcessState::Finished, 1000,
+                               std::string(name) == "LM#1" ? 300u : 950u, std::string(name) == "LM#1" ? 700u : 50u});
+    const Report r = makeReport(s);
+    EXPECT_EQ(r.bottleneck, "LM");
+    EXPECT_EQ(r.bottleneckProcess, "LM#1");
+    EXPECT_DOUBLE_EQ(r.bottleneckBusyShare, 0.7);
+    EXPECT_NE(r.reason.find("70% on LM#1, its busiest replica; mean 27%"), std::string::npos) << r.reason;
+}
+
 TEST(Monitoring, ReportWithoutEvidence) {
     GraphSnapshot s;
     s.elapsedNs = 1000;
@@ -146,6 +195,7 @@ TEST(Monitoring, ReportWithoutEvidence) {
     const Report r = makeReport(s);
     EXPECT_EQ(r.bottleneck, "b");
     EXPECT_DOUBLE_EQ(r.bottleneckBusyShare, 0.8);
+    EXPECT_EQ(r.bottleneckProcess, "b");
     EXPECT_FALSE(r.fifoEvidence);
     EXPECT_EQ(makeReport(GraphSnapshot{}).bottleneck, "");
 }

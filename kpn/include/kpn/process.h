@@ -48,8 +48,13 @@ public:
     InPortBase* input(std::string_view name) const;
     OutPortBase* output(std::string_view name) const;
 
-    // Nanoseconds this process spent inside channel waits so far; any thread.
+    // Nanoseconds this process spent inside channel waits so far (and the
+    // other waits given to addBlockedNs()); any thread.
     std::uint64_t blockedNs() const { return blockedNs_.load(std::memory_order_relaxed); }
+    // Accounts a wait outside the channels (for a result another process
+    // leaves in shared memory, say) as blocked, so that monitoring does not
+    // count it as work and names the process waited for as the bottleneck.
+    void addBlockedNs(std::uint64_t ns) { blockedNs_.fetch_add(ns, std::memory_order_relaxed); }
 
 private:
     friend class Graph;

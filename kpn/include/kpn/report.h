@@ -1,8 +1,9 @@
 #pragma once
 // The monitoring report: shares of time per process and channel, and the
 // bottleneck named the way the paper found it. Candidates are the plain
-// processes and the replicated groups (a group's busy share is the mean of
-// its replicas'); the bottleneck is the candidate with the highest busy
+// processes and the replicated groups (a group's busy share is its busiest
+// replica's: replicas are dealt tokens round-robin, so the slowest one paces
+// the group); the bottleneck is the candidate with the highest busy
 // share, and the report says whether the FIFO evidence agrees: the writers
 // of the channels into it are mostly blocked on full (upstream waits for it)
 // and the readers of the channels out of it mostly blocked on empty
@@ -35,6 +36,7 @@ struct Report {
     std::vector<ProcessShare> processes;
     std::vector<ChannelShare> channels;
     std::string bottleneck;  // a process or group name; "" when the graph has no process
+    std::string bottleneckProcess;  // the bottleneck group's busiest replica (else the bottleneck)
     double bottleneckBusyShare = 0.0;
     bool fifoEvidence = false;  // the FIFO criterion holds for the bottleneck
     std::string reason;         // one sentence explaining the verdict

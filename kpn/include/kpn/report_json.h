@@ -60,6 +60,7 @@ inline void to_json(nlohmann::json& j, const Report& r) {
                        {"processes", r.processes},
                        {"channels", r.channels},
                        {"bottleneck", r.bottleneck},
+                       {"bottleneck_process", r.bottleneckProcess},
                        {"bottleneck_busy_share", r.bottleneckBusyShare},
                        {"fifo_evidence", r.fifoEvidence},
                        {"reason", r.reason}};

@@ -191,7 +191,8 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
         << (summary.residual_evaluation_time_in_seconds +
             summary.jacobian_evaluation_time_in_seconds) *
                1e3
-        << " ms evaluation)";
+        << " ms evaluation), last pass " << summary.num_successful_steps << " successful / "
+        << summary.num_unsuccessful_steps << " unsuccessful steps";
 
     for (size_t i = 0; i < poses.size(); ++i) {
         if (poseUsed[i] && !poses[i].fixed)

@@ -1,5 +1,6 @@
 #include "slam/pipeline/slam_network.h"
 
+#include <chrono>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -47,9 +48,28 @@ private:
     std::optional<kpn::Error>& error_;
 };
 
+// Waiting for an adjustment a LocalMapping replica is still solving is
+// blocked time of the waiting replica, not work: the monitor must name
+// LocalMapping, not Tracking, when tracking waits for it.
+class AccountedResults final : public BaResultSource {
+public:
+    AccountedResults(BaResultSource& inner, kpn::Process& waiter) : inner_(inner), waiter_(waiter) {}
+    kpn::Result<BaSolution> await(const BaJob& job) override {
+        const auto t0 = std::chrono::steady_clock::now();
+        auto r = inner_.await(job);
+        waiter_.addBlockedNs(static_cast<uint64_t>(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count()));
+        return r;
+    }
+
+private:
+    BaResultSource& inner_;
+    kpn::Process& waiter_;
+};
+
 class TrackingReplica final : public kpn::Process {
 public:
-    TrackingReplica(SlamSystem& system, BaResultSource& results) : system_(system), results_(results) {}
+    TrackingReplica(SlamSystem& system, BaResultSource& results) : system_(system), results_(results, *this) {}
     kpn::InPort<FrameToken> in{*this, "in"};
     kpn::OutPort<TrackedToken> out{*this, "out"};
     kpn::InPort<int64_t> ringIn{*this, "ring_in"};
@@ -72,7 +92,7 @@ public:
 
 private:
     SlamSystem& system_;
-    BaResultSource& results_;
+    AccountedResults results_;
 };
 
 class LocalMappingReplica final : public kpn::Process {
