@@ -38,10 +38,10 @@ struct TrackingParams {
     // 0-4 since single runs spread by +-15 %):
     //   gap  KITTI-200 (10 Hz) keyframes / ATE   MH05-seg (20 Hz) keyframes / ATE / CPU
     //    1   197 / 0.951 m                       146 / 0.036 m (seed 0)
-    //    2   101 / 0.893 m                       122 / 0.0338 m / 64 s
-    //    3    66 / 1.04 m (a reset)              108 / 0.0351 m / 42 s
+    //    2   101 / 0.893 m                       122 / 0.0338 m / 49.9 s (seed 1)
+    //    3    66 / 1.04 m (a reset)              108 / 0.0351 m / 35.5 s (seed 1)
     //    4    50 / 0.94 m (a reset)               98 / 0.0353 m (seed 0)
-    // 0.1 s gives gap 2 at 10 Hz and 3 at 20 Hz: a third less CPU on MH05
+    // 0.1 s gives gap 2 at 10 Hz and 3 at 20 Hz: about 30 % less CPU on MH05
     // for an ATE within the seeds' spread (room_loop: 0.0062 against
     // 0.0064 m).
     int minFramesBetweenKeyFrames = 3;
