@@ -1,7 +1,7 @@
-# Per-process service times of the SLAM pipeline on the ODROID-XU4, the input
-# `slam-bench` (issue #5) will measure (format version 1, docs/dse.md).
+# Per-process service times of the SLAM pipeline on the ODROID-XU4, in the
+# format `slam-bench --service-times` writes (version 1, docs/dse.md).
 #
-# DERIVED FROM THE PAPER'S FIGURES, NOT MEASURED: slam-bench does not exist yet.
+# DERIVED FROM THE PAPER'S FIGURES, NOT MEASURED: no XU4 was available.
 #  - T: map1 runs every process on its own A15 core at 2.0 GHz and reaches
 #    7.1 fps, so its bottleneck, tracking, costs 1000 / 7.1 = 140.8 ms.
 #  - LI: stock ORB-SLAM2 extracts features in the tracking thread and reaches
@@ -14,7 +14,9 @@
 # (docs/dse.md), so it fits them to the map3 points and reports map1/stock as
 # residuals; `slam-dse predict` prints the fitted values (T 61.4, LI 52.4,
 # LM 307.1 ms per keyframe).
-# Replace this file with slam-bench's output once it exists.
+# Replace this file with slam-bench's output measured on the board
+# (`slam-bench SEQUENCE --sequential-only --service-times FILE
+# --reference-capacity 1024`, docs/dse.md).
 version: 1
 source: derived-from-paper
 reference:
