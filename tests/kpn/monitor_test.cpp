@@ -73,7 +73,8 @@ TEST(Monitoring, WaitsOutsideChannelsCountAsBlocked) {
     ASSERT_TRUE(g.connect("waiter.out", "sink.in", {.capacity = 4}));
     ASSERT_TRUE(g.start());
     ASSERT_TRUE(g.wait());
-    const ProcessStats& w = process(g.snapshot(), "waiter");
+    const GraphSnapshot s = g.snapshot();
+    const ProcessStats& w = process(s, "waiter");
     EXPECT_GE(w.blockedNs, static_cast<std::uint64_t>(kTokens) * 3'000'000u);
     EXPECT_EQ(w.busyNs + w.blockedNs, w.elapsedNs);
     EXPECT_LT(w.busyNs, w.elapsedNs / 2);
