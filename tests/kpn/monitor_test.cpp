@@ -18,36 +18,39 @@ using namespace std::chrono_literals;
 using test::Sink;
 using test::Source;
 
-// Takes 3 ms per token (sleeping, so the test is robust on a loaded machine:
-// the time counts as busy, i.e. not inside a channel wait).
+// Takes 3 ms per token, sleeping so the test is robust on a loaded machine.
+// The sleep is work (busy, i.e. not inside a channel wait), or with
+// `waitsOutsideChannels` a wait for a result outside the channels (as
+// tracking waits for an adjustment in shared memory), said so.
 class Slow : public Process {
 public:
+    explicit Slow(bool waitsOutsideChannels = false) : waits_(waitsOutsideChannels) {}
     InPort<std::int64_t> in{*this, "in"};
     OutPort<std::int64_t> out{*this, "out"};
     void run() override {
         while (auto x = in.read()) {
-            std::this_thread::sleep_for(3ms);
+            if (waits_) {
+                BlockedScope waiting(*this);
+                std::this_thread::sleep_for(3ms);
+            } else {
+                std::this_thread::sleep_for(3ms);
+            }
             if (!out.write(*x)) return;
         }
     }
+
+private:
+    bool waits_;
 };
 
-// Waits 3 ms per token for a result outside the channels (as tracking waits
-// for an adjustment in shared memory) and says so.
-class WaitsOutsideChannels : public Process {
-public:
-    InPort<std::int64_t> in{*this, "in"};
-    OutPort<std::int64_t> out{*this, "out"};
-    void run() override {
-        while (auto x = in.read()) {
-            const auto t0 = std::chrono::steady_clock::now();
-            std::this_thread::sleep_for(3ms);
-            addBlockedNs(static_cast<std::uint64_t>(
-                std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count()));
-            if (!out.write(*x)) return;
-        }
-    }
-};
+// src -> `name` -> sink, channels of capacity 4.
+void addPipeline(Graph& g, int tokens, const std::string& name, std::unique_ptr<Process> middle) {
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(tokens)));
+    ASSERT_TRUE(g.add(name, std::move(middle)));
+    ASSERT_TRUE(g.add("sink", std::make_unique<Sink>()));
+    ASSERT_TRUE(g.connect("src.out", name + ".in", {.capacity = 4}));
+    ASSERT_TRUE(g.connect(name + ".out", "sink.in", {.capacity = 4}));
+}
 
 const ChannelStats& channel(const GraphSnapshot& s, const std::string& name) {
     for (const ChannelStats& c : s.channels) {
@@ -66,11 +69,8 @@ const ProcessStats& process(const GraphSnapshot& s, const std::string& name) {
 TEST(Monitoring, WaitsOutsideChannelsCountAsBlocked) {
     constexpr int kTokens = 30;
     Graph g;
-    ASSERT_TRUE(g.add("src", std::make_unique<Source>(kTokens)));
-    ASSERT_TRUE(g.add("waiter", std::make_unique<WaitsOutsideChannels>()));
-    ASSERT_TRUE(g.add("sink", std::make_unique<Sink>()));
-    ASSERT_TRUE(g.connect("src.out", "waiter.in", {.capacity = 4}));
-    ASSERT_TRUE(g.connect("waiter.out", "sink.in", {.capacity = 4}));
+    addPipeline(g, kTokens, "waiter", std::make_unique<Slow>(true));
+    ASSERT_FALSE(HasFatalFailure());
     ASSERT_TRUE(g.start());
     ASSERT_TRUE(g.wait());
     const GraphSnapshot s = g.snapshot();
@@ -83,11 +83,8 @@ TEST(Monitoring, WaitsOutsideChannelsCountAsBlocked) {
 TEST(Monitoring, CountersAndBottleneck) {
     constexpr int kTokens = 60;
     Graph g;
-    ASSERT_TRUE(g.add("src", std::make_unique<Source>(kTokens)));
-    ASSERT_TRUE(g.add("slow", std::make_unique<Slow>()));
-    ASSERT_TRUE(g.add("sink", std::make_unique<Sink>()));
-    ASSERT_TRUE(g.connect("src.out", "slow.in", {.capacity = 4}));
-    ASSERT_TRUE(g.connect("slow.out", "sink.in", {.capacity = 4}));
+    addPipeline(g, kTokens, "slow", std::make_unique<Slow>());
+    ASSERT_FALSE(HasFatalFailure());
     ASSERT_TRUE(g.start());
 
     // Snapshots while it runs: counters only grow.

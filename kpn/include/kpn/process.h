@@ -15,6 +15,7 @@
 // the graph's thread for this process only.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -55,6 +56,20 @@ public:
     // leaves in shared memory, say) as blocked, so that monitoring does not
     // count it as work and names the process waited for as the bottleneck.
     void addBlockedNs(std::uint64_t ns) { blockedNs_.fetch_add(ns, std::memory_order_relaxed); }
+
+    // Counts the time from its construction to its end as `process`'s
+    // blocked time (addBlockedNs()): wrap such a wait in one.
+    class BlockedScope {
+    public:
+        explicit BlockedScope(Process& process);
+        ~BlockedScope();
+        BlockedScope(const BlockedScope&) = delete;
+        BlockedScope& operator=(const BlockedScope&) = delete;
+
+    private:
+        Process& process_;
+        std::chrono::steady_clock::time_point start_;
+    };
 
 private:
     friend class Graph;

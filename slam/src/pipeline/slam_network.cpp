@@ -1,6 +1,5 @@
 #include "slam/pipeline/slam_network.h"
 
-#include <chrono>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -55,11 +54,8 @@ class AccountedResults final : public BaResultSource {
 public:
     AccountedResults(BaResultSource& inner, kpn::Process& waiter) : inner_(inner), waiter_(waiter) {}
     kpn::Result<BaSolution> await(const BaJob& job) override {
-        const auto t0 = std::chrono::steady_clock::now();
-        auto r = inner_.await(job);
-        waiter_.addBlockedNs(static_cast<uint64_t>(
-            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count()));
-        return r;
+        kpn::Process::BlockedScope waiting(waiter_);
+        return inner_.await(job);
     }
 
 private:
