@@ -19,7 +19,9 @@
 namespace slamd {
 
 struct DaemonSection {
-    std::string backend = "null";  // "null": PassthroughBackend (no SLAM)
+    // "kpn": the KPN SLAM network; "null": PassthroughBackend (no SLAM: it
+    // only counts frames, for tests and for bringing up a camera).
+    std::string backend = "kpn";
     double passthroughWorkMs = 0.0;
     // ORB-SLAM2-format camera settings for backend = kpn; empty: a replay
     // source's own calibration (live cameras need one).

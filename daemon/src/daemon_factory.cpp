@@ -37,7 +37,10 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
         slamConfig.orb = settings->orb;
     }
     if (!intrinsics)
-        return kpn::Error("daemon.calibration: a camera settings file is needed for source = " + config.source);
+        return kpn::Error("daemon.calibration is empty, and source = " + config.source +
+                          " has no calibration of its own: set it to the camera's settings in ORB-SLAM2's "
+                          "YAML format (Camera.fx, ..., ORBextractor.*; /etc/kpnslam/camera/euroc.yaml is one "
+                          "to start from), or daemon.backend = null to run the camera without SLAM");
     auto camera = slam::PinholeCamera::create(*intrinsics);
     if (!camera) return kpn::Error("daemon.calibration: " + camera.error().message);
     slam::setCameraRate(slamConfig.tracking, intrinsics->fps);

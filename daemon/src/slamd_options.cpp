@@ -9,7 +9,7 @@ const char* slamdUsage() {
            "  --config PATH        configuration file (default /etc/kpnslam/slamd.conf)\n"
            "  --set SECTION.KEY=V  override one configuration key (repeatable)\n"
            "  --dry-run            write nothing to sysfs/cgroupfs, log what would be written\n"
-           "  --backend NAME       daemon.backend (null = passthrough, NO SLAM)\n"
+           "  --backend NAME       daemon.backend (kpn = SLAM, the default; null = passthrough, NO SLAM)\n"
            "  --replay PATH        capture.source=replay with replay.path=PATH\n"
            "  --rate R             replay.rate (1 = camera rate, 0 = as fast as possible)\n"
            "  --socket PATH        control.socket\n"

@@ -10,9 +10,14 @@
 
 sysfs=/run/kpnslam-sysfs
 dropin=/run/systemd/system/slam.service.d/kpnslam-systest.conf
+# The steps test the service around the pipeline (start, status, profiles,
+# capture), so they run the passthrough backend (--backend null): the
+# shipped default, backend = kpn, needs a calibration for vivid's camera
+# and runs SLAM many times slower under emulation.
 # payload/slamd-args: extra options from the host (KPNSLAM_SYSTEST_SLAMD_ARGS,
-# e.g. --backend kpn).
-common="--sysfs-root $sysfs --set daemon.exit_at_end=false $(cat "$payload/slamd-args" 2>/dev/null)"
+# e.g. --backend kpn --set daemon.calibration=...), given after and so
+# overriding these.
+common="--sysfs-root $sysfs --set daemon.exit_at_end=false --backend null $(cat "$payload/slamd-args" 2>/dev/null)"
 
 # Besides ExecStart: the unit's ProtectSystem=strict leaves /run read-only,
 # so the fake tree is made writable for it; and the watchdog and the start

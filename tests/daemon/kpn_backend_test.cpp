@@ -81,6 +81,31 @@ bool waitUntil(double timeoutS, Pred done) {
     return true;
 }
 
+// The shipped defaults run SLAM (they used to run the passthrough backend,
+// which only counts frames); a live camera has no calibration of its own, so
+// without daemon.calibration slamd refuses to start and says what to set.
+TEST(DaemonFactory, DefaultsRunSlamAndALiveCameraNeedsACalibration) {
+    DaemonConfig c;
+    EXPECT_EQ(c.daemon.backend, "kpn");
+    ASSERT_EQ(c.source, "v4l2");
+    auto none = makeBackend(c);
+    ASSERT_FALSE(none);
+    EXPECT_NE(none.error().message.find("daemon.calibration is empty"), std::string::npos) << none.error().message;
+    EXPECT_NE(none.error().message.find("source = v4l2"), std::string::npos) << none.error().message;
+    EXPECT_NE(none.error().message.find("daemon.backend = null"), std::string::npos) << none.error().message;
+
+    c.daemon.calibration = "/nonexistent/camera.yaml";
+    auto missing = makeBackend(c);
+    ASSERT_FALSE(missing);
+    EXPECT_NE(missing.error().message.find("/nonexistent/camera.yaml"), std::string::npos) << missing.error().message;
+
+    c.daemon.calibration = KPNSLAM_CONFIG_DIR "/camera/euroc.yaml";
+    c.daemon.vocabulary = "none";
+    auto ok = makeBackend(c);
+    ASSERT_TRUE(ok) << ok.error().message;
+    EXPECT_EQ((*ok)->name(), "kpn-slam");
+}
+
 TEST(KpnSlamBackend, StartRefusesAMappingOnCoresThisMachineDoesNotHave) {
     TempDir t;
     const std::string file = writeTopology(t, "one", 1);
