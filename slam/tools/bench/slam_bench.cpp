@@ -4,7 +4,10 @@
 //   map1..3     the paper's KPN mappings (config/kpn/), folded onto the
 //               cores this machine has when it has fewer than 8
 //   FILE        any other network configuration given with --config
-// For each: frames/s, CPU ms per frame by stage, busy/blocked shares,
+// For each: frames/s, process CPU ms per frame, ms per frame by stage (the
+// baseline's one thread) or busy ms per frame by process type (network
+// modes: wall time outside channel waits, which includes waiting for a
+// core shared with other processes), busy/blocked shares,
 // channel statistics, ATE, frames tracked, and whether the trajectory and
 // keyframes are identical to the baseline's.
 
@@ -53,6 +56,7 @@ struct Options {
     bool loopClosing = true;
     std::optional<int> baLagFrames;  // SlamConfig::baLagFrames
     std::optional<int> keyframeGap;  // TrackingParams::minFramesBetweenKeyFrames
+    std::optional<float> keyframeRatio;  // TrackingParams::refRatio
     std::shared_ptr<const slam::Vocabulary> vocabulary;
 };
 
@@ -64,7 +68,9 @@ struct ModeResult {
     double ate = -1, coverage = 0;
     bool identical = false, keyframesIdentical = false;
     std::string error;
-    std::vector<std::pair<std::string, double>> stageMs;  // CPU ms per frame
+    // Sequential: ms per frame by stage (one thread, so CPU time). Network
+    // modes: busy ms per frame by process type, including any wait for a core.
+    std::vector<std::pair<std::string, double>> stageMs;
     kpn::Report report;
     bool hasReport = false;
 };
@@ -295,7 +301,8 @@ void print(const ModeResult& r, double baseFps) {
     std::printf("   tracked %zu/%zu, keyframes %zu, loops %d, ATE %s, identical to sequential: trajectory %s, keyframes %s\n",
                 r.trajectory, r.frames, r.keyframes, r.loops, ate, r.identical ? "yes" : "NO",
                 r.keyframesIdentical ? "yes" : "NO");
-    std::printf("   CPU ms per frame by stage:");
+    std::printf(r.hasReport ? "   busy ms per frame by process (includes waits for a core):"
+                            : "   ms per frame by stage (one thread):");
     for (const auto& [k, v] : r.stageMs) std::printf("  %s %.2f", k.c_str(), v);
     std::printf("\n");
     if (!r.hasReport) return;
@@ -319,7 +326,7 @@ int usage(const char* msg) {
                  "usage: slam-bench [SEQUENCE] [--config FILE]... [--config-dir DIR] [--features N]\n"
                  "                  [--paced] [--strict] [--max-frames N] [--vocabulary FILE]\n"
                  "                  [--no-loop-closing] [--service-times FILE --reference-capacity C]\n"
-                 "                  [--sequential-only] [--ba-lag N] [--keyframe-gap N]\n"
+                 "                  [--sequential-only] [--ba-lag N] [--keyframe-gap N] [--keyframe-ratio R]\n"
                  "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n");
     return msg ? 2 : 0;
 }
@@ -371,6 +378,12 @@ int main(int argc, char** argv) {
             if (!v || *end != '\0' || n < 0 || n > 1000)
                 return usage((a + " needs a number of frames from 0 to 1000").c_str());
             (a == "--ba-lag" ? opt.baLagFrames : opt.keyframeGap) = static_cast<int>(n);
+        } else if (a == "--keyframe-ratio") {
+            const char* v = val();
+            char* end = nullptr;
+            const double r = v ? std::strtod(v, &end) : -1.0;
+            if (!v || *end != '\0' || !(r > 0.0 && r <= 1.0)) return usage("--keyframe-ratio needs a number in (0, 1]");
+            opt.keyframeRatio = static_cast<float>(r);
         } else if (a == "--sequential-only") {
             opt.sequentialOnly = true;
         } else if (a == "--no-loop-closing") {
@@ -413,6 +426,7 @@ int main(int argc, char** argv) {
     slam::setCameraRate(cfg.tracking, (*seq)->camera().fps);
     if (opt.baLagFrames) cfg.baLagFrames = *opt.baLagFrames;
     if (opt.keyframeGap) cfg.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
+    if (opt.keyframeRatio) cfg.tracking.refRatio = *opt.keyframeRatio;
 
     auto cpus = kpn::CpuInfo::current();
     std::printf("slam-bench: %s, %zu frames, %s, %d features; %zu cores allowed here%s\n", (*seq)->name().c_str(),

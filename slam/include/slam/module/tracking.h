@@ -45,7 +45,13 @@ struct TrackingParams {
     // for an ATE within the seeds' spread (room_loop: 0.0062 against
     // 0.0064 m).
     int minFramesBetweenKeyFrames = 3;
-    float refRatio = 0.9f;        // monocular thRefRatio
+    // A keyframe when tracking keeps fewer than this share of the reference
+    // keyframe's points (ORB-SLAM2's monocular thRefRatio). Measured, mean
+    // of seeds 0-4: 0.75 gives MH05 74 instead of 107 keyframes, 2.4x less
+    // CPU, ATE 0.0347 against 0.0328 m; KITTI-200 82 instead of 101, ATE
+    // 0.901 against 0.989 m; but room_loop 0.0137 against 0.0063 m
+    // (docs/determinism.md). slam-run / slam-bench --keyframe-ratio.
+    float refRatio = 0.9f;
     int minTrackedInliers = 30;
     int resetKeyFrames = 5;
     // After relocalising, no keyframe until this many frames confirmed the
