@@ -20,9 +20,29 @@ TEST(SyntheticTracking, RoomShortTrackedWithTightAte) {
     // that localisation), every frame after initialisation tracked.
     EXPECT_GE(s.coverage, 0.97);
     ASSERT_GE(s.ate, 0.0);
-    // Metres, after Sim(3) alignment: measured 0.0098 (0.0094 over the 180
-    // frames without the localised ones).
+    // Metres, after Sim(3) alignment: measured 0.0078 (0.0098 before the
+    // motion model started from the initial pair's motion).
     EXPECT_LT(s.ate, 0.015);
+}
+
+// TrackingParams::refRatio (slam-run --keyframe-ratio, daemon.keyframe_ratio)
+// trades keyframes, and with them CPU, for accuracy. Measured on the first
+// 100 frames: 26 keyframes, ATE 0.0033 m at 0.9; 12 keyframes, 0.0051 m at
+// 0.75.
+TEST(SyntheticTracking, LowerKeyframeRatioTakesFewerKeyframesAndStillTracks) {
+    auto seq = openSequence("synthetic:room_short");
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    SlamConfig sparse;
+    sparse.tracking.refRatio = 0.75f;
+    const auto dense = test::runSequence(**seq, SlamConfig{}, 100);
+    const auto fewer = test::runSequence(**seq, sparse, 100);
+    std::printf("room_short, 100 frames: ratio 0.9 %zu keyframes ATE %.4f m; 0.75 %zu keyframes ATE %.4f m\n",
+                dense.keyframes, dense.ate, fewer.keyframes, fewer.ate);
+    EXPECT_LT(fewer.keyframes, dense.keyframes * 3 / 4);
+    EXPECT_EQ(fewer.resets, 0);
+    EXPECT_EQ(fewer.trajectory.size(), dense.trajectory.size());
+    ASSERT_GE(fewer.ate, 0.0);
+    EXPECT_LT(fewer.ate, 0.015);
 }
 
 TEST(SyntheticTracking, RepeatedRunsGiveIdenticalTrajectories) {
