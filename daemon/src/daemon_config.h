@@ -31,10 +31,11 @@ struct DaemonSection {
     // without (no loop closing).
     std::string vocabulary;
     // backend = kpn: a keyframe when tracking keeps fewer than this share of
-    // the reference keyframe's points (slam::TrackingParams::refRatio).
+    // the reference keyframe's points (slam::TrackingParams::refRatio,
+    // ORB-SLAM2's thRefRatio; not the DSE's keyframe_ratio, keyframes per frame).
     // 0.9 is ORB-SLAM2's; 0.75 measured 2.4x less CPU on EuRoC MH05 for a
     // similar ATE, but twice the error on slow close-range scenes.
-    double keyframeRatio = 0.9;
+    double refRatio = 0.9;
     std::string stateDir = "/var/lib/slam";
     std::string mapFile = "map.json";
     std::string trajectoryFile = "trajectory.txt";

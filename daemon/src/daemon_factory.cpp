@@ -44,7 +44,7 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
     auto camera = slam::PinholeCamera::create(*intrinsics);
     if (!camera) return kpn::Error("daemon.calibration: " + camera.error().message);
     slam::setCameraRate(slamConfig.tracking, intrinsics->fps);
-    slamConfig.tracking.refRatio = static_cast<float>(config.daemon.keyframeRatio);
+    slamConfig.tracking.refRatio = static_cast<float>(config.daemon.refRatio);
     std::shared_ptr<const slam::Vocabulary> vocabulary;
     if (config.daemon.vocabulary != "none") {
         const std::string path =

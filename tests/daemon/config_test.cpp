@@ -55,7 +55,7 @@ TEST(DaemonConfig, ShippedDefaultsAreTheCommentedValues) {
     const DaemonConfig d;
     EXPECT_EQ(c->daemon.backend, d.daemon.backend);
     EXPECT_EQ(c->daemon.tickMs, d.daemon.tickMs);
-    EXPECT_DOUBLE_EQ(c->daemon.keyframeRatio, d.daemon.keyframeRatio);
+    EXPECT_DOUBLE_EQ(c->daemon.refRatio, d.daemon.refRatio);
     EXPECT_EQ(c->v4l2.device, d.v4l2.device);
     EXPECT_EQ(c->v4l2.width, d.v4l2.width);
     EXPECT_EQ(c->libcamera.formats, d.libcamera.formats);
@@ -88,7 +88,7 @@ TEST(DaemonConfig, OutOfRangeAndBadValuesNameTheKey) {
         {"[v4l2]\nformats = GREY, RGB3\n", "key 'v4l2.formats': 'RGB3' is not one of GREY, YUYV, MJPG"},
         {"[capture]\nsource = replay\n", "key 'replay.path': required when capture.source = replay"},
         {"[battery]\nvoltage_v = 0\n", "key 'battery.voltage_v'"},
-        {"[daemon]\nkeyframe_ratio = 1.5\n", "key 'daemon.keyframe_ratio': expected a number in [0.05, 1], got '1.5'"},
+        {"[daemon]\nref_ratio = 1.5\n", "key 'daemon.ref_ratio': expected a number in [0.05, 1], got '1.5'"},
     };
     for (const auto& c : cases) {
         auto ini = IniFile::parse(c.text, "slamd.conf");

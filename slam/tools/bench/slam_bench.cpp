@@ -56,7 +56,7 @@ struct Options {
     bool loopClosing = true;
     std::optional<int> baLagFrames;  // SlamConfig::baLagFrames
     std::optional<int> keyframeGap;  // TrackingParams::minFramesBetweenKeyFrames
-    std::optional<float> keyframeRatio;  // TrackingParams::refRatio
+    std::optional<float> refRatio;  // TrackingParams::refRatio
     std::shared_ptr<const slam::Vocabulary> vocabulary;
 };
 
@@ -326,7 +326,7 @@ int usage(const char* msg) {
                  "usage: slam-bench [SEQUENCE] [--config FILE]... [--config-dir DIR] [--features N]\n"
                  "                  [--paced] [--strict] [--max-frames N] [--vocabulary FILE]\n"
                  "                  [--no-loop-closing] [--service-times FILE --reference-capacity C]\n"
-                 "                  [--sequential-only] [--ba-lag N] [--keyframe-gap N] [--keyframe-ratio R]\n"
+                 "                  [--sequential-only] [--ba-lag N] [--keyframe-gap N] [--ref-ratio R]\n"
                  "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n");
     return msg ? 2 : 0;
 }
@@ -378,12 +378,12 @@ int main(int argc, char** argv) {
             if (!v || *end != '\0' || n < 0 || n > 1000)
                 return usage((a + " needs a number of frames from 0 to 1000").c_str());
             (a == "--ba-lag" ? opt.baLagFrames : opt.keyframeGap) = static_cast<int>(n);
-        } else if (a == "--keyframe-ratio") {
+        } else if (a == "--ref-ratio") {
             const char* v = val();
             char* end = nullptr;
             const double r = v ? std::strtod(v, &end) : -1.0;
-            if (!v || *end != '\0' || !(r > 0.0 && r <= 1.0)) return usage("--keyframe-ratio needs a number in (0, 1]");
-            opt.keyframeRatio = static_cast<float>(r);
+            if (!v || *end != '\0' || !(r > 0.0 && r <= 1.0)) return usage("--ref-ratio needs a number in (0, 1]");
+            opt.refRatio = static_cast<float>(r);
         } else if (a == "--sequential-only") {
             opt.sequentialOnly = true;
         } else if (a == "--no-loop-closing") {
@@ -426,7 +426,7 @@ int main(int argc, char** argv) {
     slam::setCameraRate(cfg.tracking, (*seq)->camera().fps);
     if (opt.baLagFrames) cfg.baLagFrames = *opt.baLagFrames;
     if (opt.keyframeGap) cfg.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
-    if (opt.keyframeRatio) cfg.tracking.refRatio = *opt.keyframeRatio;
+    if (opt.refRatio) cfg.tracking.refRatio = *opt.refRatio;
 
     auto cpus = kpn::CpuInfo::current();
     std::printf("slam-bench: %s, %zu frames, %s, %d features; %zu cores allowed here%s\n", (*seq)->name().c_str(),

@@ -16,11 +16,11 @@ const char* runUsage() {
            "  --max-frames N      stop after N frames\n"
            "  --keyframe-gap N    at least N frames between keyframes (default: mapping\n"
            "                      counts as busy for 0.1 s after one, 3 at 20 Hz, 2 at 10 Hz)\n"
-           "  --keyframe-ratio R  a keyframe when tracking keeps fewer than R of the\n"
+           "  --ref-ratio R       a keyframe when tracking keeps fewer than R of the\n"
            "                      reference keyframe's points (default 0.9, ORB-SLAM2's\n"
-           "                      monocular value); 0.75 measured about 2.4x less CPU on\n"
-           "                      MH05, similar ATE, worse on slow close-range scenes\n"
-           "                      (docs/determinism.md)\n"
+           "                      monocular thRefRatio); 0.75 measured about 2.4x less\n"
+           "                      CPU on MH05, similar ATE, worse on slow close-range\n"
+           "                      scenes (docs/determinism.md)\n"
            "  --ba-lag N          frames between a keyframe and its local bundle adjustment\n"
            "                      entering the map (default 2): the window mapping replicas\n"
            "                      solve it in while tracking goes on\n"
@@ -88,14 +88,14 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             auto n = number("--keyframe-gap");
             if (!n) return n.error();
             o.keyframeGap = static_cast<int>(*n);
-        } else if (a == "--keyframe-ratio") {
-            auto v = value("--keyframe-ratio");
+        } else if (a == "--ref-ratio") {
+            auto v = value("--ref-ratio");
             if (!v) return v.error();
             char* end = nullptr;
             const double r = std::strtod(v->c_str(), &end);
             if (end == v->c_str() || *end != '\0' || !(r > 0.0 && r <= 1.0))
-                return kpn::Error("option --keyframe-ratio: expected a number in (0, 1], got '" + *v + "'");
-            o.keyframeRatio = static_cast<float>(r);
+                return kpn::Error("option --ref-ratio: expected a number in (0, 1], got '" + *v + "'");
+            o.refRatio = static_cast<float>(r);
         } else if (a == "--ba-lag") {
             auto n = number("--ba-lag");
             if (!n) return n.error();

@@ -19,7 +19,7 @@ struct RunOptions {
     bool verbose = false;            // debug log of every stage on stderr
     long maxFrames = -1;
     std::optional<int> keyframeGap;  // minimum frames between keyframes
-    std::optional<float> keyframeRatio;  // TrackingParams::refRatio
+    std::optional<float> refRatio;  // TrackingParams::refRatio
     std::optional<int> baLagFrames;  // SlamConfig::baLagFrames
     bool bowTriangulation = false;   // LocalMappingParams::bowTriangulation
     bool globalBa = true;            // global bundle adjustment after loops

@@ -72,7 +72,7 @@ int run(const slam::run::RunOptions& opt) {
     slam::setCameraRate(config.tracking, intrinsics.fps);
     config.tracking.seed = opt.seed;
     if (opt.keyframeGap) config.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
-    if (opt.keyframeRatio) config.tracking.refRatio = *opt.keyframeRatio;
+    if (opt.refRatio) config.tracking.refRatio = *opt.refRatio;
     if (opt.baLagFrames) config.baLagFrames = *opt.baLagFrames;
     config.mapping.bowTriangulation = opt.bowTriangulation;
     config.globalBa.enabled = opt.globalBa;

@@ -25,7 +25,7 @@ TEST(SyntheticTracking, RoomShortTrackedWithTightAte) {
     EXPECT_LT(s.ate, 0.015);
 }
 
-// TrackingParams::refRatio (slam-run --keyframe-ratio, daemon.keyframe_ratio)
+// TrackingParams::refRatio (slam-run --ref-ratio, daemon.ref_ratio)
 // trades keyframes, and with them CPU, for accuracy. Measured on the first
 // 100 frames: 26 keyframes, ATE 0.0033 m at 0.9; 12 keyframes, 0.0051 m at
 // 0.75.

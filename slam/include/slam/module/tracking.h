@@ -50,7 +50,8 @@ struct TrackingParams {
     // of seeds 0-4: 0.75 gives MH05 74 instead of 107 keyframes, 2.4x less
     // CPU, ATE 0.0347 against 0.0328 m; KITTI-200 82 instead of 101, ATE
     // 0.901 against 0.989 m; but room_loop 0.0137 against 0.0063 m
-    // (docs/determinism.md). slam-run / slam-bench --keyframe-ratio.
+    // (docs/determinism.md). slam-run / slam-bench --ref-ratio, slamd
+    // daemon.ref_ratio.
     float refRatio = 0.9f;
     int minTrackedInliers = 30;
     int resetKeyFrames = 5;
