@@ -1,5 +1,7 @@
 #include "daemon_config.h"
 
+#include "slam/module/tracking.h"
+
 namespace slamd {
 
 namespace {
@@ -17,7 +19,7 @@ kpn::Status readDaemon(IniFile& ini, DaemonConfig& c) {
     TRY(ini.getDouble("daemon", "passthrough_work_ms", d.passthroughWorkMs, 0.0, 10000.0));
     TRY(ini.getString("daemon", "calibration", d.calibration));
     TRY(ini.getString("daemon", "vocabulary", d.vocabulary));
-    TRY(ini.getDouble("daemon", "ref_ratio", d.refRatio, 0.05, 1.0));
+    TRY(ini.getDouble("daemon", "ref_ratio", d.refRatio, slam::kMinRefRatio, slam::kMaxRefRatio));
     TRY(ini.getString("daemon", "state_dir", d.stateDir));
     TRY(ini.getString("daemon", "map_file", d.mapFile));
     TRY(ini.getString("daemon", "trajectory_file", d.trajectoryFile));

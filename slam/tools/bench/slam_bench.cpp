@@ -27,6 +27,7 @@
 #include "kpn/report.h"
 #include "slam/io/ate.h"
 #include "slam/io/sequence.h"
+#include "slam/module/tracking.h"
 #include "slam/pipeline/slam_network.h"
 #include "slam/vocab/vocabulary.h"
 
@@ -382,7 +383,7 @@ int main(int argc, char** argv) {
             const char* v = val();
             char* end = nullptr;
             const double r = v ? std::strtod(v, &end) : -1.0;
-            if (!v || *end != '\0' || !(r > 0.0 && r <= 1.0)) return usage("--ref-ratio needs a number in (0, 1]");
+            if (!v || *end != '\0' || !slam::validRefRatio(r)) return usage("--ref-ratio needs a number in [0.05, 1]");
             opt.refRatio = static_cast<float>(r);
         } else if (a == "--sequential-only") {
             opt.sequentialOnly = true;

@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "slam/module/tracking.h"
+
 namespace slam::run {
 
 const char* runUsage() {
@@ -93,8 +95,8 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             if (!v) return v.error();
             char* end = nullptr;
             const double r = std::strtod(v->c_str(), &end);
-            if (end == v->c_str() || *end != '\0' || !(r > 0.0 && r <= 1.0))
-                return kpn::Error("option --ref-ratio: expected a number in (0, 1], got '" + *v + "'");
+            if (end == v->c_str() || *end != '\0' || !slam::validRefRatio(r))
+                return kpn::Error("option --ref-ratio: expected a number in [0.05, 1], got '" + *v + "'");
             o.refRatio = static_cast<float>(r);
         } else if (a == "--ba-lag") {
             auto n = number("--ba-lag");

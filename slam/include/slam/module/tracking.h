@@ -25,6 +25,13 @@ class PlaceRecognition;
 enum class TrackingState { NotInitialized, Ok, Lost };
 const char* toString(TrackingState s);
 
+// The accepted range of TrackingParams::refRatio, one definition for every
+// front end that sets it (slam-run, slam-bench, slamd's daemon.ref_ratio).
+// Below 0.05 a keyframe waits until tracking has all but lost the map.
+inline constexpr double kMinRefRatio = 0.05;
+inline constexpr double kMaxRefRatio = 1.0;
+inline bool validRefRatio(double r) { return r >= kMinRefRatio && r <= kMaxRefRatio; }
+
 struct TrackingParams {
     int minInitFeatures = 100;    // features a frame needs to start initialisation
     int minInitMatches = 100;     // matches between the two initial frames
