@@ -20,10 +20,6 @@ namespace slam {
 
 namespace {
 
-// Up to this many free poses the reduced camera system is small enough for
-// a dense Cholesky; beyond, SuiteSparse handles the sparse camera graph.
-constexpr int kDenseSchurMaxPoses = 40;
-
 class CancelCallback final : public ceres::IterationCallback {
 public:
     explicit CancelCallback(const std::atomic<bool>* flag) : flag_(flag) {}
@@ -121,8 +117,10 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
     solverOptions.logging_type = ceres::SILENT;
     solverOptions.minimizer_progress_to_stdout = false;
     if (freePoses > 0 && freePoints > 0) {
-        solverOptions.linear_solver_type =
-            freePoses <= kDenseSchurMaxPoses ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
+        const bool dense = options.linearSolver == BALinearSolver::DenseSchur ||
+                           (options.linearSolver == BALinearSolver::Auto &&
+                            freePoses <= kBADenseSchurMaxPoses);
+        solverOptions.linear_solver_type = dense ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
         solverOptions.linear_solver_ordering = ordering;
     } else {
         // Only one kind of block moves: no Schur structure to exploit.

@@ -29,12 +29,19 @@ struct BAObservation {
     double invSigma2;
 };
 
+// How the reduced camera system (points eliminated) is solved. Auto takes
+// the dense Cholesky up to kBADenseSchurMaxPoses free poses and SuiteSparse
+// beyond; bench_bundle_adjust measures where the crossover lies.
+enum class BALinearSolver { Auto, DenseSchur, SparseSchur };
+inline constexpr int kBADenseSchurMaxPoses = 160;
+
 struct BAOptions {
     int iterations = 5;         // first pass, robust
     int refineIterations = 10;  // second pass, outliers removed, no kernel
     bool robust = true;
     double huberChi2 = 5.991;  // Huber delta^2 and the outlier threshold
     bool removeOutliers = true;
+    BALinearSolver linearSolver = BALinearSolver::Auto;
     // Checked after every iteration: when it becomes true the adjustment
     // stops, keeping the last accepted step, and skips the second pass.
     // nullptr (the default) never aborts, which the deterministic KPN
