@@ -70,6 +70,9 @@ std::string formatStatus(const json& s) {
     for (const auto& c : s["policy"]["clusters"])
         os << " " << str(c, "cluster") << "=" << (c["cur_khz"].is_number() ? num(c["cur_khz"], 0) + " kHz" : "?");
     if (s["policy"].value("dry_run", false)) os << " (dry run)";
+    if (s["policy"]["cpufreq"].is_object() && !str(s["policy"]["cpufreq"], "error").empty() &&
+        str(s["policy"]["cpufreq"], "error") != "-")
+        os << " (not set: " << str(s["policy"]["cpufreq"], "error") << ")";
     os << "\n";
     if (s["policy"]["cpuset"].is_object() && !str(s["policy"]["cpuset"], "error").empty() &&
         str(s["policy"]["cpuset"], "error") != "-")

@@ -66,6 +66,15 @@ kpn::Status Manager::start() {
         KPN_LOG_ERROR("manager") << "starting without the cgroup cpuset: " << applied.error().message;
         applied = applier_->apply(p, mappings_.at(p.mapping), pin);
     }
+    if (!applied && applier_->failedStep() == PolicyApplier::Step::Cpufreq) {
+        // Likewise a cpufreq policy that is absent or refuses the profile's
+        // frequency at start: SLAM runs at the clocks the kernel's governor
+        // picks (so the profiles' power figures do not hold), status says why.
+        lastPolicyError_ = applied.error().message;
+        applier_->disableCpufreq(applied.error().message);
+        KPN_LOG_ERROR("manager") << "starting without frequency control: " << applied.error().message;
+        applied = applier_->apply(p, mappings_.at(p.mapping), pin);
+    }
     if (!applied) return applied;
     applied_ = initial;
     battery_->setLoadPower(p.expectedPowerW, startS_);

@@ -80,6 +80,7 @@ json Manager::status() {
                                                    {"file", applier_->cpuset().file()},
                                                    {"error", applier_->cpusetError()}}
                                             : json(nullptr)},
+                        {"cpufreq", applier_ ? json{{"error", applier_->cpufreqError()}} : json(nullptr)},
                         {"last_error", lastPolicyError_}}},
             {"mapping", s.mapping},
             {"channels", channels},

@@ -32,7 +32,7 @@ kpn::Status PolicyApplier::apply(const Profile& profile, const Mapping& mapping,
             return kpn::Error(st.error()).context(what + ": pinning threads");
         }
     }
-    if (config_.cpufreq) {
+    if (cpufreqActive()) {
         for (std::size_t i = 0; i < clusters_.size(); ++i) {
             const long khz = profile.freqKhz.at(clusters_[i].name);
             if (auto st = cpufreq_[i].setFrequency(khz, writer_); !st) {
@@ -56,6 +56,12 @@ void PolicyApplier::disableCpuset(std::string why) {
     cpusetError_ = why.empty() ? "disabled" : std::move(why);
     KPN_LOG_WARN("policy") << "cgroup cpuset " << cpuset_.file() << " no longer written: " << cpusetError_
                            << "; pinning threads only";
+}
+
+void PolicyApplier::disableCpufreq(std::string why) {
+    cpufreqError_ = why.empty() ? "disabled" : std::move(why);
+    KPN_LOG_WARN("policy") << "cpufreq no longer written: " << cpufreqError_
+                           << "; the kernel's governor keeps the clocks";
 }
 
 std::vector<ClusterReading> PolicyApplier::readClusters() const {

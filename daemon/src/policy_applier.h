@@ -56,6 +56,13 @@ public:
     bool cpusetActive() const { return config_.cpuset && cpusetError_.empty(); }
     const std::string& cpusetError() const { return cpusetError_; }
 
+    // The same for the frequencies (a cpufreq policy absent or refused at
+    // start): the kernel's own governor keeps the clocks, profiles still
+    // switch mappings. `why` is reported by cpufreqError().
+    void disableCpufreq(std::string why);
+    bool cpufreqActive() const { return config_.cpufreq && cpufreqError_.empty(); }
+    const std::string& cpufreqError() const { return cpufreqError_; }
+
     std::vector<ClusterReading> readClusters() const;
     const CpusetControl& cpuset() const { return cpuset_; }
     const SysfsWriter& writer() const { return writer_; }
@@ -69,6 +76,7 @@ private:
     SysfsWriter writer_;
     Step failedStep_ = Step::None;
     std::string cpusetError_;
+    std::string cpufreqError_;
 };
 
 }  // namespace slamd

@@ -229,6 +229,30 @@ TEST(Policy, RefusedCpusetIsNamedAsSuchAndCanBeLeftOut) {
     EXPECT_EQ(a.failedStep(), PolicyApplier::Step::Pinning);
 }
 
+TEST(Policy, AbsentCpufreqPolicyIsNamedAndCanBeLeftOut) {
+    TempDir t;
+    userspacePolicy(t, "policy0", 800000);  // policy4 (big) is missing
+    PolicyApplier a(fakeRoots(t), clusters());
+    int pinned = 0;
+    auto pin = [&](const Mapping&) {
+        ++pinned;
+        return kpn::Status();
+    };
+    auto st = a.apply(profile("A", 1800000, 1000000), mapping({4}), pin);
+    ASSERT_FALSE(st);
+    EXPECT_EQ(a.failedStep(), PolicyApplier::Step::Cpufreq);
+    EXPECT_NE(st.error().message.find("policy4: no such cpufreq policy"), std::string::npos) << st.error().message;
+    EXPECT_TRUE(a.cpufreqActive());
+    a.disableCpufreq(st.error().message);
+    EXPECT_FALSE(a.cpufreqActive());
+    EXPECT_EQ(a.cpufreqError(), st.error().message);
+    // Without frequencies the rest still applies, and nothing is written.
+    ASSERT_TRUE(a.apply(profile("B", 1800000, 800000), mapping({4}), pin));
+    EXPECT_EQ(a.failedStep(), PolicyApplier::Step::None);
+    EXPECT_EQ(pinned, 2);
+    EXPECT_NE(attr(t, "devices/system/cpu/cpufreq/policy0/scaling_setspeed").find("unsupported"), std::string::npos);
+}
+
 TEST(Policy, PinningFailureStopsBeforeFrequencies) {
     TempDir t;
     userspacePolicy(t, "policy4", 800000);

@@ -238,6 +238,40 @@ TEST(SlamdEndToEnd, RefusedSysfsWriteKeepsRunningOnTheLastGoodProfile) {
     EXPECT_EQ(waitExit(pid, 20000), 0);
 }
 
+TEST(SlamdEndToEnd, CpufreqRefusedAtStartRunsWithoutItAndSaysSo) {
+    TempDir t;
+    writeAslSequence(t);
+    writeFakeSysfs(t);
+    const std::string conf = writeConfig(t);
+    // A board whose big cluster has no cpufreq policy at all.
+    std::filesystem::remove_all(t / "sys/devices/system/cpu/cpufreq/policy1");
+    const pid_t pid = spawnSlamd({"--config", conf}, {}, t / "slamd.log");
+    const std::string sock = t / "slamd.sock";
+    json st;
+    for (int i = 0; i < 200; ++i) {
+        const CtlRun r = slamctl(sock, "--json status");
+        if (r.rc == 0) {
+            st = json::parse(r.out)["result"];
+            if (st["state"] == "running") break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    ASSERT_EQ(st["state"], "running") << st.dump();
+    EXPECT_EQ(st["profile"]["active"], "A");
+    const std::string why = st["policy"]["cpufreq"]["error"];
+    EXPECT_NE(why.find("policy1: no such cpufreq policy"), std::string::npos) << why;
+    EXPECT_NE(slamctl(sock, "status").out.find("(not set: "), std::string::npos);
+    // Profiles still switch (the mapping), and no frequency is written.
+    const CtlRun set = slamctl(sock, "profile set C");
+    EXPECT_EQ(set.rc, 0) << set.out;
+    EXPECT_EQ(*readText(t / "sys/devices/system/cpu/cpufreq/policy0/scaling_setspeed"), "<unsupported>");
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(waitExit(pid, 20000), 0);
+    const auto log = readText(t / "slamd.log");
+    ASSERT_TRUE(log);
+    EXPECT_NE(log->find("starting without frequency control"), std::string::npos) << *log;
+}
+
 TEST(SlamdEndToEnd, WatchdogOnlyWhileThePipelineMakesProgress) {
     TempDir t;
     writeAslSequence(t);
