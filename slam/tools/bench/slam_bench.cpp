@@ -9,7 +9,9 @@
 // modes: wall time outside channel waits, which includes waiting for a
 // core shared with other processes), busy/blocked shares,
 // channel statistics, ATE, frames tracked, and whether the trajectory and
-// keyframes are identical to the baseline's.
+// keyframes are identical to the baseline's. --keep-cores-awake runs every
+// mode beside idle-priority spinners (idle_spinners.h), a diagnostic of
+// what idle cores cost the network on this machine.
 
 #include <pthread.h>
 #include <sched.h>
@@ -23,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "idle_spinners.h"
 #include "kpn/log.h"
 #include "kpn/report.h"
 #include "slam/io/ate.h"
@@ -35,12 +38,20 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double cpuSeconds() {
+double processCpuSeconds() {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
            1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
+
+// The spinners of the mode being run, if any: their CPU is not the mode's.
+const slambench::IdleSpinners* activeSpinners = nullptr;
+
+double cpuSeconds() {
+    return processCpuSeconds() - (activeSpinners ? activeSpinners->cpuSeconds() : 0.0);
+}
+
 
 struct Options {
     std::string sequence = "synthetic:room_loop";
@@ -55,11 +66,26 @@ struct Options {
     double referenceCapacity = 0;
     bool sequentialOnly = false;
     bool loopClosing = true;
+    bool keepCoresAwake = false;
+    std::vector<int> allowedCores;  // for the spinners
     std::optional<int> baLagFrames;  // SlamConfig::baLagFrames
     std::optional<int> keyframeGap;  // TrackingParams::minFramesBetweenKeyFrames
     std::optional<float> refRatio;  // TrackingParams::refRatio
     std::shared_ptr<const slam::Vocabulary> vocabulary;
 };
+
+// Runs one mode, beside spinners when asked; the spinners stop with it.
+template <typename Run>
+auto withSpinners(const Options& opt, Run run) {
+    std::optional<slambench::IdleSpinners> spinners;
+    if (opt.keepCoresAwake) {
+        spinners.emplace(opt.allowedCores);
+        activeSpinners = &*spinners;
+    }
+    auto r = run();
+    activeSpinners = nullptr;
+    return r;
+}
 
 struct ModeResult {
     std::string name;
@@ -328,7 +354,11 @@ int usage(const char* msg) {
                  "                  [--paced] [--strict] [--max-frames N] [--vocabulary FILE]\n"
                  "                  [--no-loop-closing] [--service-times FILE --reference-capacity C]\n"
                  "                  [--sequential-only] [--ba-lag N] [--keyframe-gap N] [--ref-ratio R]\n"
-                 "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n");
+                 "                  [--keep-cores-awake]\n"
+                 "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n"
+                 "  --keep-cores-awake  every mode beside one idle-priority (SCHED_IDLE) spinner per\n"
+                 "                      allowed core, whose CPU is not counted: shows what cores going\n"
+                 "                      idle between hand-offs cost the network here\n");
     return msg ? 2 : 0;
 }
 
@@ -387,6 +417,8 @@ int main(int argc, char** argv) {
             opt.refRatio = static_cast<float>(r);
         } else if (a == "--sequential-only") {
             opt.sequentialOnly = true;
+        } else if (a == "--keep-cores-awake") {
+            opt.keepCoresAwake = true;
         } else if (a == "--no-loop-closing") {
             opt.loopClosing = false;
         } else if (a == "--strict") {
@@ -434,14 +466,21 @@ int main(int argc, char** argv) {
                 opt.maxFrames ? std::min(opt.maxFrames, (*seq)->size()) : (*seq)->size(),
                 opt.paced ? "paced at camera rate" : "unpaced", cfg.orb.nFeatures, cpus ? cpus->allowed.size() : 0,
                 opt.fold ? " (8-core mappings folded: core c -> allowed[c mod n])" : "");
+    if (opt.keepCoresAwake) {
+        if (cpus) opt.allowedCores = cpus->allowed;
+        std::printf("slam-bench: every mode beside %zu SCHED_IDLE spinners (one per allowed core); their CPU "
+                    "is left out of CPU ms/frame\n",
+                    opt.allowedCores.size());
+    }
     std::vector<ModeResult> results;
-    results.push_back(runSequential(**seq, *cam, cfg, opt));
+    results.push_back(withSpinners(opt, [&] { return runSequential(**seq, *cam, cfg, opt); }));
     std::vector<std::string> configs;
     if (!opt.sequentialOnly) {
         for (const char* m : {"map1", "map2", "map3"}) configs.push_back(opt.configDir + "/kpn/" + m + ".yaml");
         for (const auto& c : opt.configs) configs.push_back(c);
     }
-    for (const auto& c : configs) results.push_back(runNetwork(c, **seq, *cam, cfg, opt));
+    for (const auto& c : configs)
+        results.push_back(withSpinners(opt, [&] { return runNetwork(c, **seq, *cam, cfg, opt); }));
     const double baseFps = results[0].wall > 0 ? static_cast<double>(results[0].frames) / results[0].wall : 0;
     bool allIdentical = true;
     for (const auto& r : results) {
