@@ -4,3 +4,5 @@ foreach(concern IN LISTS SLAM_CONCERNS)
         add_subdirectory(${concern})
     endif()
 endforeach()
+# Command-line tools (slam/tools/).
+add_subdirectory(tools)

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_options.h"
 #include "idle_spinners.h"
 #include "kpn/log.h"
 #include "kpn/report.h"
@@ -53,24 +54,9 @@ double cpuSeconds() {
 }
 
 
-struct Options {
-    std::string sequence = "synthetic:room_loop";
-    std::vector<std::string> configs;
-    std::string configDir;
-    int features = 0;
-    bool paced = false;
-    bool fold = true;
-    size_t maxFrames = 0;
-    std::string vocabularyPath;  // empty: slam::defaultVocabularyPath()
-    std::string serviceTimes;    // write the sequential run's costs for slam-dse
-    double referenceCapacity = 0;
-    bool sequentialOnly = false;
-    bool loopClosing = true;
-    bool keepCoresAwake = false;
+// The parsed command line, and what main() derives from it for the modes.
+struct Options : slambench::BenchOptions {
     std::vector<int> allowedCores;  // for the spinners
-    std::optional<int> baLagFrames;  // SlamConfig::baLagFrames
-    std::optional<int> keyframeGap;  // TrackingParams::minFramesBetweenKeyFrames
-    std::optional<float> refRatio;  // TrackingParams::refRatio
     std::shared_ptr<const slam::Vocabulary> vocabulary;
 };
 
@@ -349,89 +335,20 @@ void print(const ModeResult& r, double baseFps) {
 
 int usage(const char* msg) {
     if (msg) std::fprintf(stderr, "slam-bench: %s\n", msg);
-    std::fprintf(stderr,
-                 "usage: slam-bench [SEQUENCE] [--config FILE]... [--config-dir DIR] [--features N]\n"
-                 "                  [--paced] [--strict] [--max-frames N] [--vocabulary FILE]\n"
-                 "                  [--no-loop-closing] [--service-times FILE --reference-capacity C]\n"
-                 "                  [--sequential-only] [--ba-lag N] [--keyframe-gap N] [--ref-ratio R]\n"
-                 "                  [--keep-cores-awake]\n"
-                 "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n"
-                 "  --keep-cores-awake  every mode beside one idle-priority (SCHED_IDLE) spinner per\n"
-                 "                      allowed core, whose CPU is not counted: shows what cores going\n"
-                 "                      idle between hand-offs cost the network here\n");
+    std::fprintf(stderr, "%s", slambench::benchUsage());
     return msg ? 2 : 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    Options opt;
     const char* envDir = std::getenv("KPNSLAM_CONFIG_DIR");
-    opt.configDir = envDir ? envDir : KPNSLAM_CONFIG_DIR_DEFAULT;
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        auto val = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-        if (a == "-h" || a == "--help") return usage(nullptr);
-        if (a == "--config") {
-            const char* v = val();
-            if (!v) return usage("--config needs a file");
-            opt.configs.push_back(v);
-        } else if (a == "--config-dir") {
-            const char* v = val();
-            if (!v) return usage("--config-dir needs a folder");
-            opt.configDir = v;
-        } else if (a == "--features") {
-            const char* v = val();
-            if (!v || std::atoi(v) < 100) return usage("--features needs a number >= 100");
-            opt.features = std::atoi(v);
-        } else if (a == "--max-frames") {
-            const char* v = val();
-            if (!v || std::atol(v) <= 0) return usage("--max-frames needs a positive number");
-            opt.maxFrames = static_cast<size_t>(std::atol(v));
-        } else if (a == "--paced") {
-            opt.paced = true;
-        } else if (a == "--vocabulary") {
-            const char* v = val();
-            if (!v) return usage("--vocabulary needs a file");
-            opt.vocabularyPath = v;
-        } else if (a == "--service-times") {
-            const char* v = val();
-            if (!v) return usage("--service-times needs a file");
-            opt.serviceTimes = v;
-        } else if (a == "--reference-capacity") {
-            const char* v = val();
-            if (!v || std::atof(v) < 1) return usage("--reference-capacity needs a number >= 1");
-            opt.referenceCapacity = std::atof(v);
-        } else if (a == "--ba-lag" || a == "--keyframe-gap") {
-            const char* v = val();
-            char* end = nullptr;
-            const long n = v ? std::strtol(v, &end, 10) : -1;
-            if (!v || *end != '\0' || n < 0 || n > 1000)
-                return usage((a + " needs a number of frames from 0 to 1000").c_str());
-            (a == "--ba-lag" ? opt.baLagFrames : opt.keyframeGap) = static_cast<int>(n);
-        } else if (a == "--ref-ratio") {
-            const char* v = val();
-            char* end = nullptr;
-            const double r = v ? std::strtod(v, &end) : -1.0;
-            if (!v || *end != '\0' || !slam::validRefRatio(r)) return usage("--ref-ratio needs a number in [0.05, 1]");
-            opt.refRatio = static_cast<float>(r);
-        } else if (a == "--sequential-only") {
-            opt.sequentialOnly = true;
-        } else if (a == "--keep-cores-awake") {
-            opt.keepCoresAwake = true;
-        } else if (a == "--no-loop-closing") {
-            opt.loopClosing = false;
-        } else if (a == "--strict") {
-            opt.fold = false;
-        } else if (!a.empty() && a[0] == '-') {
-            return usage(("unknown option " + a).c_str());
-        } else {
-            opt.sequence = a;
-        }
-    }
+    auto parsed = slambench::parseBenchOptions(argc, argv, envDir ? envDir : KPNSLAM_CONFIG_DIR_DEFAULT);
+    if (!parsed) return usage(parsed.error().message.c_str());
+    if (parsed->help) return usage(nullptr);
+    Options opt;
+    static_cast<slambench::BenchOptions&>(opt) = std::move(*parsed);
     kpn::log::setLevel(kpn::log::Level::Warning);
-    if (!opt.serviceTimes.empty() && opt.referenceCapacity < 1)
-        return usage("--service-times needs --reference-capacity: this core's capacity on the platform's scale");
     if (opt.loopClosing) {
         const std::string path = opt.vocabularyPath.empty() ? slam::defaultVocabularyPath() : opt.vocabularyPath;
         const auto t0 = Clock::now();
