@@ -18,12 +18,10 @@
 
 namespace slamd {
 
-kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config) {
-    if (config.daemon.backend == "null")
-        return std::unique_ptr<SlamBackend>(std::make_unique<PassthroughBackend>(config.daemon.passthroughWorkMs));
-    // backend = kpn: the KPN SLAM network, calibrated from daemon.calibration
-    // or, for a replay, from the recorded sequence itself.
-    slam::SlamConfig slamConfig;
+kpn::Result<SlamSetup> slamSetup(const DaemonConfig& config) {
+    // Calibrated from daemon.calibration or, for a replay, from the
+    // recorded sequence itself.
+    SlamSetup setup;
     std::optional<slam::CameraIntrinsics> intrinsics;
     if (config.source == "replay") {
         auto seq = slam::openSequence(config.replayPath);
@@ -34,17 +32,26 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
         auto settings = slam::readOrbSlamSettings(config.daemon.calibration, intrinsics);
         if (!settings) return settings.error();
         intrinsics = settings->camera;
-        slamConfig.orb = settings->orb;
+        setup.slam.orb = settings->orb;
     }
     if (!intrinsics)
         return kpn::Error("daemon.calibration is empty, and source = " + config.source +
                           " has no calibration of its own: set it to the camera's settings in ORB-SLAM2's "
                           "YAML format (Camera.fx, ..., ORBextractor.*; /etc/kpnslam/camera/euroc.yaml is one "
                           "to start from), or daemon.backend = null to run the camera without SLAM");
-    auto camera = slam::PinholeCamera::create(*intrinsics);
+    setup.intrinsics = *intrinsics;
+    slam::setCameraRate(setup.slam.tracking, intrinsics->fps);
+    setup.slam.tracking.refRatio = static_cast<float>(config.daemon.refRatio);
+    return setup;
+}
+
+kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config) {
+    if (config.daemon.backend == "null")
+        return std::unique_ptr<SlamBackend>(std::make_unique<PassthroughBackend>(config.daemon.passthroughWorkMs));
+    auto setup = slamSetup(config);
+    if (!setup) return setup.error();
+    auto camera = slam::PinholeCamera::create(setup->intrinsics);
     if (!camera) return kpn::Error("daemon.calibration: " + camera.error().message);
-    slam::setCameraRate(slamConfig.tracking, intrinsics->fps);
-    slamConfig.tracking.refRatio = static_cast<float>(config.daemon.refRatio);
     std::shared_ptr<const slam::Vocabulary> vocabulary;
     if (config.daemon.vocabulary != "none") {
         const std::string path =
@@ -53,7 +60,8 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
         if (!v) return kpn::Error("daemon.vocabulary: " + v.error().message);
         vocabulary = std::make_shared<const slam::Vocabulary>(std::move(*v));
     }
-    return std::unique_ptr<SlamBackend>(std::make_unique<KpnSlamBackend>(*camera, slamConfig, std::string{}, vocabulary));
+    return std::unique_ptr<SlamBackend>(
+        std::make_unique<KpnSlamBackend>(*camera, setup->slam, std::string{}, vocabulary));
 }
 
 kpn::Result<std::unique_ptr<FrameSource>> makeSource(const DaemonConfig& config) {

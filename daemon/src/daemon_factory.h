@@ -7,9 +7,20 @@
 #include "daemon_config.h"
 #include "frame_source.h"
 #include "kpn/result.h"
+#include "slam/camera/pinhole_camera.h"
+#include "slam/pipeline/slam_system.h"
 #include "slam_backend.h"
 
 namespace slamd {
+
+// What the kpn backend runs with: the camera and the SLAM settings that
+// daemon.calibration (or a replay's own calibration), the camera rate and
+// daemon.ref_ratio give.
+struct SlamSetup {
+    slam::CameraIntrinsics intrinsics;
+    slam::SlamConfig slam;
+};
+kpn::Result<SlamSetup> slamSetup(const DaemonConfig& config);
 
 kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config);
 kpn::Result<std::unique_ptr<FrameSource>> makeSource(const DaemonConfig& config);

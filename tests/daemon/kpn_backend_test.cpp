@@ -106,6 +106,21 @@ TEST(DaemonFactory, DefaultsRunSlamAndALiveCameraNeedsACalibration) {
     EXPECT_EQ((*ok)->name(), "kpn-slam");
 }
 
+TEST(DaemonFactory, CalibrationRateAndRefRatioReachTheSlamSettings) {
+    DaemonConfig c;
+    c.daemon.calibration = KPNSLAM_CONFIG_DIR "/camera/euroc.yaml";
+    auto d = slamSetup(c);
+    ASSERT_TRUE(d) << d.error().message;
+    EXPECT_FLOAT_EQ(d->slam.tracking.refRatio, 0.9f);  // ORB-SLAM2's, the default
+    EXPECT_EQ(d->slam.orb.nFeatures, 1000);            // ORBextractor.nFeatures of the file
+    EXPECT_DOUBLE_EQ(d->intrinsics.fx, 458.654);       // Camera.fx
+    c.daemon.refRatio = 0.75;
+    auto r = slamSetup(c);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_FLOAT_EQ(r->slam.tracking.refRatio, 0.75f);
+    EXPECT_EQ(r->slam.tracking.maxFramesBetweenKeyFrames, 20);  // a second at Camera.fps 20
+}
+
 TEST(KpnSlamBackend, StartRefusesAMappingOnCoresThisMachineDoesNotHave) {
     TempDir t;
     const std::string file = writeTopology(t, "one", 1);
