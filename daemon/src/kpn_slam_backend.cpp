@@ -169,7 +169,9 @@ BackendStats KpnSlamBackend::stats() const {
         int replica = 0;
         if (hash != std::string::npos && std::isdigit(static_cast<unsigned char>(p.name[hash + 1])))
             replica = std::atoi(p.name.c_str() + hash + 1);
-        s.processes.push_back({p.name, replica, p.cores, 1e-9 * static_cast<double>(p.busyNs),
+        // What the kernel reports while the thread runs, else the mapping asked.
+        s.processes.push_back({p.name, replica, p.affinity.empty() ? p.cores : p.affinity,
+                               1e-9 * static_cast<double>(p.busyNs),
                                1e-9 * static_cast<double>(p.blockedNs)});
     }
     return s;

@@ -22,6 +22,17 @@ int pinThread(std::thread& thread, const std::vector<int>& cores) {
     return pthread_setaffinity_np(thread.native_handle(), sizeof(set), &set);
 }
 
+std::vector<int> threadAffinity(const std::thread& thread) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    std::vector<int> cores;
+    if (pthread_getaffinity_np(const_cast<std::thread&>(thread).native_handle(), sizeof(set), &set) != 0)
+        return cores;
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &set)) cores.push_back(c);
+    return cores;
+}
+
 std::string pinError(const std::string& process, const std::vector<int>& cores, int err) {
     return "process '" + process + "': pinning to cores " + formatCpuList(cores) +
            " failed: pthread_setaffinity_np: " + std::strerror(err);
@@ -240,19 +251,20 @@ Status Graph::start(const Mapping& mapping, CorePolicy policy) {
     for (std::size_t i = 0; i < nodes_.size() && !startError; ++i) {
         Node& n = *nodes_[i];
         {
+            // The handle is assigned under the lock, so that setMapping() and
+            // snapshot() never see `alive` before the thread exists. The new
+            // thread waits at the gate and takes this lock only when it ends.
             std::lock_guard lock(n.pinMutex);
             n.cores = (*cores)[i];
-            n.alive = true;
+            try {
+                n.thread = std::thread([this, &n] { runNode(n); });
+                n.alive = true;
+            } catch (const std::exception& e) {
+                startError =
+                    Error("process '" + n.process->name() + "': cannot start thread: " + e.what());
+            }
         }
-        try {
-            n.thread = std::thread([this, &n] { runNode(n); });
-        } catch (const std::exception& e) {
-            std::lock_guard lock(n.pinMutex);
-            n.alive = false;
-            startError =
-                Error("process '" + n.process->name() + "': cannot start thread: " + e.what());
-            break;
-        }
+        if (startError) break;
         if (!n.cores.empty()) {
             if (int err = pinThread(n.thread, n.cores); err != 0) {
                 startError = Error(pinError(n.process->name(), n.cores, err));
@@ -378,6 +390,7 @@ GraphSnapshot Graph::snapshot() const {
         {
             std::lock_guard lock(n->pinMutex);
             p.cores = n->cores;
+            if (n->alive) p.affinity = threadAffinity(n->thread);
         }
         p.state = n->state.load();
         const std::uint64_t begin = n->startNs.load();

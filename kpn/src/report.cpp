@@ -54,7 +54,11 @@ Report makeReport(const GraphSnapshot& snapshot) {
         const std::string name = unitOf(p);
         auto u =
             std::find_if(units.begin(), units.end(), [&](const Unit& x) { return x.name == name; });
-        if (u == units.end()) u = units.insert(units.end(), Unit{name});
+        if (u == units.end()) {
+            Unit unit;
+            unit.name = name;
+            u = units.insert(units.end(), std::move(unit));
+        }
         if (p.helper) continue;
         const double busy = r.processes[i].busyShare;
         u->busySum += busy;

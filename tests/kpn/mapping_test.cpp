@@ -156,16 +156,23 @@ TEST(Mapping, ThreadsArePinnedAndRepinnedLive) {
     std::this_thread::sleep_for(20ms);
     EXPECT_EQ(probe->first(), std::vector<int>{allowed.front()});
     EXPECT_EQ(g.snapshot().processes[1].cores, std::vector<int>{allowed.front()});
+    // The snapshot reads the affinity back from the kernel: pinned, and the
+    // unpinned ticker on every allowed core.
+    EXPECT_EQ(g.snapshot().processes[1].affinity, std::vector<int>{allowed.front()});
+    EXPECT_TRUE(g.snapshot().processes[0].cores.empty());
+    EXPECT_EQ(g.snapshot().processes[0].affinity, allowed);
     // Re-pin the running probe (a power profile switch).
     ASSERT_TRUE(g.setMapping({{"probe", {allowed.back()}}, {"ticker", {allowed.back()}}}));
     for (int i = 0; i < 200 && probe->last() != std::vector<int>{allowed.back()}; ++i) {
         std::this_thread::sleep_for(2ms);
     }
     EXPECT_EQ(probe->last(), std::vector<int>{allowed.back()});
+    EXPECT_EQ(g.snapshot().processes[1].affinity, std::vector<int>{allowed.back()});
     Status bad = g.setMapping({{"probe", {CPU_SETSIZE}}});
     EXPECT_FALSE(bad);
     ticker->stop.store(true);
     EXPECT_TRUE(g.wait());
+    EXPECT_TRUE(g.snapshot().processes[1].affinity.empty());  // no thread any more
 }
 
 TEST(Mapping, GroupNameMapsEveryThreadOfTheGroup) {

@@ -168,10 +168,10 @@ TEST(Monitoring, ReplicatedGroupIsOneCandidate) {
 TEST(Monitoring, UnbalancedGroupCountsByItsBusiestReplica) {
     GraphSnapshot s;
     s.elapsedNs = 1000;
-    s.processes.push_back({"T", "", false, {}, ProcessState::Finished, 1000, 400, 600});
+    s.processes.push_back({"T", "", false, {}, ProcessState::Finished, 1000, 400, 600, {}});
     for (const char* name : {"LM#0", "LM#1", "LM#2"})
         s.processes.push_back({name, "LM", false, {}, ProcessState::Finished, 1000,
-                               std::string(name) == "LM#1" ? 300u : 950u, std::string(name) == "LM#1" ? 700u : 50u});
+                               std::string(name) == "LM#1" ? 300u : 950u, std::string(name) == "LM#1" ? 700u : 50u, {}});
     const Report r = makeReport(s);
     EXPECT_EQ(r.bottleneck, "LM");
     EXPECT_EQ(r.bottleneckProcess, "LM#1");
@@ -182,8 +182,8 @@ TEST(Monitoring, UnbalancedGroupCountsByItsBusiestReplica) {
 TEST(Monitoring, ReportWithoutEvidence) {
     GraphSnapshot s;
     s.elapsedNs = 1000;
-    s.processes.push_back({"a", "", false, {}, ProcessState::Finished, 1000, 900, 100});
-    s.processes.push_back({"b", "", false, {}, ProcessState::Finished, 1000, 200, 800});
+    s.processes.push_back({"a", "", false, {}, ProcessState::Finished, 1000, 900, 100, {}});
+    s.processes.push_back({"b", "", false, {}, ProcessState::Finished, 1000, 200, 800, {}});
     ChannelStats c;
     c.name = "a.out->b.in";
     c.writerProcess = "a";

@@ -23,6 +23,10 @@ struct ProcessStats {
     std::uint64_t elapsedNs = 0;  // since its thread started, until it ended
     std::uint64_t blockedNs = 0;  // inside channel reads/writes that had to wait
     std::uint64_t busyNs = 0;     // elapsed - blocked
+    // The thread's affinity as the kernel reports it (pthread_getaffinity_np)
+    // while it runs: `cores` narrowed by a cgroup cpuset, say, or every
+    // allowed core when unpinned. Empty before start and after the end.
+    std::vector<int> affinity;
 };
 
 struct GraphSnapshot {
