@@ -66,6 +66,14 @@ void minmaxPolicy(const TempDir& t, const std::string& policy, long min, long ma
     t.write(d + "scaling_max_freq", std::to_string(max) + "\n");
 }
 
+// A pinning callback that succeeds and counts its calls.
+PolicyApplier::PinFn countingPin(int& calls) {
+    return [&calls](const Mapping&) {
+        ++calls;
+        return kpn::Status();
+    };
+}
+
 PolicyConfig fakeRoots(const TempDir& t) {
     PolicyConfig c;
     c.sysfsRoot = t.path();
@@ -206,10 +214,7 @@ TEST(Policy, RefusedCpusetIsNamedAsSuchAndCanBeLeftOut) {
     PolicyApplier a(fakeRoots(t), clusters());
     EXPECT_EQ(a.cpuset().version(), "v2");
     int pinned = 0;
-    auto pin = [&](const Mapping&) {
-        ++pinned;
-        return kpn::Status();
-    };
+    const auto pin = countingPin(pinned);
     auto st = a.apply(profile("A", 1800000, 1000000), mapping({4}), pin);
     ASSERT_FALSE(st);
     EXPECT_EQ(a.failedStep(), PolicyApplier::Step::Cpuset);
@@ -234,10 +239,7 @@ TEST(Policy, AbsentCpufreqPolicyIsNamedAndCanBeLeftOut) {
     userspacePolicy(t, "policy0", 800000);  // policy4 (big) is missing
     PolicyApplier a(fakeRoots(t), clusters());
     int pinned = 0;
-    auto pin = [&](const Mapping&) {
-        ++pinned;
-        return kpn::Status();
-    };
+    const auto pin = countingPin(pinned);
     auto st = a.apply(profile("A", 1800000, 1000000), mapping({4}), pin);
     ASSERT_FALSE(st);
     EXPECT_EQ(a.failedStep(), PolicyApplier::Step::Cpufreq);

@@ -8,15 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include "argv.h"
+
 namespace slambench {
 namespace {
 
 kpn::Result<BenchOptions> parse(std::initializer_list<const char*> args) {
-    std::vector<std::string> storage = {"slam-bench"};
-    for (const char* a : args) storage.emplace_back(a);
-    std::vector<char*> argv;
-    for (auto& s : storage) argv.push_back(s.data());
-    return parseBenchOptions(static_cast<int>(argv.size()), argv.data(), "/etc/kpnslam");
+    slam::test::Argv a("slam-bench", args);
+    return parseBenchOptions(a.argc(), a.argv(), "/etc/kpnslam");
 }
 
 std::string errorOf(std::initializer_list<const char*> args) {

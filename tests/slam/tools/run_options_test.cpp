@@ -8,15 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include "argv.h"
+
 namespace slam::run {
 namespace {
 
 kpn::Result<RunOptions> parse(std::initializer_list<const char*> args) {
-    std::vector<std::string> storage = {"slam-run"};
-    for (const char* a : args) storage.emplace_back(a);
-    std::vector<char*> argv;
-    for (auto& s : storage) argv.push_back(s.data());
-    return parseRunOptions(static_cast<int>(argv.size()), argv.data());
+    test::Argv a("slam-run", args);
+    return parseRunOptions(a.argc(), a.argv());
 }
 
 std::string errorOf(std::initializer_list<const char*> args) {
