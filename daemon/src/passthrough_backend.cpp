@@ -65,7 +65,10 @@ kpn::Status PassthroughBackend::pin(const Mapping& mapping) {
     if (!alive_) return kpn::Error("passthrough: not running");
     if (int r = pthread_setaffinity_np(handle_, sizeof set, &set); r != 0) {
         std::string cpus;
-        for (int c : first.cpus) cpus += (cpus.empty() ? "" : ",") + std::to_string(c);
+        for (int c : first.cpus) {
+            if (!cpus.empty()) cpus += ',';
+            cpus += std::to_string(c);
+        }
         return kpn::Error("passthrough: pinning process '" + first.process + "' to CPUs " + cpus + ": " +
                           std::strerror(r));
     }

@@ -1,5 +1,6 @@
 #include "replay_source.h"
 
+#include <cstdio>
 #include <thread>
 
 #include "kpn/log.h"
@@ -10,8 +11,14 @@ ReplaySource::ReplaySource(SequenceAdapter sequence, const ReplayConfig& config)
     : seq_(std::move(sequence)), config_(config) {}
 
 std::string ReplaySource::describe() const {
-    return "replay " + seq_.name + " (" + std::to_string(seq_.size) + " frames, " +
-           (config_.rate > 0.0 ? "x" + std::to_string(config_.rate).substr(0, 4) + " camera rate" : "as fast as possible") + ")";
+    // One formatted pacing string: "x" + std::string&& trips GCC 12's
+    // -Wrestrict false positive (its bug 105329) on armhf.
+    char pacing[48];
+    if (config_.rate > 0.0)
+        std::snprintf(pacing, sizeof pacing, "x%.2f camera rate", config_.rate);
+    else
+        std::snprintf(pacing, sizeof pacing, "as fast as possible");
+    return "replay " + seq_.name + " (" + std::to_string(seq_.size) + " frames, " + pacing + ")";
 }
 
 kpn::Status ReplaySource::start() {

@@ -67,7 +67,9 @@ private:
         alignas(T) unsigned char bytes[sizeof(T)];
     };
     T* slot(std::uint64_t s) {
-        return std::launder(reinterpret_cast<T*>(slots_[slotIndex(s)].bytes));
+        // Through void*: the bytes are aligned for T (alignas above), which
+        // -Wcast-align cannot see on strict-alignment targets (armhf).
+        return std::launder(static_cast<T*>(static_cast<void*>(slots_[slotIndex(s)].bytes)));
     }
 
     std::unique_ptr<Slot[]> slots_;
