@@ -52,6 +52,41 @@ void validate(const std::vector<BAPose>& poses, const std::vector<BAPoint>& poin
     }
 }
 
+// The scale gauge of a monocular problem (see BAOptions::holdGaugeScale):
+// free when exactly one used pose and no used point is fixed. Returns the
+// fixed pose's index, or -1 when the scale is pinned (or nothing is free).
+int scaleGaugePose(const std::vector<BAPose>& poses, const std::vector<BAPoint>& points,
+                   const std::vector<char>& poseUsed, const std::vector<char>& pointUsed) {
+    int fixedPose = -1, freePoses = 0;
+    for (size_t i = 0; i < poses.size(); ++i) {
+        if (!poseUsed[i]) continue;
+        if (!poses[i].fixed) {
+            ++freePoses;
+        } else if (fixedPose >= 0) {
+            return -1;
+        } else {
+            fixedPose = static_cast<int>(i);
+        }
+    }
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (pointUsed[i] && points[i].fixed) return -1;
+    }
+    return freePoses > 0 ? fixedPose : -1;
+}
+
+double meanSquaredCentreDistance(const std::vector<std::array<double, detail::kSE3Ambient>>& poseParams,
+                                 const std::vector<BAPose>& poses, const std::vector<char>& poseUsed,
+                                 const Eigen::Vector3d& origin) {
+    double sum = 0.0;
+    int n = 0;
+    for (size_t i = 0; i < poses.size(); ++i) {
+        if (!poseUsed[i] || poses[i].fixed) continue;
+        sum += (detail::se3FromParams(poseParams[i].data()).centre() - origin).squaredNorm();
+        ++n;
+    }
+    return n > 0 ? sum / n : 0.0;
+}
+
 }  // namespace
 
 BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
@@ -111,6 +146,12 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
         freePoints += points[i].fixed ? 0 : 1;
         ordering->AddElementToGroup(pointParams[i].data(), 0);  // eliminated first
     }
+
+    const int gaugePose = options.holdGaugeScale ? scaleGaugePose(poses, points, poseUsed, pointUsed) : -1;
+    const Eigen::Vector3d gaugeOrigin =
+        gaugePose >= 0 ? poses[static_cast<size_t>(gaugePose)].Tcw.centre() : Eigen::Vector3d::Zero();
+    const double gaugeBefore =
+        gaugePose >= 0 ? meanSquaredCentreDistance(poseParams, poses, poseUsed, gaugeOrigin) : 0.0;
 
     ceres::Solver::Options solverOptions;
     solverOptions.num_threads = 1;
@@ -192,13 +233,30 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
         << " ms evaluation), last pass " << summary.num_successful_steps << " successful / "
         << summary.num_unsuccessful_steps << " unsuccessful steps";
 
+    // Scaling about the fixed centre changes no residual (and no outlier
+    // decision, which compares residuals), so doing it once at the end is
+    // the same as holding the gauge at every step.
+    double gauge = 1.0;
+    if (gaugePose >= 0) {
+        const double after = meanSquaredCentreDistance(poseParams, poses, poseUsed, gaugeOrigin);
+        if (gaugeBefore > 0.0 && after > 0.0) gauge = std::sqrt(gaugeBefore / after);
+        if (!std::isfinite(gauge)) gauge = 1.0;
+    }
+    result.gaugeScale = gauge;
+    if (gaugePose >= 0) KPN_LOG_DEBUG("bundle-adjust") << "scale gauge held about pose " << gaugePose << ": x" << gauge;
     for (size_t i = 0; i < poses.size(); ++i) {
-        if (poseUsed[i] && !poses[i].fixed)
-            poses[i].Tcw = detail::se3FromParams(poseParams[i].data());
+        if (!poseUsed[i] || poses[i].fixed) continue;
+        SE3 T = detail::se3FromParams(poseParams[i].data());
+        if (gauge != 1.0) {
+            const Eigen::Vector3d C = gaugeOrigin + gauge * (T.centre() - gaugeOrigin);
+            T.translation() = -(T.rotation() * C);
+        }
+        poses[i].Tcw = T;
     }
     for (size_t i = 0; i < points.size(); ++i) {
-        if (pointUsed[i] && !points[i].fixed)
-            points[i].Xw = Eigen::Map<const Eigen::Vector3d>(pointParams[i].data());
+        if (!pointUsed[i] || points[i].fixed) continue;
+        const Eigen::Vector3d X = Eigen::Map<const Eigen::Vector3d>(pointParams[i].data());
+        points[i].Xw = gauge != 1.0 ? Eigen::Vector3d(gaugeOrigin + gauge * (X - gaugeOrigin)) : X;
     }
     return result;
 }

@@ -22,10 +22,11 @@ struct BAScene {
     std::vector<char> injected;
 };
 
-// nPoses keyframes on a sideways arc looking at a point cloud; the first two
-// fixed (monocular gauge: 7 dof, so two poses pin rotation, translation and
-// scale). Estimates perturbed, observations noisy, some gross outliers.
-BAScene makeScene(uint64_t seed, int nPoses, int nPoints, double outlierRatio) {
+// nPoses keyframes on a sideways arc looking at a point cloud; the first
+// nFixed fixed (monocular gauge: 7 dof, so two poses pin rotation,
+// translation and scale; one leaves the scale free). Estimates perturbed,
+// observations noisy, some gross outliers.
+BAScene makeScene(uint64_t seed, int nPoses, int nPoints, double outlierRatio, int nFixed = 2) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> noise(0, 1.0);
     std::uniform_real_distribution<double> unit(0, 1), angle(0, 2 * M_PI);
@@ -46,7 +47,7 @@ BAScene makeScene(uint64_t seed, int nPoses, int nPoints, double outlierRatio) {
         xi << noise(rng), noise(rng), noise(rng), noise(rng), noise(rng), noise(rng);
         xi.head<3>() *= 0.01;  // ~0.6 degrees
         xi.tail<3>() *= 0.05;  // 5 cm
-        const bool fixed = i < 2;
+        const bool fixed = i < nFixed;
         s.poses.push_back({fixed ? s.truePoses[static_cast<size_t>(i)]
                                  : SE3::exp(xi) * s.truePoses[static_cast<size_t>(i)],
                            fixed});
@@ -174,6 +175,62 @@ TEST(BundleAdjuster, FixedPointsStayAndBadIndexThrows) {
     bad[3].point = 100000;
     EXPECT_THROW(bundleAdjust(s.poses, s.points, bad, test::intrinsics(), BAOptions{}),
                  std::invalid_argument);
+}
+
+double meanSquaredFreeCentreDistance(const std::vector<BAPose>& poses, const Eigen::Vector3d& origin) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& p : poses) {
+        if (p.fixed) continue;
+        sum += (p.Tcw.centre() - origin).squaredNorm();
+        ++n;
+    }
+    return sum / n;
+}
+
+TEST(BundleAdjuster, OneFixedPoseHoldsTheScaleGaugeAtTheSameCost) {
+    // Only pose 0 fixed: scaling the free centres and the points about its
+    // centre changes no residual, and the solver drifts along that direction.
+    BAScene held = makeScene(65, 8, 600, 0.02, 1);
+    BAScene free = makeScene(65, 8, 600, 0.02, 1);
+    const Eigen::Vector3d origin = held.poses[0].Tcw.centre();
+    const double before = meanSquaredFreeCentreDistance(held.poses, origin);
+    BAOptions off;
+    off.holdGaugeScale = false;
+    const BAResult rf = bundleAdjust(free.poses, free.points, free.obs, test::intrinsics(), off);
+    const BAResult rh = bundleAdjust(held.poses, held.points, held.obs, test::intrinsics(), BAOptions{});
+    EXPECT_EQ(rf.gaugeScale, 1.0);
+    EXPECT_NE(rh.gaugeScale, 1.0);  // the solver did move the scale
+    EXPECT_NEAR(meanSquaredFreeCentreDistance(held.poses, origin), before, 1e-9 * before);
+    EXPECT_NEAR(meanSquaredFreeCentreDistance(free.poses, origin), before / (rh.gaugeScale * rh.gaugeScale),
+                1e-9 * before);
+    // The same solve, scaled afterwards: the same outliers and residuals.
+    EXPECT_EQ(rf.outlierObservation, rh.outlierObservation);
+    const double chi2Free = inlierChi2(free, free.poses, free.points);
+    EXPECT_NEAR(inlierChi2(held, held.poses, held.points), chi2Free, 1e-6 * chi2Free);
+    std::vector<char> observed(held.points.size(), 0);
+    for (const auto& o : held.obs) observed[static_cast<size_t>(o.point)] = 1;
+    for (size_t j = 0; j < held.points.size(); ++j) {
+        if (!observed[j]) {  // outside every view: left alone by both
+            EXPECT_EQ(held.points[j].Xw, free.points[j].Xw) << "point " << j;
+            continue;
+        }
+        const Eigen::Vector3d expect = origin + rh.gaugeScale * (free.points[j].Xw - origin);
+        EXPECT_LT((held.points[j].Xw - expect).norm(), 1e-9) << "point " << j;
+    }
+}
+
+TEST(BundleAdjuster, TwoFixedPosesPinTheScaleAndNothingIsHeld) {
+    BAScene a = makeScene(66, 6, 400, 0.02);
+    BAScene b = makeScene(66, 6, 400, 0.02);
+    BAOptions off;
+    off.holdGaugeScale = false;
+    const BAResult ra = bundleAdjust(a.poses, a.points, a.obs, test::intrinsics(), BAOptions{});
+    bundleAdjust(b.poses, b.points, b.obs, test::intrinsics(), off);
+    EXPECT_EQ(ra.gaugeScale, 1.0);
+    for (size_t i = 0; i < a.poses.size(); ++i)
+        EXPECT_EQ(a.poses[i].Tcw.translation(), b.poses[i].Tcw.translation()) << "pose " << i;
+    for (size_t j = 0; j < a.points.size(); ++j) EXPECT_EQ(a.points[j].Xw, b.points[j].Xw) << "point " << j;
 }
 
 TEST(BundleAdjuster, TimingPrintout) {

@@ -42,6 +42,16 @@ struct BAOptions {
     double huberChi2 = 5.991;  // Huber delta^2 and the outlier threshold
     bool removeOutliers = true;
     BALinearSolver linearSolver = BALinearSolver::Auto;
+    // With a single fixed pose (and no fixed point) the scale of a monocular
+    // problem is a gauge freedom: scaling every free camera centre and point
+    // about the fixed centre leaves every residual unchanged. Ceres's
+    // Levenberg-Marquardt damps by the Hessian's diagonal, not isotropically
+    // as g2o does, so its steps wander along that direction (measured on
+    // KITTI-200: the map grew 26% in its first 13 frames, or shrank 6x with
+    // 20 + 40 iterations). When set, the solution is scaled back about the
+    // fixed centre so that the free centres' mean squared distance from it is
+    // what it was: the same cost, no drift of scale from the solver.
+    bool holdGaugeScale = true;
     // Checked after every iteration: when it becomes true the adjustment
     // stops, keeping the last accepted step, and skips the second pass.
     // nullptr (the default) never aborts, which the deterministic KPN
@@ -54,6 +64,7 @@ struct BAResult {
     double initialCost = 0.0;              // Ceres cost (0.5 sum rho(chi2)) at the start
     double finalCost = 0.0;  // Ceres cost at the end of the last pass (inliers only after a refine)
     int iterations = 0;      // over both passes
+    double gaugeScale = 1.0;  // the factor holdGaugeScale applied (1: none)
     bool aborted = false;    // stopped by `cancel`
 };
 
