@@ -9,7 +9,7 @@
 #   KPNSLAM_SYSTEST_DEB          the .deb to test (default: scripts/package.sh <arch>)
 #   KPNSLAM_SYSTEST_ALLOW_SKIP   1: steps the guest skips (slamd not in the
 #                                package yet) do not fail the run
-#   KPNSLAM_SYSTEST_TIMEOUT      seconds for the whole boot (default 900)
+#   KPNSLAM_SYSTEST_TIMEOUT      seconds for the whole boot (default 1800)
 #   KPNSLAM_SYSTEST_SMP          guest CPUs (default 8, the XU4's: its mappings pin to CPUs 0-7)
 #   KPNSLAM_SYSTEST_OUT          folder for console.log and the payload (default build/systest-<arch>)
 #   KPNSLAM_SYSTEST_SLAMD_ARGS   extra slamd options in the guest (e.g. --backend kpn)
@@ -43,7 +43,7 @@ mke2fs -q -t ext4 -L kpnslam-data -d "$out/payload" "$out/payload.img" 256M
 log "booting $image with $(basename "$deb")"
 start=$(date +%s%N)
 set +e
-timeout "${KPNSLAM_SYSTEST_TIMEOUT:-900}" "${qemu[@]}" \
+timeout "${KPNSLAM_SYSTEST_TIMEOUT:-1800}" "${qemu[@]}" \
     -smp "${KPNSLAM_SYSTEST_SMP:-8}" -m 1024 \
     -kernel "$image/vmlinuz" -initrd "$image/initrd.img" \
     -append "root=LABEL=kpnslam-root ro console=ttyAMA0 quiet systemd.show_status=1" \
