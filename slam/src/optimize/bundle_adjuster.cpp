@@ -52,31 +52,10 @@ void validate(const std::vector<BAPose>& poses, const std::vector<BAPoint>& poin
     }
 }
 
-// The scale gauge of a monocular problem (see BAOptions::holdGaugeScale):
-// free when exactly one used pose and no used point is fixed. Returns the
-// fixed pose's index, or -1 when the scale is pinned (or nothing is free).
-int scaleGaugePose(const std::vector<BAPose>& poses, const std::vector<BAPoint>& points,
-                   const std::vector<char>& poseUsed, const std::vector<char>& pointUsed) {
-    int fixedPose = -1, freePoses = 0;
-    for (size_t i = 0; i < poses.size(); ++i) {
-        if (!poseUsed[i]) continue;
-        if (!poses[i].fixed) {
-            ++freePoses;
-        } else if (fixedPose >= 0) {
-            return -1;
-        } else {
-            fixedPose = static_cast<int>(i);
-        }
-    }
-    for (size_t i = 0; i < points.size(); ++i) {
-        if (pointUsed[i] && points[i].fixed) return -1;
-    }
-    return freePoses > 0 ? fixedPose : -1;
-}
-
-double meanSquaredCentreDistance(const std::vector<std::array<double, detail::kSE3Ambient>>& poseParams,
-                                 const std::vector<BAPose>& poses, const std::vector<char>& poseUsed,
-                                 const Eigen::Vector3d& origin) {
+double meanSquaredCentreDistance(
+    const std::vector<std::array<double, detail::kSE3Ambient>>& poseParams,
+    const std::vector<BAPose>& poses, const std::vector<char>& poseUsed,
+    const Eigen::Vector3d& origin) {
     double sum = 0.0;
     int n = 0;
     for (size_t i = 0; i < poses.size(); ++i) {
@@ -132,24 +111,39 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
     }
 
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    int freePoses = 0, freePoints = 0;
+    int freePoses = 0, freePoints = 0, fixedPoses = 0, fixedPoints = 0, lastFixedPose = -1;
     for (size_t i = 0; i < poses.size(); ++i) {
         if (!poseUsed[i]) continue;
         problem.SetManifold(poseParams[i].data(), &manifold);
-        if (poses[i].fixed) problem.SetParameterBlockConstant(poseParams[i].data());
-        freePoses += poses[i].fixed ? 0 : 1;
+        if (poses[i].fixed) {
+            problem.SetParameterBlockConstant(poseParams[i].data());
+            ++fixedPoses;
+            lastFixedPose = static_cast<int>(i);
+        } else {
+            ++freePoses;
+        }
         ordering->AddElementToGroup(poseParams[i].data(), 1);
     }
     for (size_t i = 0; i < points.size(); ++i) {
         if (!pointUsed[i]) continue;
-        if (points[i].fixed) problem.SetParameterBlockConstant(pointParams[i].data());
-        freePoints += points[i].fixed ? 0 : 1;
+        if (points[i].fixed) {
+            problem.SetParameterBlockConstant(pointParams[i].data());
+            ++fixedPoints;
+        } else {
+            ++freePoints;
+        }
         ordering->AddElementToGroup(pointParams[i].data(), 0);  // eliminated first
     }
 
-    const int gaugePose = options.holdGaugeScale ? scaleGaugePose(poses, points, poseUsed, pointUsed) : -1;
-    const Eigen::Vector3d gaugeOrigin =
-        gaugePose >= 0 ? poses[static_cast<size_t>(gaugePose)].Tcw.centre() : Eigen::Vector3d::Zero();
+    // The scale is a gauge freedom when exactly one used pose and no used
+    // point is fixed (BAOptions::holdGaugeScale).
+    const int gaugePose =
+        options.holdGaugeScale && fixedPoses == 1 && fixedPoints == 0 && freePoses > 0
+            ? lastFixedPose
+            : -1;
+    const Eigen::Vector3d gaugeOrigin = gaugePose >= 0
+                                            ? poses[static_cast<size_t>(gaugePose)].Tcw.centre()
+                                            : Eigen::Vector3d::Zero();
     const double gaugeBefore =
         gaugePose >= 0 ? meanSquaredCentreDistance(poseParams, poses, poseUsed, gaugeOrigin) : 0.0;
 
@@ -243,7 +237,9 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
         if (!std::isfinite(gauge)) gauge = 1.0;
     }
     result.gaugeScale = gauge;
-    if (gaugePose >= 0) KPN_LOG_DEBUG("bundle-adjust") << "scale gauge held about pose " << gaugePose << ": x" << gauge;
+    if (gaugePose >= 0)
+        KPN_LOG_DEBUG("bundle-adjust")
+            << "scale gauge held about pose " << gaugePose << ": x" << gauge;
     for (size_t i = 0; i < poses.size(); ++i) {
         if (!poseUsed[i] || poses[i].fixed) continue;
         SE3 T = detail::se3FromParams(poseParams[i].data());

@@ -47,10 +47,11 @@ struct BAOptions {
     // about the fixed centre leaves every residual unchanged. Ceres's
     // Levenberg-Marquardt damps by the Hessian's diagonal, not isotropically
     // as g2o does, so its steps wander along that direction (measured on
-    // KITTI-200: the map grew 26% in its first 13 frames, or shrank 6x with
-    // 20 + 40 iterations). When set, the solution is scaled back about the
-    // fixed centre so that the free centres' mean squared distance from it is
-    // what it was: the same cost, no drift of scale from the solver.
+    // KITTI-200 with 20 + 40 iterations: the map shrank 6x in its first
+    // keyframes and tracking was lost). When set, the solution is scaled
+    // back about the fixed centre so that the free centres' mean squared
+    // distance from it is what it was: the same cost, no drift of scale
+    // from the solver.
     bool holdGaugeScale = true;
     // Checked after every iteration: when it becomes true the adjustment
     // stops, keeping the last accepted step, and skips the second pass.
