@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "kpn/log.h"
+#include "sysfs_file.h"
 
 namespace slamd {
 
@@ -64,13 +65,8 @@ kpn::Status PassthroughBackend::pin(const Mapping& mapping) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!alive_) return kpn::Error("passthrough: not running");
     if (int r = pthread_setaffinity_np(handle_, sizeof set, &set); r != 0) {
-        std::string cpus;
-        for (int c : first.cpus) {
-            if (!cpus.empty()) cpus += ',';
-            cpus += std::to_string(c);
-        }
-        return kpn::Error("passthrough: pinning process '" + first.process + "' to CPUs " + cpus + ": " +
-                          std::strerror(r));
+        return kpn::Error("passthrough: pinning process '" + first.process + "' to CPUs " +
+                          formatCpuList(first.cpus) + ": " + std::strerror(r));
     }
     mapping_ = mapping.name;
     return {};

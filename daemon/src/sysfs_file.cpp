@@ -12,6 +12,8 @@
 #include <sstream>
 #include <vector>
 
+#include "kpn/mapping.h"
+
 namespace slamd {
 
 bool fileExists(const std::string& path) {
@@ -86,19 +88,8 @@ std::string formatCpuList(const std::vector<int>& in) {
     std::vector<int> cpus(in);
     std::sort(cpus.begin(), cpus.end());
     cpus.erase(std::unique(cpus.begin(), cpus.end()), cpus.end());
-    std::string out;
-    for (std::size_t i = 0; i < cpus.size();) {
-        std::size_t j = i;
-        while (j + 1 < cpus.size() && cpus[j + 1] == cpus[j] + 1) ++j;
-        if (!out.empty()) out += ',';
-        out += std::to_string(cpus[i]);
-        if (j > i) {
-            out += '-';
-            out += std::to_string(cpus[j]);
-        }
-        i = j + 1;
-    }
-    return out;
+    // kpn's writes the ranges; an empty set is "" in a cpuset file, not "none".
+    return cpus.empty() ? std::string() : kpn::formatCpuList(cpus);
 }
 
 }  // namespace slamd
