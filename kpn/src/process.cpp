@@ -8,13 +8,31 @@ Process::Process() = default;
 
 Process::~Process() = default;
 
-Process::BlockedScope::BlockedScope(Process& process)
-    : process_(process), start_(std::chrono::steady_clock::now()) {}
+Process::BlockedScope::BlockedScope(Process& process, int wait)
+    : process_(process), wait_(wait), start_(std::chrono::steady_clock::now()) {}
 
 Process::BlockedScope::~BlockedScope() {
     const auto waited = std::chrono::steady_clock::now() - start_;
-    process_.addBlockedNs(
-        static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(waited).count()));
+    const auto ns =
+        static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(waited).count());
+    process_.addBlockedNs(ns);
+    if (wait_ >= 0 && static_cast<std::size_t>(wait_) < process_.waits_.size())
+        process_.waits_[static_cast<std::size_t>(wait_)]->ns.fetch_add(ns, std::memory_order_relaxed);
+}
+
+int Process::declareWait(std::string what, std::string producer) {
+    auto w = std::make_unique<WaitCounter>();
+    w->what = std::move(what);
+    w->producer = std::move(producer);
+    waits_.push_back(std::move(w));
+    return static_cast<int>(waits_.size()) - 1;
+}
+
+std::vector<Process::ExternalWait> Process::externalWaits() const {
+    std::vector<ExternalWait> out;
+    out.reserve(waits_.size());
+    for (const auto& w : waits_) out.push_back({w->what, w->producer, w->ns.load(std::memory_order_relaxed)});
+    return out;
 }
 
 InPortBase* Process::input(std::string_view name) const {

@@ -30,6 +30,9 @@ Report makeReport(const GraphSnapshot& snapshot) {
         r.channels.push_back({c.name, share(c.writerBlockedNs, snapshot.elapsedNs),
                               share(c.readerBlockedNs, snapshot.elapsedNs)});
     }
+    for (const ProcessStats& p : snapshot.processes)
+        for (const WaitStats& w : p.waits)
+            r.waits.push_back({p.name, w.what, w.producer, share(w.blockedNs, snapshot.elapsedNs)});
     if (r.processes.empty()) {
         r.reason = "the graph has no process";
         return r;
@@ -70,20 +73,77 @@ Report makeReport(const GraphSnapshot& snapshot) {
     }
     auto top = std::max_element(units.begin(), units.end(),
                                 [](const Unit& a, const Unit& b) { return a.busy() < b.busy(); });
+    auto unitOfName = [&](const std::string& process) -> std::string {
+        for (const ProcessStats& p : snapshot.processes) {
+            if (p.name == process) return unitOf(p);
+        }
+        return process;
+    };
+    // A candidate that spends most of the run in declared waits for another
+    // unit's results is paced by that unit: its busy share is high only
+    // because it does its own work in between (the chain of a feedback path).
+    // One hop: the unit waited for is the bottleneck.
+    std::ostringstream why;
+    bool deferred = false;
+    {
+        std::string waitedFor, what;
+        double most = 0.0;
+        std::vector<std::pair<std::string, double>> perUnit;
+        for (const ProcessStats& p : snapshot.processes) {
+            if (unitOf(p) != top->name) continue;
+            for (const WaitStats& w : p.waits) {
+                const std::string u = unitOfName(w.producer);
+                if (u == top->name) continue;
+                auto it = std::find_if(perUnit.begin(), perUnit.end(), [&](const auto& x) { return x.first == u; });
+                if (it == perUnit.end()) it = perUnit.insert(perUnit.end(), {u, 0.0});
+                it->second = std::min(1.0, it->second + share(w.blockedNs, snapshot.elapsedNs));
+                if (it->second > most) {
+                    most = it->second;
+                    waitedFor = u;
+                    what = w.what;
+                }
+            }
+        }
+        auto next = std::find_if(units.begin(), units.end(), [&](const Unit& u) { return u.name == waitedFor; });
+        if (most >= kBlockedEvidenceShare && next != units.end()) {
+            why << top->name << " has the highest busy share (" << percent(top->busy()) << ") but waits for "
+                << waitedFor << "'s " << what << " " << percent(most) << " of the run; ";
+            top = next;
+            deferred = true;
+        }
+    }
     r.bottleneck = top->name;
     r.bottleneckProcess = top->busiestName.empty() ? top->name : top->busiestName;
     r.bottleneckBusyShare = top->busy();
 
-    auto inUnit = [&](const std::string& process) {
-        for (const ProcessStats& p : snapshot.processes) {
-            if (p.name == process) return unitOf(p) == top->name;
+    auto inUnit = [&](const std::string& process) { return unitOfName(process) == top->name; };
+    // Declared waits for the bottleneck, summed per waiting unit: a group's
+    // replicas take turns in a sequential part, so their waits add up.
+    struct Feedback {
+        std::string unit, what;
+        double share = 0.0;
+        bool used = false;
+    };
+    std::vector<Feedback> feedback;
+    for (const WaitShare& w : r.waits) {
+        if (w.producer != top->name && !inUnit(w.producer)) continue;
+        const std::string unit = unitOfName(w.process);
+        if (unit == top->name) continue;
+        auto f = std::find_if(feedback.begin(), feedback.end(),
+                              [&](const Feedback& x) { return x.unit == unit && x.what == w.what; });
+        if (f == feedback.end()) f = feedback.insert(feedback.end(), Feedback{unit, w.what});
+        f->share = std::min(1.0, f->share + w.blockedShare);
+    }
+    auto feedbackOf = [&](const std::string& unit) -> Feedback* {
+        for (Feedback& f : feedback) {
+            if (f.unit == unit) return &f;
         }
-        return false;
+        return nullptr;
     };
     // The paper's FIFO criterion: upstream waits on full to feed it and
     // downstream waits on empty for its output.
-    std::ostringstream why;
-    why << top->name << " has the highest busy share (" << percent(top->busy());
+    why << top->name << (deferred ? " has busy share " : " has the highest busy share ") << "("
+        << percent(top->busy());
     if (top->replicas > 1)
         why << " on " << top->busiestName << ", its busiest replica; mean " << percent(top->mean());
     why << ")";
@@ -98,7 +158,13 @@ Report makeReport(const GraphSnapshot& snapshot) {
             ++sides;
             why << "; writer of " << c.name << " blocked on full "
                 << percent(cs.writerBlockedShare);
-            evidence = evidence && cs.writerBlockedShare >= kBlockedEvidenceShare;
+            double upstream = cs.writerBlockedShare;
+            if (Feedback* f = feedbackOf(unitOfName(c.writerProcess))) {
+                why << ", waiting for its " << f->what << " " << percent(f->share);
+                upstream = std::max(upstream, f->share);
+                f->used = true;
+            }
+            evidence = evidence && upstream >= kBlockedEvidenceShare;
         }
         if (writerIn && !readerIn) {
             ++sides;
@@ -106,6 +172,12 @@ Report makeReport(const GraphSnapshot& snapshot) {
                 << percent(cs.readerBlockedShare);
             evidence = evidence && cs.readerBlockedShare >= kBlockedEvidenceShare;
         }
+    }
+    for (const Feedback& f : feedback) {
+        if (f.used) continue;
+        ++sides;
+        why << "; " << f.unit << " waiting for its " << f.what << " " << percent(f.share);
+        evidence = evidence && f.share >= kBlockedEvidenceShare;
     }
     r.fifoEvidence = evidence && sides > 0;
     why << (r.fifoEvidence ? " (FIFO evidence agrees)" : " (FIFO evidence does not confirm)");
@@ -143,6 +215,16 @@ std::string formatReport(const Report& r) {
                       c.highWater, percent(r.channels[i].writerBlockedShare).c_str(),
                       percent(r.channels[i].readerBlockedShare).c_str());
         os << line;
+    }
+    if (!r.waits.empty()) {
+        std::snprintf(line, sizeof(line), "%-24s %-24s %-12s %8s\n", "wait outside channels",
+                      "for", "from", "blocked");
+        os << line;
+        for (const WaitShare& w : r.waits) {
+            std::snprintf(line, sizeof(line), "%-24s %-24s %-12s %8s\n", w.process.c_str(),
+                          w.what.c_str(), w.producer.c_str(), percent(w.blockedShare).c_str());
+            os << line;
+        }
     }
     os << "bottleneck: " << (r.bottleneck.empty() ? "none" : r.bottleneck) << " - " << r.reason
        << "\n";

@@ -24,13 +24,14 @@ using test::Source;
 // tracking waits for an adjustment in shared memory), said so.
 class Slow : public Process {
 public:
-    explicit Slow(bool waitsOutsideChannels = false) : waits_(waitsOutsideChannels) {}
+    explicit Slow(bool waitsOutsideChannels = false)
+        : waits_(waitsOutsideChannels), wait_(waits_ ? declareWait("results", "feeder") : -1) {}
     InPort<std::int64_t> in{*this, "in"};
     OutPort<std::int64_t> out{*this, "out"};
     void run() override {
         while (auto x = in.read()) {
             if (waits_) {
-                BlockedScope waiting(*this);
+                BlockedScope waiting(*this, wait_);
                 std::this_thread::sleep_for(3ms);
             } else {
                 std::this_thread::sleep_for(3ms);
@@ -41,6 +42,7 @@ public:
 
 private:
     bool waits_;
+    int wait_;
 };
 
 // src -> `name` -> sink, channels of capacity 4.
@@ -78,6 +80,109 @@ TEST(Monitoring, WaitsOutsideChannelsCountAsBlocked) {
     EXPECT_GE(w.blockedNs, static_cast<std::uint64_t>(kTokens) * 3'000'000u);
     EXPECT_EQ(w.busyNs + w.blockedNs, w.elapsedNs);
     EXPECT_LT(w.busyNs, w.elapsedNs / 2);
+    // The declared wait has its own counter, a part of the blocked time.
+    ASSERT_EQ(w.waits.size(), 1u);
+    EXPECT_EQ(w.waits[0].what, "results");
+    EXPECT_EQ(w.waits[0].producer, "feeder");
+    EXPECT_GE(w.waits[0].blockedNs, static_cast<std::uint64_t>(kTokens) * 3'000'000u);
+    EXPECT_LE(w.waits[0].blockedNs, w.blockedNs);
+    EXPECT_TRUE(process(s, "src").waits.empty());
+    const Report r = makeReport(s);
+    ASSERT_EQ(r.waits.size(), 1u);
+    EXPECT_EQ(r.waits[0].process, "waiter");
+    EXPECT_GT(r.waits[0].blockedShare, 0.0);
+    EXPECT_LE(r.waits[0].blockedShare, 1.0);
+    const std::string text = formatReport(r);
+    EXPECT_NE(text.find("wait outside channels"), std::string::npos) << text;
+    const nlohmann::json j = r;
+    EXPECT_EQ(j["waits"][0]["what"], "results");
+    EXPECT_EQ(j["waits"][0]["producer"], "feeder");
+    bool found = false;
+    for (const auto& p : j["snapshot"]["processes"])
+        if (p["name"] == "waiter") found = p["waits"][0]["blocked_ns"].get<std::uint64_t>() == w.waits[0].blockedNs;
+    EXPECT_TRUE(found) << j.dump();
+}
+
+// The SLAM network's shape: T feeds LM through a FIFO that never fills, and
+// waits instead for LM's results in shared memory (a declared wait). That
+// wait is the upstream evidence; without it the verdict cannot be confirmed.
+TEST(Monitoring, DeclaredWaitIsUpstreamEvidenceForItsProducer) {
+    auto snapshot = [](std::uint64_t waitNs0, std::uint64_t waitNs1) {
+        GraphSnapshot s;
+        s.elapsedNs = 1000;
+        s.processes.push_back({"T#0", "T", false, {}, ProcessState::Finished, 1000, 700, 300, {}, {}});
+        s.processes.back().waits.push_back({"adjustments", "LM", waitNs0});
+        s.processes.push_back({"T#1", "T", false, {}, ProcessState::Finished, 1000, 700, 300, {}, {}});
+        s.processes.back().waits.push_back({"adjustments", "LM", waitNs1});
+        s.processes.push_back({"LM", "", false, {}, ProcessState::Finished, 1000, 300, 700, {}, {}});
+        s.processes.push_back({"LC", "", false, {}, ProcessState::Finished, 1000, 990, 10, {}, {}});
+        ChannelStats in;
+        in.name = "T#merge.out.out->LM.in";
+        in.writerProcess = "T#merge.out";
+        in.readerProcess = "LM";
+        s.processes.push_back({"T#merge.out", "T", true, {}, ProcessState::Finished, 1000, 999, 1, {}, {}});
+        s.channels.push_back(in);
+        ChannelStats out;
+        out.name = "LM.out->LC.in";
+        out.writerProcess = "LM";
+        out.readerProcess = "LC";
+        out.readerBlockedNs = 900;
+        s.channels.push_back(out);
+        return s;
+    };
+    // The replicas take turns: 30% + 30% of the run waiting for LM.
+    const Report r = makeReport(snapshot(300, 300));
+    EXPECT_EQ(r.bottleneck, "LM");
+    EXPECT_TRUE(r.fifoEvidence) << r.reason;
+    EXPECT_NE(r.reason.find("blocked on full 0%, waiting for its adjustments 60%"), std::string::npos)
+        << r.reason;
+    ASSERT_EQ(r.waits.size(), 2u);
+    EXPECT_DOUBLE_EQ(r.waits[1].blockedShare, 0.3);
+
+    const Report weak = makeReport(snapshot(100, 100));
+    EXPECT_EQ(weak.bottleneck, "LM");
+    EXPECT_FALSE(weak.fifoEvidence) << weak.reason;
+    EXPECT_NE(weak.reason.find("waiting for its adjustments 20%"), std::string::npos) << weak.reason;
+}
+
+// With LocalMapping replicated, each replica is less busy than tracking,
+// which waits for their results most of the run: LocalMapping paces it.
+TEST(Monitoring, CandidateWaitingMostlyForAnotherDefersToIt) {
+    GraphSnapshot s;
+    s.elapsedNs = 1000;
+    s.processes.push_back({"T", "", false, {}, ProcessState::Finished, 1000, 550, 450, {}, {}});
+    s.processes.back().waits.push_back({"adjustments", "LM", 520});
+    s.processes.push_back({"LM#0", "LM", false, {}, ProcessState::Finished, 1000, 600, 400, {}, {}});
+    s.processes.push_back({"LM#1", "LM", false, {}, ProcessState::Finished, 1000, 650, 350, {}, {}});
+    const Report r = makeReport(s);
+    EXPECT_EQ(r.bottleneck, "LM");
+    EXPECT_EQ(r.bottleneckProcess, "LM#0");
+    EXPECT_DOUBLE_EQ(r.bottleneckBusyShare, 0.4);
+    EXPECT_NE(r.reason.find("T has the highest busy share (45%) but waits for LM's adjustments 52% of the run; "
+                            "LM has busy share (40% on LM#0"),
+              std::string::npos)
+        << r.reason;
+    EXPECT_TRUE(r.fifoEvidence) << r.reason;  // T's wait is the upstream side
+    // Waiting less than half the run, tracking stays the bottleneck.
+    s.processes[0].waits[0].blockedNs = 300;
+    EXPECT_EQ(makeReport(s).bottleneck, "T");
+}
+
+// A declared wait for the bottleneck from a process with no channel into it
+// is a side of its own.
+TEST(Monitoring, DeclaredWaitWithoutAChannelIsASideOfItsOwn) {
+    GraphSnapshot s;
+    s.elapsedNs = 1000;
+    s.processes.push_back({"solver", "", false, {}, ProcessState::Finished, 1000, 100, 900, {}, {}});
+    s.processes.push_back({"user", "", false, {}, ProcessState::Finished, 1000, 800, 200, {}, {}});
+    s.processes.back().waits.push_back({"solutions", "solver", 800});
+    const Report r = makeReport(s);
+    EXPECT_EQ(r.bottleneck, "solver");
+    EXPECT_TRUE(r.fifoEvidence) << r.reason;
+    EXPECT_NE(r.reason.find("; user waiting for its solutions 80%"), std::string::npos) << r.reason;
+    // A wait for another process is no evidence about this one.
+    s.processes.back().waits[0].producer = "elsewhere";
+    EXPECT_FALSE(makeReport(s).fifoEvidence);
 }
 
 TEST(Monitoring, CountersAndBottleneck) {
@@ -168,10 +273,10 @@ TEST(Monitoring, ReplicatedGroupIsOneCandidate) {
 TEST(Monitoring, UnbalancedGroupCountsByItsBusiestReplica) {
     GraphSnapshot s;
     s.elapsedNs = 1000;
-    s.processes.push_back({"T", "", false, {}, ProcessState::Finished, 1000, 400, 600, {}});
+    s.processes.push_back({"T", "", false, {}, ProcessState::Finished, 1000, 400, 600, {}, {}});
     for (const char* name : {"LM#0", "LM#1", "LM#2"})
         s.processes.push_back({name, "LM", false, {}, ProcessState::Finished, 1000,
-                               std::string(name) == "LM#1" ? 300u : 950u, std::string(name) == "LM#1" ? 700u : 50u, {}});
+                               std::string(name) == "LM#1" ? 300u : 950u, std::string(name) == "LM#1" ? 700u : 50u, {}, {}});
     const Report r = makeReport(s);
     EXPECT_EQ(r.bottleneck, "LM");
     EXPECT_EQ(r.bottleneckProcess, "LM#1");
@@ -182,8 +287,8 @@ TEST(Monitoring, UnbalancedGroupCountsByItsBusiestReplica) {
 TEST(Monitoring, ReportWithoutEvidence) {
     GraphSnapshot s;
     s.elapsedNs = 1000;
-    s.processes.push_back({"a", "", false, {}, ProcessState::Finished, 1000, 900, 100, {}});
-    s.processes.push_back({"b", "", false, {}, ProcessState::Finished, 1000, 200, 800, {}});
+    s.processes.push_back({"a", "", false, {}, ProcessState::Finished, 1000, 900, 100, {}, {}});
+    s.processes.push_back({"b", "", false, {}, ProcessState::Finished, 1000, 200, 800, {}, {}});
     ChannelStats c;
     c.name = "a.out->b.in";
     c.writerProcess = "a";

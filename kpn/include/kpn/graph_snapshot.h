@@ -14,6 +14,13 @@ enum class ProcessState { Idle, Running, Finished, Failed };
 
 const char* toString(ProcessState state);
 
+// A declared wait outside the channels (Process::declareWait()).
+struct WaitStats {
+    std::string what;
+    std::string producer;         // process or replicated group waited for
+    std::uint64_t blockedNs = 0;  // part of the process's blockedNs
+};
+
 struct ProcessStats {
     std::string name;
     std::string group;       // replicated group ("T" for "T#1"); "" if none
@@ -27,6 +34,7 @@ struct ProcessStats {
     // while it runs: `cores` narrowed by a cgroup cpuset, say, or every
     // allowed core when unpinned. Empty before start and after the end.
     std::vector<int> affinity;
+    std::vector<WaitStats> waits;
 };
 
 struct GraphSnapshot {

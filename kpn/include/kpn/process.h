@@ -17,6 +17,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -57,17 +58,34 @@ public:
     // count it as work and names the process waited for as the bottleneck.
     void addBlockedNs(std::uint64_t ns) { blockedNs_.fetch_add(ns, std::memory_order_relaxed); }
 
+    // Declares a wait outside the channels: for `what` (a short noun, e.g.
+    // "adjustments"), which `producer` (a process or replicated group name)
+    // leaves in shared memory. Such a feedback path is invisible in the
+    // channel statistics; declared, its share is reported and counts as the
+    // producer's evidence of being the bottleneck (report.h). Call before the
+    // graph starts; returns the id to give to BlockedScope.
+    int declareWait(std::string what, std::string producer);
+    struct ExternalWait {
+        std::string what;
+        std::string producer;
+        std::uint64_t blockedNs = 0;
+    };
+    // Every declared wait with the time spent in it so far; any thread.
+    std::vector<ExternalWait> externalWaits() const;
+
     // Counts the time from its construction to its end as `process`'s
-    // blocked time (addBlockedNs()): wrap such a wait in one.
+    // blocked time (addBlockedNs()), and as time in the declared wait `wait`
+    // (declareWait(); -1: none): wrap such a wait in one.
     class BlockedScope {
     public:
-        explicit BlockedScope(Process& process);
+        explicit BlockedScope(Process& process, int wait = -1);
         ~BlockedScope();
         BlockedScope(const BlockedScope&) = delete;
         BlockedScope& operator=(const BlockedScope&) = delete;
 
     private:
         Process& process_;
+        int wait_;
         std::chrono::steady_clock::time_point start_;
     };
 
@@ -83,6 +101,12 @@ private:
     std::vector<InPortBase*> inputs_;
     std::vector<OutPortBase*> outputs_;
     std::atomic<std::uint64_t> blockedNs_{0};
+    struct WaitCounter {
+        std::string what, producer;
+        std::atomic<std::uint64_t> ns{0};
+    };
+    // Fixed before the graph starts; only the counters change afterwards.
+    std::vector<std::unique_ptr<WaitCounter>> waits_;
 };
 
 }  // namespace kpn

@@ -8,7 +8,10 @@
 // of the channels into it are mostly blocked on full (upstream waits for it)
 // and the readers of the channels out of it mostly blocked on empty
 // (downstream waits for it). Channels inside a group (fan-out, ring) are not
-// evidence.
+// evidence. A declared wait outside the channels (Process::declareWait(): a
+// process waiting for a result its producer leaves in shared memory, a
+// feedback path) counts like blocking on a channel: a process waiting for
+// the bottleneck that way is upstream waiting for it, as if blocked on full.
 // Pure functions over plain structs; thread-compatible. report_json.h turns
 // a Report into JSON.
 
@@ -31,10 +34,18 @@ struct ChannelShare {
     double readerBlockedShare = 0.0;  // reader blocked on empty / graph elapsed
 };
 
+struct WaitShare {
+    std::string process;   // the waiting process
+    std::string what;
+    std::string producer;  // process or group waited for
+    double blockedShare = 0.0;  // time in the wait / graph elapsed
+};
+
 struct Report {
     GraphSnapshot snapshot;
     std::vector<ProcessShare> processes;
     std::vector<ChannelShare> channels;
+    std::vector<WaitShare> waits;
     std::string bottleneck;  // a process or group name; "" when the graph has no process
     std::string bottleneckProcess;  // the bottleneck group's busiest replica (else the bottleneck)
     double bottleneckBusyShare = 0.0;

@@ -28,6 +28,10 @@ inline void to_json(nlohmann::json& j, const ChannelStats& c) {
                        {"cancelled", c.cancelled}};
 }
 
+inline void to_json(nlohmann::json& j, const WaitStats& w) {
+    j = nlohmann::json{{"what", w.what}, {"producer", w.producer}, {"blocked_ns", w.blockedNs}};
+}
+
 inline void to_json(nlohmann::json& j, const ProcessStats& p) {
     j = nlohmann::json{{"name", p.name},
                        {"group", p.group},
@@ -36,7 +40,8 @@ inline void to_json(nlohmann::json& j, const ProcessStats& p) {
                        {"state", toString(p.state)},
                        {"elapsed_ns", p.elapsedNs},
                        {"blocked_ns", p.blockedNs},
-                       {"busy_ns", p.busyNs}};
+                       {"busy_ns", p.busyNs},
+                       {"waits", p.waits}};
 }
 
 inline void to_json(nlohmann::json& j, const GraphSnapshot& s) {
@@ -55,10 +60,18 @@ inline void to_json(nlohmann::json& j, const ChannelShare& c) {
                        {"reader_blocked_share", c.readerBlockedShare}};
 }
 
+inline void to_json(nlohmann::json& j, const WaitShare& w) {
+    j = nlohmann::json{{"process", w.process},
+                       {"what", w.what},
+                       {"producer", w.producer},
+                       {"blocked_share", w.blockedShare}};
+}
+
 inline void to_json(nlohmann::json& j, const Report& r) {
     j = nlohmann::json{{"snapshot", r.snapshot},
                        {"processes", r.processes},
                        {"channels", r.channels},
+                       {"waits", r.waits},
                        {"bottleneck", r.bottleneck},
                        {"bottleneck_process", r.bottleneckProcess},
                        {"bottleneck_busy_share", r.bottleneckBusyShare},
