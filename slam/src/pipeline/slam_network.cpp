@@ -48,24 +48,36 @@ private:
 };
 
 // Waiting for an adjustment a LocalMapping replica is still solving is
-// blocked time of the waiting replica, not work: the monitor must name
-// LocalMapping, not Tracking, when tracking waits for it.
+// blocked time of the waiting replica, not work, and a declared wait for
+// LocalMapping (LoopClosing for a global one): the monitor must name
+// LocalMapping, not Tracking, when tracking waits for it, and can show the
+// feedback path from LocalMapping back to tracking that no channel carries.
 class AccountedResults final : public BaResultSource {
 public:
-    AccountedResults(BaResultSource& inner, kpn::Process& waiter) : inner_(inner), waiter_(waiter) {}
+    AccountedResults(BaResultSource& inner, kpn::Process& waiter, const std::string& localMapping,
+                     const std::string& loopClosing)
+        : inner_(inner),
+          waiter_(waiter),
+          localWait_(waiter.declareWait("adjustments", localMapping)),
+          globalWait_(waiter.declareWait("global adjustments", loopClosing)) {}
     kpn::Result<BaSolution> await(const BaJob& job) override {
-        kpn::Process::BlockedScope waiting(waiter_);
+        kpn::Process::BlockedScope waiting(waiter_, job.global ? globalWait_ : localWait_);
         return inner_.await(job);
     }
 
 private:
     BaResultSource& inner_;
     kpn::Process& waiter_;
+    int localWait_, globalWait_;
 };
 
 class TrackingReplica final : public kpn::Process {
 public:
-    TrackingReplica(SlamSystem& system, BaResultSource& results) : system_(system), results_(results, *this) {}
+    // `localMapping` and `loopClosing`: the names of the processes that
+    // solve the adjustments tracking waits for.
+    TrackingReplica(SlamSystem& system, BaResultSource& results, const std::string& localMapping,
+                    const std::string& loopClosing)
+        : system_(system), results_(results, *this, localMapping, loopClosing) {}
     kpn::InPort<FrameToken> in{*this, "in"};
     kpn::OutPort<TrackedToken> out{*this, "out"};
     kpn::InPort<int64_t> ringIn{*this, "ring_in"};
@@ -195,6 +207,11 @@ kpn::Status SlamNetwork::run(FrameSource& source, FrameCallback onFrame) {
     shared_->onFrame = std::move(onFrame);
     Shared& sh = *shared_;
     using Made = kpn::Result<std::unique_ptr<kpn::Process>>;
+    std::string localMappingName, loopClosingName;
+    for (const auto& p : topology_.processes) {
+        if (p.type == "local_mapping") localMappingName = p.name;
+        if (p.type == "loop_closing") loopClosingName = p.name;
+    }
     kpn::ProcessRegistry registry;
     (void)registry.add("load_images", [&](const kpn::ProcessSpec&, int) -> Made {
         return std::unique_ptr<kpn::Process>(std::make_unique<LoadImages>(source, sh.sourceError));
@@ -202,7 +219,8 @@ kpn::Status SlamNetwork::run(FrameSource& source, FrameCallback onFrame) {
     (void)registry.add(
         "tracking",
         [&](const kpn::ProcessSpec&, int) -> Made {
-            return std::unique_ptr<kpn::Process>(std::make_unique<TrackingReplica>(system_, sh.mailbox));
+            return std::unique_ptr<kpn::Process>(std::make_unique<TrackingReplica>(system_, sh.mailbox, localMappingName,
+                                                                                    loopClosingName));
         },
         {.ringOut = "ring_out", .ringIn = "ring_in", .capacity = 1});
     (void)registry.add("local_mapping", [&](const kpn::ProcessSpec&, int) -> Made {
