@@ -86,6 +86,8 @@ std::string formatStatus(const json& s) {
         os << " " << str(c, "name") << " " << c.value("fill", 0) << "/" << c.value("capacity", 0) << " ("
            << c.value("tokens", 0) << " tokens)";
     os << "\n";
+    if (s.contains("bottleneck") && s["bottleneck"].is_object())
+        os << "bottleneck: " << str(s["bottleneck"], "name") << " - " << str(s["bottleneck"], "reason") << "\n";
     return os.str();
 }
 

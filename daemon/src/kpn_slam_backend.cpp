@@ -3,6 +3,7 @@
 #include <numeric>
 
 #include "kpn/log.h"
+#include "kpn/report.h"
 #include "slam/io/tum_trajectory.h"
 
 namespace slamd {
@@ -170,9 +171,14 @@ BackendStats KpnSlamBackend::stats() const {
         if (hash != std::string::npos && std::isdigit(static_cast<unsigned char>(p.name[hash + 1])))
             replica = std::atoi(p.name.c_str() + hash + 1);
         // What the kernel reports while the thread runs, else the mapping asked.
-        s.processes.push_back({p.name, replica, p.affinity.empty() ? p.cores : p.affinity,
-                               1e-9 * static_cast<double>(p.busyNs),
-                               1e-9 * static_cast<double>(p.blockedNs)});
+        ProcessStats ps{p.name, replica, p.affinity.empty() ? p.cores : p.affinity,
+                        1e-9 * static_cast<double>(p.busyNs), 1e-9 * static_cast<double>(p.blockedNs), {}};
+        for (const auto& w : p.waits) ps.waits.push_back({w.what, w.producer, 1e-9 * static_cast<double>(w.blockedNs)});
+        s.processes.push_back(std::move(ps));
+    }
+    if (!snap.processes.empty() && snap.elapsedNs > 0) {
+        const kpn::Report r = kpn::makeReport(snap);
+        s.bottleneck = Bottleneck{r.bottleneck, r.bottleneckProcess, r.bottleneckBusyShare, r.fifoEvidence, r.reason};
     }
     return s;
 }

@@ -48,9 +48,20 @@ json Manager::status() {
         channels.push_back({{"name", c.name}, {"tokens", c.tokens}, {"fill", c.fill}, {"high_water", c.highWater},
                             {"capacity", c.capacity}, {"writer_blocked_s", c.writerBlockedS},
                             {"reader_blocked_s", c.readerBlockedS}});
-    for (const auto& p : s.processes)
+    for (const auto& p : s.processes) {
+        json waits = json::array();
+        for (const auto& w : p.waits)
+            waits.push_back({{"what", w.what}, {"producer", w.producer}, {"blocked_s", w.blockedS}});
         processes.push_back({{"name", p.name}, {"replica", p.replica}, {"cpus", p.cpus}, {"busy_s", p.busyS},
-                             {"blocked_s", p.blockedS}});
+                             {"blocked_s", p.blockedS}, {"waits", waits}});
+    }
+    json bottleneck = nullptr;
+    if (s.bottleneck)
+        bottleneck = {{"name", s.bottleneck->name},
+                      {"process", s.bottleneck->process},
+                      {"busy_share", s.bottleneck->busyShare},
+                      {"fifo_evidence", s.bottleneck->fifoEvidence},
+                      {"reason", s.bottleneck->reason}};
     json clusters = json::array();
     if (applier_)
         for (const auto& c : applier_->readClusters())
@@ -84,7 +95,8 @@ json Manager::status() {
                         {"last_error", lastPolicyError_}}},
             {"mapping", s.mapping},
             {"channels", channels},
-            {"processes", processes}};
+            {"processes", processes},
+            {"bottleneck", bottleneck}};
 }
 
 json Manager::profile() {

@@ -29,12 +29,29 @@ struct ChannelStats {
     double readerBlockedS = 0.0;
 };
 
+struct ProcessWait {
+    std::string what;      // e.g. "adjustments"
+    std::string producer;  // process or group waited for
+    double blockedS = 0.0;  // part of the process's blockedS
+};
+
 struct ProcessStats {
     std::string name;
     int replica = 0;
     std::vector<int> cpus;  // affinity as read back from the kernel
     double busyS = 0.0;
     double blockedS = 0.0;
+    // Waits outside the channels (tracking for an adjustment in shared memory).
+    std::vector<ProcessWait> waits;
+};
+
+// The monitor's verdict over the network's run so far (kpn/report.h).
+struct Bottleneck {
+    std::string name;     // process or replicated group
+    std::string process;  // its busiest replica
+    double busyShare = 0.0;
+    bool fifoEvidence = false;
+    std::string reason;
 };
 
 struct BackendStats {
@@ -47,6 +64,7 @@ struct BackendStats {
     std::string mapping;               // mapping currently running
     std::vector<ChannelStats> channels;
     std::vector<ProcessStats> processes;
+    std::optional<Bottleneck> bottleneck;  // none without a running network
 };
 
 class SlamBackend {

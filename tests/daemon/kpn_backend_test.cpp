@@ -196,6 +196,23 @@ TEST(KpnSlamBackend, ReconfigureWhileFramesArriveLosesNoFrameAndKeepsTracking) {
     EXPECT_EQ(s.framesSubmitted, static_cast<uint64_t>(kFrames));
     EXPECT_EQ(s.framesProcessed, static_cast<uint64_t>(kFrames));
     EXPECT_EQ(s.trackingState, "tracking");
+    // The monitor's verdict on the last network, and tracking's waits for
+    // the adjustments LocalMapping solves (a path back that no channel shows).
+    ASSERT_TRUE(s.bottleneck);
+    EXPECT_FALSE(s.bottleneck->name.empty());
+    EXPECT_NE(s.bottleneck->reason.find("busy share"), std::string::npos) << s.bottleneck->reason;
+    int trackingReplicas = 0;
+    for (const auto& p : s.processes) {
+        if (p.name != "T#0" && p.name != "T#1") continue;
+        ++trackingReplicas;
+        ASSERT_EQ(p.waits.size(), 2u) << p.name;
+        EXPECT_EQ(p.waits[0].what, "adjustments");
+        EXPECT_EQ(p.waits[0].producer, "LM");
+        EXPECT_EQ(p.waits[1].what, "global adjustments");
+        EXPECT_EQ(p.waits[1].producer, "LC");
+        EXPECT_LE(p.waits[0].blockedS + p.waits[1].blockedS, p.blockedS + 1e-9) << p.name;
+    }
+    EXPECT_EQ(trackingReplicas, 2);
 
     ASSERT_TRUE(backend->writeTrajectory(t / "trajectory.txt"));
     auto est = slam::readTumTrajectory(t / "trajectory.txt");

@@ -158,6 +158,7 @@ TEST(SlamdEndToEnd, ReplayStatusProfileSwitchWatchdogAndSigterm) {
     EXPECT_EQ(threadCpus(pid, "passthrough"), "1");
     st = json::parse(slamctl(sock, "--json status").out)["result"];
     EXPECT_EQ(st["processes"][0]["cpus"], json::array({1}));
+    EXPECT_TRUE(st["bottleneck"].is_null()) << st.dump(1);  // no network to judge
     EXPECT_NE(st["governor"]["reason"].get<std::string>().find("manual override"), std::string::npos);
 
     const CtlRun bad = slamctl(sock, "profile set Z");

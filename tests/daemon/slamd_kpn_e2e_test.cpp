@@ -214,6 +214,13 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_EQ(st["pose"]["frame"], "Twc");
     EXPECT_EQ(st["profile"]["active"], "A");
     EXPECT_EQ(st["mapping"], "map3");
+    ASSERT_TRUE(st["bottleneck"].is_object()) << st.dump(1);
+    EXPECT_FALSE(st["bottleneck"]["reason"].get<std::string>().empty());
+    for (const auto& p : st["processes"])
+        if (p["name"] == "T#0") {
+            ASSERT_EQ(p["waits"].size(), 2u) << p.dump();
+            EXPECT_EQ(p["waits"][0]["producer"], "LM");
+        }
     EXPECT_EQ(st["policy"]["cpuset"]["version"], "v2");
     EXPECT_EQ(st["policy"]["cpuset"]["error"], "");
     EXPECT_EQ(st["policy"]["last_error"], "");
@@ -239,6 +246,7 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_NE(human.out.find("pose Twc:   t = ("), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("profile:    A (manual), mapping map3"), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("processes:  LI#0@"), std::string::npos) << human.out;
+    EXPECT_NE(human.out.find("\nbottleneck: "), std::string::npos) << human.out;
 
     // Frames keep coming while we watch.
     const int before = status(sock)["frames"]["processed"].get<int>();
