@@ -4,6 +4,7 @@ add_library(kpn
     src/channel_status.cpp
     src/futex.cpp
     src/graph.cpp
+    src/graph_snapshot.cpp
     src/graph_replicate.cpp
     src/log.cpp
     src/mapping.cpp

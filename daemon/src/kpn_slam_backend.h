@@ -6,6 +6,7 @@
 // and starts the new one on the same map: no accepted frame and no map point
 // is lost. Thread-safe (see SlamBackend).
 
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <memory>
@@ -13,6 +14,7 @@
 #include <optional>
 #include <thread>
 
+#include "kpn/graph_snapshot.h"
 #include "kpn/topology.h"
 #include "slam/pipeline/slam_network.h"
 #include "slam/pipeline/slam_system.h"
@@ -64,6 +66,17 @@ private:
     std::deque<std::pair<uint64_t, std::chrono::steady_clock::time_point>> inFlight_;
     std::deque<std::chrono::steady_clock::time_point> recentDone_;
     std::deque<double> recentLatency_;
+    // The live bottleneck is judged over the last kBottleneckWindow/2 to
+    // kBottleneckWindow of the network's run (a profile switch shows within
+    // seconds), between the snapshot `older_` and now; `newer_` takes over
+    // as `older_` every half window. Reset for every new network.
+    struct Anchor {
+        uint64_t network = 0;
+        std::chrono::steady_clock::time_point at;
+        kpn::GraphSnapshot snapshot;
+    };
+    uint64_t networkGeneration_ = 0;
+    mutable std::optional<Anchor> older_, newer_;
 };
 
 }  // namespace slamd

@@ -61,7 +61,8 @@ json Manager::status() {
                       {"process", s.bottleneck->process},
                       {"busy_share", s.bottleneck->busyShare},
                       {"fifo_evidence", s.bottleneck->fifoEvidence},
-                      {"reason", s.bottleneck->reason}};
+                      {"reason", s.bottleneck->reason},
+                      {"window_s", s.bottleneck->windowS}};
     json clusters = json::array();
     if (applier_)
         for (const auto& c : applier_->readClusters())

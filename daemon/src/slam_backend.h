@@ -7,6 +7,7 @@
 // Thread-safety: implementations must be thread-safe. trySubmit() is called
 // from the capture thread, everything else from the daemon's event loop.
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -45,14 +46,20 @@ struct ProcessStats {
     std::vector<ProcessWait> waits;
 };
 
-// The monitor's verdict over the network's run so far (kpn/report.h).
+// The monitor's verdict (kpn/report.h) over the last seconds of the
+// network's run.
 struct Bottleneck {
     std::string name;     // process or replicated group
     std::string process;  // its busiest replica
     double busyShare = 0.0;
     bool fifoEvidence = false;
     std::string reason;
+    double windowS = 0.0;  // the stretch of the run judged, ending now
 };
+
+// How much of the recent run the live verdict covers: between half this and
+// all of it.
+inline constexpr std::chrono::seconds kBottleneckWindow{10};
 
 struct BackendStats {
     uint64_t framesSubmitted = 0;  // accepted by trySubmit

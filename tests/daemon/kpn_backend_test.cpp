@@ -201,6 +201,8 @@ TEST(KpnSlamBackend, ReconfigureWhileFramesArriveLosesNoFrameAndKeepsTracking) {
     ASSERT_TRUE(s.bottleneck);
     EXPECT_FALSE(s.bottleneck->name.empty());
     EXPECT_NE(s.bottleneck->reason.find("busy share"), std::string::npos) << s.bottleneck->reason;
+    EXPECT_GT(s.bottleneck->windowS, 0.0);
+    EXPECT_GT(s.bottleneck->busyShare, 0.0);
     int trackingReplicas = 0;
     for (const auto& p : s.processes) {
         if (p.name != "T#0" && p.name != "T#1") continue;

@@ -216,6 +216,8 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_EQ(st["mapping"], "map3");
     ASSERT_TRUE(st["bottleneck"].is_object()) << st.dump(1);
     EXPECT_FALSE(st["bottleneck"]["reason"].get<std::string>().empty());
+    EXPECT_GT(st["bottleneck"]["window_s"].get<double>(), 0.0);
+    EXPECT_LE(st["bottleneck"]["window_s"].get<double>(), 10.5);
     for (const auto& p : st["processes"])
         if (p["name"] == "T#0") {
             ASSERT_EQ(p["waits"].size(), 2u) << p.dump();
@@ -247,6 +249,7 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_NE(human.out.find("profile:    A (manual), mapping map3"), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("processes:  LI#0@"), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("\nbottleneck: "), std::string::npos) << human.out;
+    EXPECT_NE(human.out.find(" s - "), std::string::npos) << human.out;
 
     // Frames keep coming while we watch.
     const int before = status(sock)["frames"]["processed"].get<int>();

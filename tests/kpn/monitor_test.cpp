@@ -168,6 +168,54 @@ TEST(Monitoring, CandidateWaitingMostlyForAnotherDefersToIt) {
     EXPECT_EQ(makeReport(s).bottleneck, "T");
 }
 
+// A report over the last seconds: the counters between two snapshots.
+TEST(Monitoring, SnapshotDifferenceIsTheWindowBetweenTwoSnapshots) {
+    GraphSnapshot a;
+    a.elapsedNs = 1000;
+    a.processes.push_back({"T", "", false, {5}, ProcessState::Running, 1000, 900, 100, {}, {}});
+    a.processes.back().waits.push_back({"adjustments", "LM", 800});
+    a.processes.push_back({"LM", "", false, {6}, ProcessState::Running, 1000, 100, 900, {}, {}});
+    ChannelStats c;
+    c.name = "T.out->LM.in";
+    c.written = 10;
+    c.tokens = 9;
+    c.readerBlockedNs = 50;
+    c.highWater = 3;
+    a.channels.push_back(c);
+
+    // The next 1000 ns: LM became idle and T busy.
+    GraphSnapshot b = a;
+    b.elapsedNs = 2000;
+    b.processes[0] = {"T", "", false, {4}, ProcessState::Running, 2000, 1200, 800, {}, {}};
+    b.processes[0].waits.push_back({"adjustments", "LM", 820});
+    b.processes[1] = {"LM", "", false, {6}, ProcessState::Running, 2000, 1000, 1000, {}, {}};
+    b.processes.push_back({"LC", "", false, {}, ProcessState::Running, 500, 400, 100, {}, {}});  // new
+    b.channels[0].written = 30;
+    b.channels[0].tokens = 29;
+    b.channels[0].readerBlockedNs = 950;
+    b.channels[0].fill = 1;
+
+    const GraphSnapshot d = snapshotDifference(b, a);
+    EXPECT_EQ(d.elapsedNs, 1000u);
+    EXPECT_EQ(process(d, "T").elapsedNs, 1000u);
+    EXPECT_EQ(process(d, "T").blockedNs, 300u);
+    EXPECT_EQ(process(d, "T").busyNs, 700u);
+    EXPECT_EQ(process(d, "T").waits[0].blockedNs, 20u);
+    EXPECT_EQ(process(d, "T").cores, std::vector<int>{4});  // the later state
+    EXPECT_EQ(process(d, "LM").blockedNs, 900u);
+    EXPECT_EQ(process(d, "LC").elapsedNs, 500u);  // counts from zero
+    EXPECT_EQ(channel(d, "T.out->LM.in").written, 20u);
+    EXPECT_EQ(channel(d, "T.out->LM.in").tokens, 20u);
+    EXPECT_EQ(channel(d, "T.out->LM.in").readerBlockedNs, 900u);
+    EXPECT_EQ(channel(d, "T.out->LM.in").fill, 1u);
+    EXPECT_EQ(channel(d, "T.out->LM.in").highWater, 3u);
+    // Over the window T is the bottleneck; over the whole run LM is.
+    EXPECT_EQ(makeReport(d).bottleneck, "T");
+    EXPECT_EQ(makeReport(b).bottleneck, "LM");
+    // Another graph's snapshot (counters restarted) is taken as it is.
+    EXPECT_EQ(snapshotDifference(a, b).elapsedNs, a.elapsedNs);
+}
+
 // A declared wait for the bottleneck from a process with no channel into it
 // is a side of its own.
 TEST(Monitoring, DeclaredWaitWithoutAChannelIsASideOfItsOwn) {

@@ -43,4 +43,13 @@ struct GraphSnapshot {
     std::vector<ChannelStats> channels;
 };
 
+// What a graph did between two of its snapshots, as a snapshot of that
+// window (for a report over the last seconds rather than the whole run):
+// every counter (elapsed, blocked, busy, declared waits; tokens, written,
+// blocked on full/empty) is `later`'s minus `earlier`'s, matched by name; a
+// process or channel `earlier` lacks counts from zero. State, cores,
+// affinity, fill, high-water and closed are `later`'s. A `later` that is
+// not later (another graph's snapshot) is returned as it is.
+GraphSnapshot snapshotDifference(const GraphSnapshot& later, const GraphSnapshot& earlier);
+
 }  // namespace kpn
