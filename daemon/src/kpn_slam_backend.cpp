@@ -89,7 +89,7 @@ kpn::Status KpnSlamBackend::launch(const Mapping& mapping) {
     network_ = std::make_unique<slam::SlamNetwork>(system_, *topo);
     {
         std::lock_guard lock(mutex_);
-        ++networkGeneration_;
+        recent_.reset();
         mapping_ = mapping.name;
         lastError_ = {};
     }
@@ -178,22 +178,11 @@ BackendStats KpnSlamBackend::stats() const {
         s.processes.push_back(std::move(ps));
     }
     if (!snap.processes.empty() && snap.elapsedNs > 0) {
-        kpn::GraphSnapshot since;
+        kpn::GraphSnapshot window;
         {
             std::lock_guard lock(mutex_);
-            const auto now = std::chrono::steady_clock::now();
-            if (!newer_ || newer_->network != networkGeneration_ || snap.elapsedNs < newer_->snapshot.elapsedNs) {
-                // The network's start: the first half window is the run so far.
-                newer_ = Anchor{networkGeneration_, now, snap};
-                older_ = Anchor{networkGeneration_, now, kpn::GraphSnapshot{}};
-            } else if (now - newer_->at >= kBottleneckWindow / 2) {
-                older_ = newer_;
-                newer_ = Anchor{networkGeneration_, now, snap};
-            }
-            since = older_->snapshot;
+            window = recent_.update(snap);
         }
-        kpn::GraphSnapshot window = kpn::snapshotDifference(snap, since);
-        if (window.elapsedNs == 0) window = snap;  // a network that stopped: its whole run
         const kpn::Report r = kpn::makeReport(window);
         s.bottleneck = Bottleneck{r.bottleneck, r.bottleneckProcess, r.bottleneckBusyShare, r.fifoEvidence, r.reason,
                                   1e-9 * static_cast<double>(window.elapsedNs)};

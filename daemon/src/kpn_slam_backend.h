@@ -67,16 +67,9 @@ private:
     std::deque<std::chrono::steady_clock::time_point> recentDone_;
     std::deque<double> recentLatency_;
     // The live bottleneck is judged over the last kBottleneckWindow/2 to
-    // kBottleneckWindow of the network's run (a profile switch shows within
-    // seconds), between the snapshot `older_` and now; `newer_` takes over
-    // as `older_` every half window. Reset for every new network.
-    struct Anchor {
-        uint64_t network = 0;
-        std::chrono::steady_clock::time_point at;
-        kpn::GraphSnapshot snapshot;
-    };
-    uint64_t networkGeneration_ = 0;
-    mutable std::optional<Anchor> older_, newer_;
+    // kBottleneckWindow of the network's run; restarted for every network.
+    mutable kpn::SnapshotWindow recent_{static_cast<uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(kBottleneckWindow).count())};
 };
 
 }  // namespace slamd

@@ -44,4 +44,16 @@ GraphSnapshot snapshotDifference(const GraphSnapshot& later, const GraphSnapshot
     return d;
 }
 
+GraphSnapshot SnapshotWindow::update(const GraphSnapshot& now) {
+    if (!started_ || now.elapsedNs < newer_.elapsedNs) {
+        older_ = GraphSnapshot{};  // the start: every counter zero
+        newer_ = now;
+        started_ = true;
+    } else if (now.elapsedNs - newer_.elapsedNs >= windowNs_ / 2) {
+        older_ = std::move(newer_);
+        newer_ = now;
+    }
+    return snapshotDifference(now, older_);
+}
+
 }  // namespace kpn

@@ -216,6 +216,34 @@ TEST(Monitoring, SnapshotDifferenceIsTheWindowBetweenTwoSnapshots) {
     EXPECT_EQ(snapshotDifference(a, b).elapsedNs, a.elapsedNs);
 }
 
+// The live window: the run so far for the first half window, then from an
+// anchor half a window to a window old, in the graph's elapsed time.
+TEST(Monitoring, SnapshotWindowCoversTheLastHalfToWholeWindow) {
+    auto at = [](std::uint64_t elapsed, std::uint64_t busy) {
+        GraphSnapshot s;
+        s.elapsedNs = elapsed;
+        s.processes.push_back({"P", "", false, {}, ProcessState::Running, elapsed, elapsed - busy, busy, {}, {}});
+        return s;
+    };
+    SnapshotWindow w(1000);
+    EXPECT_EQ(w.update(at(100, 100)).elapsedNs, 100u);  // the run so far
+    EXPECT_EQ(w.update(at(400, 400)).elapsedNs, 400u);
+    // 500 after the first anchor (100): that anchor becomes the start.
+    GraphSnapshot d = w.update(at(600, 400));
+    EXPECT_EQ(d.elapsedNs, 500u);
+    EXPECT_EQ(d.processes[0].busyNs, 300u);
+    EXPECT_EQ(w.update(at(1000, 400)).elapsedNs, 900u);  // a window old at most
+    d = w.update(at(1100, 400));                          // the anchor moves on to 600
+    EXPECT_EQ(d.elapsedNs, 500u);
+    EXPECT_EQ(d.processes[0].busyNs, 0u);  // idle since 600
+    // A stopped graph's elapsed time stands still: the window is the end of its run.
+    EXPECT_EQ(w.update(at(1100, 400)).elapsedNs, 500u);
+    // Another graph (elapsed went back), and reset(): the run so far again.
+    EXPECT_EQ(w.update(at(50, 50)).elapsedNs, 50u);
+    w.reset();
+    EXPECT_EQ(w.update(at(70, 70)).elapsedNs, 70u);
+}
+
 // A declared wait for the bottleneck from a process with no channel into it
 // is a side of its own.
 TEST(Monitoring, DeclaredWaitWithoutAChannelIsASideOfItsOwn) {

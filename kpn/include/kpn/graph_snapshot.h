@@ -52,4 +52,23 @@ struct GraphSnapshot {
 // not later (another graph's snapshot) is returned as it is.
 GraphSnapshot snapshotDifference(const GraphSnapshot& later, const GraphSnapshot& earlier);
 
+// The last stretch of a graph's run, for a live report: fed the snapshots a
+// caller takes anyway, update() returns the window since an anchor that is
+// between half a window and a window (plus the caller's interval) old, in the
+// graph's own elapsed time, so the window of a stopped graph is the end of
+// its run. During the first half window it is the run so far. A snapshot
+// with less elapsed time than the last anchor (another graph) starts over,
+// as does reset(). Not thread-safe.
+class SnapshotWindow {
+public:
+    explicit SnapshotWindow(std::uint64_t windowNs) : windowNs_(windowNs) {}
+    GraphSnapshot update(const GraphSnapshot& now);
+    void reset() { started_ = false; }
+
+private:
+    std::uint64_t windowNs_;
+    bool started_ = false;
+    GraphSnapshot older_, newer_;
+};
+
 }  // namespace kpn
