@@ -87,7 +87,11 @@ std::string formatStatus(const json& s) {
            << c.value("tokens", 0) << " tokens)";
     os << "\n";
     if (s.contains("bottleneck") && s["bottleneck"].is_object())
-        os << "bottleneck: " << str(s["bottleneck"], "name") << " over the last " << num(s["bottleneck"]["window_s"], 1)
+        os << "bottleneck: "
+           << (s["bottleneck"].value("input_bound", false) ? "none, keeping up with the input (busiest: " +
+                                                                  str(s["bottleneck"], "name") + ")"
+                                                            : str(s["bottleneck"], "name"))
+           << " over the last " << num(s["bottleneck"]["window_s"], 1)
            << " s - " << str(s["bottleneck"], "reason") << "\n";
     return os.str();
 }

@@ -27,6 +27,10 @@ public:
         cv_.notify_all();
         return true;
     }
+    void awaitNext() override {
+        std::unique_lock lock(mutex_);
+        cv_.wait(lock, [&] { return slot_ || closed_; });
+    }
     std::optional<kpn::Result<slam::SourceFrame>> next() override {
         std::unique_lock lock(mutex_);
         cv_.wait(lock, [&] { return slot_ || closed_; });
@@ -184,7 +188,8 @@ BackendStats KpnSlamBackend::stats() const {
             window = recent_.update(snap);
         }
         const kpn::Report r = kpn::makeReport(window);
-        s.bottleneck = Bottleneck{r.bottleneck, r.bottleneckProcess, r.bottleneckBusyShare, r.fifoEvidence, r.reason,
+        s.bottleneck = Bottleneck{r.bottleneck,  r.bottleneckProcess, r.bottleneckBusyShare,
+                                  r.fifoEvidence, r.inputBound,        r.reason,
                                   1e-9 * static_cast<double>(window.elapsedNs)};
     }
     return s;

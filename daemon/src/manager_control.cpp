@@ -61,6 +61,7 @@ json Manager::status() {
                       {"process", s.bottleneck->process},
                       {"busy_share", s.bottleneck->busyShare},
                       {"fifo_evidence", s.bottleneck->fifoEvidence},
+                      {"input_bound", s.bottleneck->inputBound},
                       {"reason", s.bottleneck->reason},
                       {"window_s", s.bottleneck->windowS}};
     json clusters = json::array();

@@ -53,6 +53,7 @@ struct Bottleneck {
     std::string process;  // its busiest replica
     double busyShare = 0.0;
     bool fifoEvidence = false;
+    bool inputBound = false;  // the network keeps up with its camera
     std::string reason;
     double windowS = 0.0;  // the stretch of the run judged, ending now
 };

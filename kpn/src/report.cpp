@@ -181,6 +181,16 @@ Report makeReport(const GraphSnapshot& snapshot) {
     }
     r.fifoEvidence = evidence && sides > 0;
     why << (r.fifoEvidence ? " (FIFO evidence agrees)" : " (FIFO evidence does not confirm)");
+    // Waits for something outside the graph: the graph waits for its input.
+    for (const WaitShare& w : r.waits) {
+        const bool outside = std::none_of(units.begin(), units.end(),
+                                          [&](const Unit& u) { return u.name == unitOfName(w.producer); });
+        if (!outside || w.blockedShare < kBlockedEvidenceShare) continue;
+        r.inputBound = true;
+        why << "; the network keeps up with its input: " << w.process << " waited for " << w.what << " from "
+            << w.producer << " " << percent(w.blockedShare) << " of the run";
+        break;
+    }
     r.reason = why.str();
     return r;
 }

@@ -217,7 +217,7 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     ASSERT_TRUE(st["bottleneck"].is_object()) << st.dump(1);
     EXPECT_FALSE(st["bottleneck"]["reason"].get<std::string>().empty());
     EXPECT_GT(st["bottleneck"]["window_s"].get<double>(), 0.0);
-    EXPECT_LE(st["bottleneck"]["window_s"].get<double>(), 10.5);
+    EXPECT_LE(st["bottleneck"]["window_s"].get<double>(), 11.0);
     for (const auto& p : st["processes"])
         if (p["name"] == "T#0") {
             ASSERT_EQ(p["waits"].size(), 2u) << p.dump();

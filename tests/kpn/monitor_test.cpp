@@ -256,9 +256,19 @@ TEST(Monitoring, DeclaredWaitWithoutAChannelIsASideOfItsOwn) {
     EXPECT_EQ(r.bottleneck, "solver");
     EXPECT_TRUE(r.fifoEvidence) << r.reason;
     EXPECT_NE(r.reason.find("; user waiting for its solutions 80%"), std::string::npos) << r.reason;
-    // A wait for another process is no evidence about this one.
-    s.processes.back().waits[0].producer = "elsewhere";
-    EXPECT_FALSE(makeReport(s).fifoEvidence);
+    EXPECT_FALSE(r.inputBound);
+    // A wait for another process is no evidence about this one; one for
+    // something outside the graph for half the run says the graph keeps up
+    // with its input.
+    s.processes.back().waits[0].producer = "camera";
+    const Report input = makeReport(s);
+    EXPECT_FALSE(input.fifoEvidence);
+    EXPECT_TRUE(input.inputBound);
+    EXPECT_NE(input.reason.find("; the network keeps up with its input: user waited for solutions from camera 80%"),
+              std::string::npos)
+        << input.reason;
+    s.processes.back().waits[0].blockedNs = 300;
+    EXPECT_FALSE(makeReport(s).inputBound);
 }
 
 TEST(Monitoring, CountersAndBottleneck) {

@@ -50,6 +50,10 @@ struct Report {
     std::string bottleneckProcess;  // the bottleneck group's busiest replica (else the bottleneck)
     double bottleneckBusyShare = 0.0;
     bool fifoEvidence = false;  // the FIFO criterion holds for the bottleneck
+    // A process spent at least half the run in a declared wait for a producer
+    // outside the graph (a source waiting for its camera): the graph keeps up
+    // with its input, and `bottleneck` is only its busiest part.
+    bool inputBound = false;
     std::string reason;         // one sentence explaining the verdict
 };
 

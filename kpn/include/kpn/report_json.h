@@ -76,6 +76,7 @@ inline void to_json(nlohmann::json& j, const Report& r) {
                        {"bottleneck_process", r.bottleneckProcess},
                        {"bottleneck_busy_share", r.bottleneckBusyShare},
                        {"fifo_evidence", r.fifoEvidence},
+                       {"input_bound", r.inputBound},
                        {"reason", r.reason}};
 }
 

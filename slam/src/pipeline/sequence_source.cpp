@@ -12,15 +12,20 @@ public:
     SequenceSource(const Sequence& seq, bool paced, size_t maxFrames)
         : seq_(seq), paced_(paced), count_(maxFrames ? std::min(maxFrames, seq.size()) : seq.size()) {}
 
+    void awaitNext() override {
+        if (!paced_ || awaited_ || next_ >= count_) return;
+        if (next_ == 0) start_ = std::chrono::steady_clock::now();
+        const double due = seq_.timestamp(next_) - seq_.timestamp(0);
+        std::this_thread::sleep_until(start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                   std::chrono::duration<double>(due)));
+        awaited_ = true;
+    }
+
     std::optional<kpn::Result<SourceFrame>> next() override {
         if (next_ >= count_) return std::nullopt;
+        awaitNext();
+        awaited_ = false;
         const size_t i = next_++;
-        if (paced_) {
-            if (i == 0) start_ = std::chrono::steady_clock::now();
-            const double due = seq_.timestamp(i) - seq_.timestamp(0);
-            std::this_thread::sleep_until(start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                       std::chrono::duration<double>(due)));
-        }
         auto img = seq_.image(i);
         if (!img) return kpn::Result<SourceFrame>(img.error());
         return kpn::Result<SourceFrame>(SourceFrame{i, seq_.timestamp(i), std::move(*img)});
@@ -31,6 +36,7 @@ private:
     bool paced_;
     size_t count_;
     size_t next_ = 0;
+    bool awaited_ = false;  // the pacing wait for next_ is done
     std::chrono::steady_clock::time_point start_;
 };
 

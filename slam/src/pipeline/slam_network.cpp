@@ -27,11 +27,19 @@ namespace {
 
 class LoadImages final : public kpn::Process {
 public:
-    LoadImages(FrameSource& source, std::optional<kpn::Error>& error) : source_(source), error_(error) {}
+    LoadImages(FrameSource& source, std::optional<kpn::Error>& error)
+        : source_(source), error_(error), inputWait_(declareWait("frames", "input")) {}
     kpn::OutPort<FrameToken> out{*this, "out"};
 
     void run() override {
-        while (auto next = source_.next()) {
+        for (;;) {
+            {
+                // The camera's pace (or the replay's) is not work.
+                BlockedScope waiting(*this, inputWait_);
+                source_.awaitNext();
+            }
+            auto next = source_.next();
+            if (!next) return;
             if (!*next) {
                 // Not a throw: cancelling would drop the frames still in
                 // flight. Ending the stream lets them finish.
@@ -45,6 +53,7 @@ public:
 private:
     FrameSource& source_;
     std::optional<kpn::Error>& error_;
+    int inputWait_;
 };
 
 // Waiting for an adjustment a LocalMapping replica is still solving is

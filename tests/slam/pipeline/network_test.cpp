@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "kpn/report.h"
 #include "kpn/topology.h"
 #include "run_helpers.h"
 #include "slam/pipeline/slam_network.h"
@@ -95,6 +96,43 @@ TEST(SlamNetwork, ChannelCapacitiesDoNotChangeTheResult) {
     const Trajectory base = network(f, 3, 3, 8);
     expectIdentical(base, network(f, 3, 2, 1), "capacity 1");
     expectIdentical(base, network(f, 2, 3, 64), "capacity 64");
+}
+
+// The monitor sees where the network waits outside its channels: LoadImages
+// for the camera's pace (not work), tracking for the adjustments.
+TEST(SlamNetwork, WaitsForInputAndForAdjustmentsAreDeclared) {
+    Fixture f;
+    SlamSystem sys(*f.cam, f.config);
+    auto topo = kpn::parseTopology(topologyText(2, 2, 8), "test-topology");
+    ASSERT_TRUE(topo.ok()) << topo.error().message;
+    SlamNetwork net(sys, *topo);
+    constexpr size_t kPaced = 40;  // 2 s at the sequence's 20 Hz
+    auto src = makeSequenceSource(*f.seq, true, kPaced);
+    ASSERT_TRUE(net.run(*src, {}).ok());
+    const kpn::GraphSnapshot s = net.snapshot();
+    const kpn::ProcessStats* li = nullptr;
+    int tracking = 0;
+    for (const auto& p : s.processes) {
+        if (p.name == "LI") li = &p;
+        if (p.name == "T#0" || p.name == "T#1") {
+            ++tracking;
+            ASSERT_EQ(p.waits.size(), 2u) << p.name;
+            EXPECT_EQ(p.waits[0].what, "adjustments");
+            EXPECT_EQ(p.waits[0].producer, "LM");
+            EXPECT_EQ(p.waits[1].producer, "LC");
+        }
+    }
+    EXPECT_EQ(tracking, 2);
+    ASSERT_NE(li, nullptr);
+    ASSERT_EQ(li->waits.size(), 1u);
+    EXPECT_EQ(li->waits[0].what, "frames");
+    EXPECT_EQ(li->waits[0].producer, "input");
+    // Paced, LoadImages sleeps until each frame is due: most of its run
+    // (39 intervals of 50 ms) unless the network fell behind the pace.
+    EXPECT_GT(li->waits[0].blockedNs, 0u);
+    EXPECT_LE(li->waits[0].blockedNs, li->blockedNs);
+    const kpn::Report r = kpn::makeReport(s);
+    EXPECT_NE(r.bottleneck, "");
 }
 
 // Frames 0..k-1 fine, then an unreadable frame.

@@ -27,6 +27,12 @@ public:
     // The next frame; nullopt at the end of the stream; an error for a frame
     // that cannot be read (the message names it).
     virtual std::optional<kpn::Result<SourceFrame>> next() = 0;
+    // Blocks until next() need not wait for the outside world (the camera's
+    // next frame, the pacing clock); LoadImages counts this time as waiting
+    // for input, not as work, so a network that keeps up with its camera is
+    // not reported as bottlenecked by LoadImages. Optional: next() waits
+    // itself when it was not called.
+    virtual void awaitNext() {}
 };
 
 // Plays a Sequence, optionally paced at its timestamps (camera rate).
