@@ -32,8 +32,9 @@ public:
         cv_.wait(lock, [&] { return slot_ || closed_; });
     }
     std::optional<kpn::Result<slam::SourceFrame>> next() override {
-        std::unique_lock lock(mutex_);
-        cv_.wait(lock, [&] { return slot_ || closed_; });
+        awaitNext();
+        // LoadImages is the only taker: a frame seen by awaitNext() stays.
+        std::lock_guard lock(mutex_);
         if (!slot_) return std::nullopt;
         slam::SourceFrame f = std::move(*slot_);
         slot_.reset();

@@ -400,8 +400,8 @@ GraphSnapshot Graph::snapshot() const {
         }
         p.blockedNs = std::min(n->process->blockedNs(), p.elapsedNs);
         p.busyNs = p.elapsedNs - p.blockedNs;
-        for (auto& w : n->process->externalWaits())
-            p.waits.push_back({std::move(w.what), std::move(w.producer), std::min(w.blockedNs, p.blockedNs)});
+        p.waits = n->process->externalWaits();
+        for (WaitStats& w : p.waits) w.blockedNs = std::min(w.blockedNs, p.blockedNs);
         s.processes.push_back(std::move(p));
     }
     for (const auto& c : channels_) s.channels.push_back(c->stats());

@@ -28,8 +28,8 @@ int Process::declareWait(std::string what, std::string producer) {
     return static_cast<int>(waits_.size()) - 1;
 }
 
-std::vector<Process::ExternalWait> Process::externalWaits() const {
-    std::vector<ExternalWait> out;
+std::vector<WaitStats> Process::externalWaits() const {
+    std::vector<WaitStats> out;
     out.reserve(waits_.size());
     for (const auto& w : waits_) out.push_back({w->what, w->producer, w->ns.load(std::memory_order_relaxed)});
     return out;

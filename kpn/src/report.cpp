@@ -79,6 +79,19 @@ Report makeReport(const GraphSnapshot& snapshot) {
         }
         return process;
     };
+    auto isUnit = [&](const std::string& name) {
+        return std::any_of(units.begin(), units.end(), [&](const Unit& u) { return u.name == name; });
+    };
+    // Declared waits summed per waiting unit: a group's replicas take turns
+    // in a sequential part, so their waits add up.
+    for (const WaitShare& w : r.waits) {
+        const std::string waiter = unitOfName(w.process), producer = unitOfName(w.producer);
+        auto u = std::find_if(r.unitWaits.begin(), r.unitWaits.end(), [&](const WaitShare& x) {
+            return x.process == waiter && x.what == w.what && x.producer == producer;
+        });
+        if (u == r.unitWaits.end()) u = r.unitWaits.insert(r.unitWaits.end(), {waiter, w.what, producer, 0.0});
+        u->blockedShare = std::min(1.0, u->blockedShare + w.blockedShare);
+    }
     // A candidate that spends most of the run in declared waits for another
     // unit's results is paced by that unit: its busy share is high only
     // because it does its own work in between (the chain of a feedback path).
@@ -86,29 +99,15 @@ Report makeReport(const GraphSnapshot& snapshot) {
     std::ostringstream why;
     bool deferred = false;
     {
-        std::string waitedFor, what;
-        double most = 0.0;
-        std::vector<std::pair<std::string, double>> perUnit;
-        for (const ProcessStats& p : snapshot.processes) {
-            if (unitOf(p) != top->name) continue;
-            for (const WaitStats& w : p.waits) {
-                const std::string u = unitOfName(w.producer);
-                if (u == top->name) continue;
-                auto it = std::find_if(perUnit.begin(), perUnit.end(), [&](const auto& x) { return x.first == u; });
-                if (it == perUnit.end()) it = perUnit.insert(perUnit.end(), {u, 0.0});
-                it->second = std::min(1.0, it->second + share(w.blockedNs, snapshot.elapsedNs));
-                if (it->second > most) {
-                    most = it->second;
-                    waitedFor = u;
-                    what = w.what;
-                }
-            }
-        }
-        auto next = std::find_if(units.begin(), units.end(), [&](const Unit& u) { return u.name == waitedFor; });
-        if (most >= kBlockedEvidenceShare && next != units.end()) {
+        const WaitShare* most = nullptr;
+        for (const WaitShare& w : r.unitWaits)
+            if (w.process == top->name && w.producer != top->name && isUnit(w.producer) &&
+                (!most || w.blockedShare > most->blockedShare))
+                most = &w;
+        if (most && most->blockedShare >= kBlockedEvidenceShare) {
             why << top->name << " has the highest busy share (" << percent(top->busy()) << ") but waits for "
-                << waitedFor << "'s " << what << " " << percent(most) << " of the run; ";
-            top = next;
+                << most->producer << "'s " << most->what << " " << percent(most->blockedShare) << " of the run; ";
+            top = std::find_if(units.begin(), units.end(), [&](const Unit& u) { return u.name == most->producer; });
             deferred = true;
         }
     }
@@ -117,28 +116,17 @@ Report makeReport(const GraphSnapshot& snapshot) {
     r.bottleneckBusyShare = top->busy();
 
     auto inUnit = [&](const std::string& process) { return unitOfName(process) == top->name; };
-    // Declared waits for the bottleneck, summed per waiting unit: a group's
-    // replicas take turns in a sequential part, so their waits add up.
-    struct Feedback {
-        std::string unit, what;
-        double share = 0.0;
-        bool used = false;
-    };
-    std::vector<Feedback> feedback;
-    for (const WaitShare& w : r.waits) {
-        if (w.producer != top->name && !inUnit(w.producer)) continue;
-        const std::string unit = unitOfName(w.process);
-        if (unit == top->name) continue;
-        auto f = std::find_if(feedback.begin(), feedback.end(),
-                              [&](const Feedback& x) { return x.unit == unit && x.what == w.what; });
-        if (f == feedback.end()) f = feedback.insert(feedback.end(), Feedback{unit, w.what});
-        f->share = std::min(1.0, f->share + w.blockedShare);
-    }
-    auto feedbackOf = [&](const std::string& unit) -> Feedback* {
-        for (Feedback& f : feedback) {
-            if (f.unit == unit) return &f;
+    // Other units' declared waits for the bottleneck: evidence like channel waits.
+    std::vector<const WaitShare*> feedback;
+    std::vector<char> feedbackUsed;
+    for (const WaitShare& w : r.unitWaits)
+        if (w.producer == top->name && w.process != top->name) feedback.push_back(&w);
+    feedbackUsed.assign(feedback.size(), 0);
+    auto feedbackOf = [&](const std::string& unit) -> int {
+        for (std::size_t i = 0; i < feedback.size(); ++i) {
+            if (feedback[i]->process == unit) return static_cast<int>(i);
         }
-        return nullptr;
+        return -1;
     };
     // The paper's FIFO criterion: upstream waits on full to feed it and
     // downstream waits on empty for its output.
@@ -159,10 +147,11 @@ Report makeReport(const GraphSnapshot& snapshot) {
             why << "; writer of " << c.name << " blocked on full "
                 << percent(cs.writerBlockedShare);
             double upstream = cs.writerBlockedShare;
-            if (Feedback* f = feedbackOf(unitOfName(c.writerProcess))) {
-                why << ", waiting for its " << f->what << " " << percent(f->share);
-                upstream = std::max(upstream, f->share);
-                f->used = true;
+            if (const int f = feedbackOf(unitOfName(c.writerProcess)); f >= 0) {
+                const WaitShare& w = *feedback[static_cast<std::size_t>(f)];
+                why << ", waiting for its " << w.what << " " << percent(w.blockedShare);
+                upstream = std::max(upstream, w.blockedShare);
+                feedbackUsed[static_cast<std::size_t>(f)] = 1;
             }
             evidence = evidence && upstream >= kBlockedEvidenceShare;
         }
@@ -173,19 +162,18 @@ Report makeReport(const GraphSnapshot& snapshot) {
             evidence = evidence && cs.readerBlockedShare >= kBlockedEvidenceShare;
         }
     }
-    for (const Feedback& f : feedback) {
-        if (f.used) continue;
+    for (std::size_t i = 0; i < feedback.size(); ++i) {
+        if (feedbackUsed[i]) continue;
         ++sides;
-        why << "; " << f.unit << " waiting for its " << f.what << " " << percent(f.share);
-        evidence = evidence && f.share >= kBlockedEvidenceShare;
+        why << "; " << feedback[i]->process << " waiting for its " << feedback[i]->what << " "
+            << percent(feedback[i]->blockedShare);
+        evidence = evidence && feedback[i]->blockedShare >= kBlockedEvidenceShare;
     }
     r.fifoEvidence = evidence && sides > 0;
     why << (r.fifoEvidence ? " (FIFO evidence agrees)" : " (FIFO evidence does not confirm)");
     // Waits for something outside the graph: the graph waits for its input.
-    for (const WaitShare& w : r.waits) {
-        const bool outside = std::none_of(units.begin(), units.end(),
-                                          [&](const Unit& u) { return u.name == unitOfName(w.producer); });
-        if (!outside || w.blockedShare < kBlockedEvidenceShare) continue;
+    for (const WaitShare& w : r.unitWaits) {
+        if (isUnit(w.producer) || w.blockedShare < kBlockedEvidenceShare) continue;
         r.inputBound = true;
         why << "; the network keeps up with its input: " << w.process << " waited for " << w.what << " from "
             << w.producer << " " << percent(w.blockedShare) << " of the run";

@@ -22,6 +22,8 @@
 #include <string_view>
 #include <vector>
 
+#include "kpn/graph_snapshot.h"
+
 namespace kpn {
 
 class Graph;
@@ -65,13 +67,8 @@ public:
     // producer's evidence of being the bottleneck (report.h). Call before the
     // graph starts; returns the id to give to BlockedScope.
     int declareWait(std::string what, std::string producer);
-    struct ExternalWait {
-        std::string what;
-        std::string producer;
-        std::uint64_t blockedNs = 0;
-    };
     // Every declared wait with the time spent in it so far; any thread.
-    std::vector<ExternalWait> externalWaits() const;
+    std::vector<WaitStats> externalWaits() const;
 
     // Counts the time from its construction to its end as `process`'s
     // blocked time (addBlockedNs()), and as time in the declared wait `wait`

@@ -45,7 +45,8 @@ struct Report {
     GraphSnapshot snapshot;
     std::vector<ProcessShare> processes;
     std::vector<ChannelShare> channels;
-    std::vector<WaitShare> waits;
+    std::vector<WaitShare> waits;      // per process
+    std::vector<WaitShare> unitWaits;  // summed per waiting process or group (`process` names it)
     std::string bottleneck;  // a process or group name; "" when the graph has no process
     std::string bottleneckProcess;  // the bottleneck group's busiest replica (else the bottleneck)
     double bottleneckBusyShare = 0.0;

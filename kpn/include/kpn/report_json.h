@@ -72,6 +72,7 @@ inline void to_json(nlohmann::json& j, const Report& r) {
                        {"processes", r.processes},
                        {"channels", r.channels},
                        {"waits", r.waits},
+                       {"unit_waits", r.unitWaits},
                        {"bottleneck", r.bottleneck},
                        {"bottleneck_process", r.bottleneckProcess},
                        {"bottleneck_busy_share", r.bottleneckBusyShare},

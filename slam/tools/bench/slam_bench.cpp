@@ -330,19 +330,13 @@ void print(const ModeResult& r, double baseFps) {
                     static_cast<unsigned long long>(c.tokens), c.highWater, 100 * sh.writerBlockedShare,
                     100 * sh.readerBlockedShare);
     }
-    // Waits outside the channels, summed over a group's replicas (they take
-    // turns in the sequential part): tracking waiting for adjustments.
-    std::vector<std::pair<std::string, double>> waits;
-    for (const auto& w : r.report.waits) {
-        const std::string process = w.process.substr(0, w.process.find('#'));
-        const std::string key = process + " for " + w.producer + " (" + w.what + ")";
-        auto it = std::find_if(waits.begin(), waits.end(), [&](const auto& x) { return x.first == key; });
-        if (it == waits.end()) it = waits.insert(waits.end(), {key, 0.0});
-        it->second += w.blockedShare;
-    }
-    if (!waits.empty()) {
+    // Waits outside the channels, per process or group (a group's replicas
+    // take turns in the sequential part, so the report sums them).
+    if (!r.report.unitWaits.empty()) {
         std::printf("   waits outside channels (share of the run):");
-        for (const auto& [k, v] : waits) std::printf("  %s %.1f%%", k.c_str(), 100 * v);
+        for (const auto& w : r.report.unitWaits)
+            std::printf("  %s for %s (%s) %.1f%%", w.process.c_str(), w.producer.c_str(), w.what.c_str(),
+                        100 * w.blockedShare);
         std::printf("\n");
     }
     std::printf("   bottleneck: %s (%s)\n", r.report.bottleneck.c_str(), r.report.reason.c_str());
