@@ -68,26 +68,31 @@ bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* res
     return true;
 }
 
-PosePointReprojectionCost::PosePointReprojectionCost(const Eigen::Vector2d& uv, double invSigma2,
-                                                     const PinholeK& k, const char* active)
-    : uv_(uv), sqrtInfo_(std::sqrt(invSigma2)), k_(k), active_(active) {}
+ChartedPosePointCost::ChartedPosePointCost(const Eigen::Vector2d& uv, double invSigma2, const PinholeK& k,
+                                           const char* active, const ChartedPose* pose)
+    : uv_(uv), sqrtInfo_(std::sqrt(invSigma2)), k_(k), active_(active), pose_(pose) {}
 
-bool PosePointReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
-                                         double** jacobians) const {
-    const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
-    const Eigen::Map<const Eigen::Vector3d> t(parameters[0] + 4);
+bool ChartedPosePointCost::Evaluate(double const* const* parameters, double* residuals,
+                                    double** jacobians) const {
+    const Eigen::Map<const Eigen::Vector3d> tau(parameters[0] + 3);
     const Eigen::Map<const Eigen::Vector3d> Xw(parameters[1]);
-    const Eigen::Vector3d Pc = q * Xw + t;
+    const Eigen::Vector3d rotated = pose_->R * Xw + pose_->Rt0;  // Exp(omega) (R0 X + t0)
+    const Eigen::Vector3d Pc = rotated + tau;
     Eigen::Matrix<double, 2, 3> dPc;
     if (!*active_ || !projectWhitened(k_, Pc, uv_, sqrtInfo_, residuals, &dPc)) {
-        zeroOut(residuals, jacobians, {kSE3Ambient, 3});
+        zeroOut(residuals, jacobians, {6, 3});
         return true;
     }
     if (!jacobians) return true;
-    if (jacobians[0]) poseTangentJacobian(dPc, Pc, jacobians[0]);
+    if (jacobians[0]) {
+        // d(Exp(omega) y)/d(omega) = -[Exp(omega) y]x Jl(omega).
+        Eigen::Map<Eigen::Matrix<double, 2, 6, Eigen::RowMajor>> J(jacobians[0]);
+        J.leftCols<3>() = -dPc * skew(rotated) * pose_->Jl;
+        J.rightCols<3>() = dPc;
+    }
     if (jacobians[1]) {
         Eigen::Map<RowJ2x3> Jx(jacobians[1]);
-        Jx = dPc * q.toRotationMatrix();
+        Jx = dPc * pose_->R;
     }
     return true;
 }

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "lie_manifolds.h"
+#include "pose_chart.h"
 
 namespace slam::detail {
 
@@ -41,11 +42,13 @@ private:
     const char* active_;
 };
 
-// Camera pose [7] and world point [3], for bundle adjustment.
-class PosePointReprojectionCost final : public ceres::SizedCostFunction<2, kSE3Ambient, 3> {
+// Camera pose [6] in the chart of pose_chart.h and world point [3], for
+// bundle adjustment; the pose's rotation is read from its ChartedPose, which
+// the PoseCharts callback keeps at the evaluation point.
+class ChartedPosePointCost final : public ceres::SizedCostFunction<2, 6, 3> {
 public:
-    PosePointReprojectionCost(const Eigen::Vector2d& uv, double invSigma2, const PinholeK& k,
-                              const char* active);
+    ChartedPosePointCost(const Eigen::Vector2d& uv, double invSigma2, const PinholeK& k, const char* active,
+                         const ChartedPose* pose);
     bool Evaluate(double const* const* parameters, double* residuals,
                   double** jacobians) const override;
 
@@ -54,6 +57,7 @@ private:
     double sqrtInfo_;
     PinholeK k_;
     const char* active_;
+    const ChartedPose* pose_;
 };
 
 // S12 [8] applied to a camera-2 point, observed in image 1.

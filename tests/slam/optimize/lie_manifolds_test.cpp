@@ -1,4 +1,6 @@
-// The analytic (lifted) Jacobians against central differences of Plus.
+// The analytic Jacobians of the private cost functions against central
+// differences: lifted ones through the manifolds' Plus, and the bundle
+// adjustment's pose chart.
 #include <array>
 
 #include <gtest/gtest.h>
@@ -97,28 +99,6 @@ TEST(LieManifolds, ReprojectionJacobiansMatchNumerical) {
     detail::PoseReprojectionCost poseCost(Xw, uv, 0.7, k, &active);
     checkJacobian<7>(poseCost, se3, pose, {}, 0, 1e-5);
 
-    std::array<double, 3> X{Xw.x(), Xw.y(), Xw.z()};
-    detail::PosePointReprojectionCost baCost(uv, 0.7, k, &active);
-    checkJacobian<7>(baCost, se3, pose, {X.data()}, 0, 1e-5);
-    // Point block: Euclidean, so the ambient Jacobian is the tangent one.
-    double r[2], Jpose[14], Jpoint[6];
-    double* params[2] = {pose.data(), X.data()};
-    double* jac[2] = {Jpose, Jpoint};
-    ASSERT_TRUE(baCost.Evaluate(params, r, jac));
-    for (int c = 0; c < 3; ++c) {
-        const double h = 1e-6;
-        std::array<double, 3> Xp = X, Xm = X;
-        Xp[static_cast<size_t>(c)] += h;
-        Xm[static_cast<size_t>(c)] -= h;
-        double rp[2], rm[2];
-        double* pp[2] = {pose.data(), Xp.data()};
-        double* pm[2] = {pose.data(), Xm.data()};
-        baCost.Evaluate(pp, rp, nullptr);
-        baCost.Evaluate(pm, rm, nullptr);
-        for (int row = 0; row < 2; ++row)
-            EXPECT_NEAR(Jpoint[row * 3 + c], (rp[row] - rm[row]) / (2 * h), 1e-5);
-    }
-
     std::array<double, 8> sim{};
     detail::toParams(Sim3(Tcw.rotation(), Tcw.translation(), 1.3), sim.data());
     const Eigen::Vector3d X2(0.3, 0.2, 2.5), X1(-0.4, 0.1, 3.5);
@@ -128,6 +108,63 @@ TEST(LieManifolds, ReprojectionJacobiansMatchNumerical) {
         detail::Sim3Manifold m(fixScale);
         checkJacobian<8>(fwd, m, sim, {}, 0, 1e-5);
         checkJacobian<8>(inv, m, sim, {}, 0, 1e-5);
+    }
+}
+
+// Bundle adjustment's pose chart: T(d) = (Exp(omega), tau) T0. The cost's
+// Jacobians against central differences of its residual, at a point away
+// from T0 (where the left Jacobian of SO(3) is not the identity); the
+// residual against projecting with the chart's pose.
+TEST(PoseChart, ChartedCostJacobiansMatchNumerical) {
+    const PinholeK k(test::intrinsics());
+    const SE3 T0 = test::pose(0.1, -0.3, 0.05, Eigen::Vector3d(0.2, -0.1, 0.4));
+    std::array<double, 3> X{};
+    Eigen::Map<Eigen::Vector3d>(X.data()) = T0.inverse() * Eigen::Vector3d(0.7, -0.4, 3.0);
+    const char active = 1;
+    const Eigen::Vector2d uv(300, 200);
+    detail::PoseCharts charts({T0});
+    double* d = charts.params(0);
+    for (int c = 0; c < 6; ++c) EXPECT_EQ(d[c], 0.0);
+    EXPECT_LT((charts.pose(0).centre() - T0.centre()).norm(), 1e-15);
+    const double start[6] = {0.2, -0.15, 0.1, 0.1, -0.05, 0.2};
+    std::copy(start, start + 6, d);
+    charts.PrepareForEvaluation(true, true);
+    detail::ChartedPosePointCost cost(uv, 0.7, k, &active, &charts.charted(0));
+
+    double r[2], Jpose[12], Jpoint[6];
+    double* params[2] = {d, X.data()};
+    double* jac[2] = {Jpose, Jpoint};
+    ASSERT_TRUE(cost.Evaluate(params, r, jac));
+    const Eigen::Vector3d Pc = charts.pose(0) * Eigen::Map<const Eigen::Vector3d>(X.data());
+    double expected[2];
+    ASSERT_TRUE(detail::projectWhitened(k, Pc, uv, std::sqrt(0.7), expected, nullptr));
+    EXPECT_NEAR(r[0], expected[0], 1e-9);
+    EXPECT_NEAR(r[1], expected[1], 1e-9);
+
+    const double h = 1e-6;
+    auto residualAt = [&](double* block, int c, double step, double* out) {
+        const double keep = block[c];
+        block[c] = keep + step;
+        charts.PrepareForEvaluation(false, true);
+        ASSERT_TRUE(cost.Evaluate(params, out, nullptr));
+        block[c] = keep;
+        charts.PrepareForEvaluation(false, true);
+    };
+    for (int c = 0; c < 6; ++c) {
+        double rp[2], rm[2];
+        residualAt(d, c, h, rp);
+        residualAt(d, c, -h, rm);
+        for (int row = 0; row < 2; ++row)
+            EXPECT_NEAR(Jpose[row * 6 + c], (rp[row] - rm[row]) / (2 * h), 1e-5)
+                << "pose parameter " << c << " row " << row;
+    }
+    for (int c = 0; c < 3; ++c) {
+        double rp[2], rm[2];
+        residualAt(X.data(), c, h, rp);
+        residualAt(X.data(), c, -h, rm);
+        for (int row = 0; row < 2; ++row)
+            EXPECT_NEAR(Jpoint[row * 3 + c], (rp[row] - rm[row]) / (2 * h), 1e-5)
+                << "point coordinate " << c << " row " << row;
     }
 }
 
