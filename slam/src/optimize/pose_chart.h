@@ -9,10 +9,11 @@
 // about the camera centre and a shift in the camera frame) to first order,
 // and gives the same adjustments (KITTI-200 and the MH05 segment, RANSAC
 // seeds 0-3: every ATE within 0.007 m / 0.0001 m of the manifold's). But a
-// block without a manifold costs Ceres less: it multiplies every residual's
-// ambient Jacobian by the manifold's PlusJacobian (a dynamic-size 2x7 by
-// 7x6 product) and updates through a virtual Plus, and that was 12 % of the
-// instructions of a local adjustment (bench_bundle_adjust, 40 poses).
+// block without a manifold costs Ceres less: with one it multiplies every
+// residual's ambient Jacobian by the manifold's PlusJacobian (a
+// dynamic-size 2x7 by 7x6 product) and updates through a virtual Plus;
+// without, a local adjustment takes 7.7 % fewer instructions
+// (bench_bundle_adjust, 40 poses, callgrind: 1.774G -> 1.638G).
 //
 // Rotations and the left Jacobian of SO(3) are computed once per pose and
 // evaluation point, by the Ceres evaluation callback, which sees the point
