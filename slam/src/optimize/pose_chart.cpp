@@ -36,8 +36,9 @@ void PoseCharts::update(size_t i) {
 SE3 PoseCharts::pose(size_t i) const {
     const auto& d = params_[i];
     const Eigen::Vector3d w(d[0], d[1], d[2]);
+    const Eigen::Quaterniond E = expRotation(w);
     const ChartedPose& p = poses_[i];
-    return {expRotation(w) * p.q0, expRotation(w) * p.t0 + Eigen::Vector3d(d[3], d[4], d[5])};
+    return {E * p.q0, E * p.t0 + Eigen::Vector3d(d[3], d[4], d[5])};
 }
 
 void PoseCharts::PrepareForEvaluation(bool, bool newEvaluationPoint) {
