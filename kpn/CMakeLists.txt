@@ -1,5 +1,6 @@
 # kpn: the Kahn Process Network runtime. Knows nothing of SLAM.
 add_library(kpn
+    src/allocator.cpp
     src/channel_base.cpp
     src/channel_status.cpp
     src/futex.cpp

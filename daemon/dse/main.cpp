@@ -7,6 +7,7 @@
 #include "dse/cli_options.h"
 #include "dse/measure_command.h"
 #include "dse/predict_command.h"
+#include "kpn/allocator.h"
 #include "kpn/log.h"
 
 int main(int argc, char** argv) {
@@ -23,5 +24,8 @@ int main(int argc, char** argv) {
     }
     if (options->command == "predict") return dse::runPredict(*options);
     if (options->command == "analyze") return dse::runAnalyze(*options);
+    // Measured runs keep the large buffers of one keyframe for the next, as
+    // slamd does (kpn/allocator.h).
+    if (auto a = kpn::applyAllocatorPolicy(); !a) KPN_LOG_WARN("slam-dse") << a.error().message;
     return dse::runMeasure(*options);
 }

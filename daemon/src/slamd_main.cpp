@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "daemon_runner.h"
+#include "kpn/allocator.h"
 #include "kpn/log.h"
 #include "slamd_options.h"
 
@@ -16,5 +17,7 @@ int main(int argc, char** argv) {
         std::fputs(slamd::slamdUsage(), stdout);
         return 0;
     }
+    // Keep the large buffers of one keyframe for the next (kpn/allocator.h).
+    if (auto a = kpn::applyAllocatorPolicy(); !a) KPN_LOG_WARN("slamd") << a.error().message;
     return slamd::runDaemon(*options);
 }

@@ -7,3 +7,4 @@ kpnslam_add_test(test_kpn_topology SOURCES topology_test.cpp LIBS kpn::kpn LABEL
 find_package(nlohmann_json 3 REQUIRED)
 kpnslam_add_test(test_kpn_monitor SOURCES monitor_test.cpp
                  LIBS kpn::kpn nlohmann_json::nlohmann_json LABELS unit)
+kpnslam_add_test(test_kpn_allocator SOURCES allocator_test.cpp LIBS kpn::kpn LABELS unit)

@@ -27,6 +27,7 @@
 
 #include "bench_options.h"
 #include "idle_spinners.h"
+#include "kpn/allocator.h"
 #include "kpn/log.h"
 #include "kpn/report.h"
 #include "slam/io/ate.h"
@@ -358,6 +359,8 @@ int main(int argc, char** argv) {
     Options opt;
     static_cast<slambench::BenchOptions&>(opt) = std::move(*parsed);
     kpn::log::setLevel(kpn::log::Level::Warning);
+    // Keep the large buffers of one keyframe for the next (kpn/allocator.h).
+    if (auto a = kpn::applyAllocatorPolicy(); !a) KPN_LOG_WARN("slam-bench") << a.error().message;
     if (opt.loopClosing) {
         const std::string path = opt.vocabularyPath.empty() ? slam::defaultVocabularyPath() : opt.vocabularyPath;
         const auto t0 = Clock::now();

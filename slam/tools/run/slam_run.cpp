@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "kpn/allocator.h"
 #include "kpn/log.h"
 #include "run_options.h"
 #include "slam/io/ate.h"
@@ -206,5 +207,7 @@ int main(int argc, char** argv) {
         return 0;
     }
     kpn::log::setLevel(opt->verbose ? kpn::log::Level::Debug : kpn::log::Level::Warning);
+    // Keep the large buffers of one keyframe for the next (kpn/allocator.h).
+    if (auto a = kpn::applyAllocatorPolicy(); !a) KPN_LOG_WARN("slam-run") << a.error().message;
     return run(*opt);
 }
