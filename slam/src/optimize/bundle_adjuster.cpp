@@ -3,8 +3,10 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <ceres/iteration_callback.h>
 #include <ceres/loss_function.h>
@@ -93,7 +95,12 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
     ceres::LossFunctionWrapper loss(
         options.robust ? new ceres::HuberLoss(std::sqrt(options.huberChi2)) : nullptr,
         ceres::TAKE_OWNERSHIP);
+    // The costs in one array, in the order Ceres evaluates them (by point,
+    // the elimination order): evaluation reads each cost once per pass, and
+    // costs allocated one by one, among Ceres's own blocks, missed the cache.
+    std::vector<std::optional<detail::ChartedPosePointCost>> costs(obs.size());
     ceres::Problem::Options problemOptions;
+    problemOptions.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problemOptions.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problemOptions.evaluation_callback = &charts;
     // Indices were validated above and every block is added once per
@@ -105,8 +112,8 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
         const auto pi = static_cast<size_t>(obs[i].pose);
         const auto xi = static_cast<size_t>(obs[i].point);
         problem.AddResidualBlock(
-            new detail::ChartedPosePointCost(obs[i].uv, obs[i].invSigma2, k, &active[i], &charts.charted(pi)),
-            &loss, charts.params(pi), pointParams[xi].data());
+            &costs[i].emplace(obs[i].uv, obs[i].invSigma2, k, &active[i], &charts.charted(pi)), &loss,
+            charts.params(pi), pointParams[xi].data());
         poseUsed[pi] = pointUsed[xi] = 1;
     }
 
