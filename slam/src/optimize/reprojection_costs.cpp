@@ -60,7 +60,7 @@ bool PoseReprojectionCost::Evaluate(double const* const* parameters, double* res
     const Eigen::Map<const Eigen::Vector3d> t(parameters[0] + 4);
     const Eigen::Vector3d Pc = q * Xw_ + t;
     Eigen::Matrix<double, 2, 3> dPc;
-    if (!*active_ || !projectWhitened(k_, Pc, uv_, sqrtInfo_, residuals, &dPc)) {
+    if (!*active_ || !projectWhitened(k_, Pc, uv_, sqrtInfo_, residuals, jacobians ? &dPc : nullptr)) {
         zeroOut(residuals, jacobians, {kSE3Ambient});
         return true;
     }
@@ -79,7 +79,7 @@ bool ChartedPosePointCost::Evaluate(double const* const* parameters, double* res
     const Eigen::Vector3d rotated = pose_->R * Xw + pose_->Rt0;  // Exp(omega) (R0 X + t0)
     const Eigen::Vector3d Pc = rotated + tau;
     Eigen::Matrix<double, 2, 3> dPc;
-    if (!*active_ || !projectWhitened(k_, Pc, uv_, sqrtInfo_, residuals, &dPc)) {
+    if (!*active_ || !projectWhitened(k_, Pc, uv_, sqrtInfo_, residuals, jacobians ? &dPc : nullptr)) {
         zeroOut(residuals, jacobians, {6, 3});
         return true;
     }
@@ -106,7 +106,7 @@ bool Sim3ForwardCost::Evaluate(double const* const* parameters, double* residual
     const Sim3 S12 = sim3FromParams(parameters[0]);
     const Eigen::Vector3d y = S12 * X2_;
     Eigen::Matrix<double, 2, 3> dPc;
-    if (!*active_ || !projectWhitened(k_, y, uv_, sqrtInfo_, residuals, &dPc)) {
+    if (!*active_ || !projectWhitened(k_, y, uv_, sqrtInfo_, residuals, jacobians ? &dPc : nullptr)) {
         zeroOut(residuals, jacobians, {kSim3Ambient});
         return true;
     }
@@ -131,7 +131,7 @@ bool Sim3InverseCost::Evaluate(double const* const* parameters, double* residual
     const Sim3 S21 = S12.inverse();
     const Eigen::Vector3d y = S21 * X1_;
     Eigen::Matrix<double, 2, 3> dPc;
-    if (!*active_ || !projectWhitened(k_, y, uv_, sqrtInfo_, residuals, &dPc)) {
+    if (!*active_ || !projectWhitened(k_, y, uv_, sqrtInfo_, residuals, jacobians ? &dPc : nullptr)) {
         zeroOut(residuals, jacobians, {kSim3Ambient});
         return true;
     }
