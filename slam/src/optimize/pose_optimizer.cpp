@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include <ceres/loss_function.h>
 #include <ceres/problem.h>
@@ -36,16 +38,18 @@ int optimizePose(SE3& Tcw, const std::vector<PoseObservation>& obs, const Eigen:
     detail::SE3Manifold manifold;
     ceres::LossFunctionWrapper loss(new ceres::HuberLoss(std::sqrt(kChi2Mono)),
                                     ceres::TAKE_OWNERSHIP);
+    // The costs in one array, in the order Ceres evaluates them.
+    std::vector<std::optional<detail::PoseReprojectionCost>> costs(obs.size());
     ceres::Problem::Options problemOptions;
+    problemOptions.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problemOptions.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problemOptions.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problemOptions.disable_all_safety_checks = true;  // one block, added here
     ceres::Problem problem(problemOptions);
     const detail::PinholeK k(K);
     for (size_t i = 0; i < obs.size(); ++i) {
-        problem.AddResidualBlock(
-            new detail::PoseReprojectionCost(obs[i].Xw, obs[i].uv, obs[i].invSigma2, k, &active[i]),
-            &loss, pose.data());
+        problem.AddResidualBlock(&costs[i].emplace(obs[i].Xw, obs[i].uv, obs[i].invSigma2, k, &active[i]), &loss,
+                                 pose.data());
     }
     problem.SetManifold(pose.data(), &manifold);
 
