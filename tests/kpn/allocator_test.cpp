@@ -46,7 +46,8 @@ long faultsPerLaterRound() {
     return (minorFaults() - before) / (kRounds - 1);
 }
 
-// Runs `body` in a child and returns what it wrote to the pipe.
+// Measures faultsPerLaterRound() in a forked child, with or without the
+// policy; negative when the child could not measure.
 long inChild(bool applyPolicy) {
     int fds[2];
     if (pipe(fds) != 0) return -1;
