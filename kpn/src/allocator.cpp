@@ -36,15 +36,6 @@ bool userSetThresholds() {
 
 }  // namespace
 
-const char* allocatorPolicyOutcomeName(AllocatorPolicyOutcome outcome) {
-    switch (outcome) {
-        case AllocatorPolicyOutcome::Applied: return "applied";
-        case AllocatorPolicyOutcome::KeptUserSettings: return "kept the user's malloc settings";
-        case AllocatorPolicyOutcome::Unsupported: return "unsupported allocator";
-    }
-    return "unknown";
-}
-
 size_t maxMmapThresholdBytes() {
     // glibc's DEFAULT_MMAP_THRESHOLD_MAX: mallopt refuses more than half
     // the maximum heap size, which is twice this.

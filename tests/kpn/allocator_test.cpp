@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -46,87 +47,83 @@ long faultsPerLaterRound() {
     return (minorFaults() - before) / (kRounds - 1);
 }
 
-// Measures faultsPerLaterRound() in a forked child, with or without the
-// policy; negative when the child could not measure.
-long inChild(bool applyPolicy) {
+// Runs `body` in a forked child (the policy is process-wide) and returns what
+// it returned; kChildFailed when the child died or wrote nothing.
+constexpr long kChildFailed = -1;
+constexpr long kUnsupported = -2;  // the library says mallopt does nothing here
+
+long inChild(const std::function<long()>& body) {
     int fds[2];
-    if (pipe(fds) != 0) return -1;
+    if (pipe(fds) != 0) return kChildFailed;
     const pid_t pid = fork();
     if (pid == 0) {
         close(fds[0]);
-        long result = -2;
-        if (applyPolicy) {
-            auto s = kpn::applyAllocatorPolicy();
-            if (!s || s->outcome != kpn::AllocatorPolicyOutcome::Applied) result = -3;
-        }
-        if (result == -2) result = faultsPerLaterRound();
+        const long result = body();
         (void)!write(fds[1], &result, sizeof result);
         std::_Exit(0);
     }
     close(fds[1]);
-    long result = -1;
-    if (read(fds[0], &result, sizeof result) != sizeof result) result = -1;
+    long result = kChildFailed;
+    if (read(fds[0], &result, sizeof result) != sizeof result) result = kChildFailed;
     close(fds[0]);
     int status = 0;
     waitpid(pid, &status, 0);
     return result;
 }
 
-bool sanitized() {
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-    return true;
-#else
-    return false;
-#endif
+// A developer's own malloc tunables would keep the policy from applying.
+void clearUserSettings() {
+    unsetenv("GLIBC_TUNABLES");
+    unsetenv("MALLOC_MMAP_THRESHOLD_");
+    unsetenv("MALLOC_TRIM_THRESHOLD_");
+}
+
+// Applies `policy` in the child: 1 applied, 0 any other outcome, kUnsupported
+// when the library reports that the allocator ignores mallopt (sanitizers).
+long apply(const kpn::AllocatorPolicy& policy, kpn::AllocatorPolicyOutcome expected,
+           size_t expectedMmapThreshold = 0) {
+    auto s = kpn::applyAllocatorPolicy(policy);
+    if (s && s->outcome == kpn::AllocatorPolicyOutcome::Unsupported) return kUnsupported;
+    if (!s || s->outcome != expected) return 0;
+    return expectedMmapThreshold == 0 || s->mmapThresholdBytes == expectedMmapThreshold ? 1 : 0;
 }
 
 TEST(AllocatorPolicy, LaterRoundsOfLargeBuffersTakeNoPageFaults) {
-    if (sanitized()) GTEST_SKIP() << "a sanitizer's allocator ignores mallopt";
-    const long defaults = inChild(false);
+    const long policy = inChild([] {
+        clearUserSettings();
+        const long a = apply({}, kpn::AllocatorPolicyOutcome::Applied);
+        return a == 1 ? faultsPerLaterRound() : (a == kUnsupported ? kUnsupported : -3);
+    });
+    if (policy == kUnsupported) GTEST_SKIP() << "this build's allocator ignores mallopt (a sanitizer)";
+    ASSERT_GE(policy, 0) << "the policy was not applied in the child";
+    const long defaults = inChild([] { return faultsPerLaterRound(); });
     ASSERT_GE(defaults, 0);
     // One round touches 4800 pages of 4 kB. Under qemu-user the guest's heap
     // is not handed back to the host, so there is nothing to observe.
     if (defaults < 1000)
         GTEST_SKIP() << "glibc's defaults took only " << defaults
                      << " page faults per round here (qemu-user keeps the guest heap): nothing to compare";
-    const long policy = inChild(true);
-    ASSERT_GE(policy, 0) << "the policy was not applied in the child";
     EXPECT_LT(policy, defaults / 10) << "defaults: " << defaults << " faults per round, policy: " << policy;
 }
 
 TEST(AllocatorPolicy, UserSettingsWin) {
-    if (sanitized()) GTEST_SKIP() << "a sanitizer's allocator ignores mallopt";
-    const pid_t pid = fork();
-    if (pid == 0) {
+    const long r = inChild([] {
         setenv("GLIBC_TUNABLES", "glibc.malloc.trim_threshold=1048576", 1);
-        auto s = kpn::applyAllocatorPolicy();
-        std::_Exit(s && s->outcome == kpn::AllocatorPolicyOutcome::KeptUserSettings ? 0 : 1);
-    }
-    int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 0) << "GLIBC_TUNABLES named a threshold, yet the policy was applied";
+        return apply({}, kpn::AllocatorPolicyOutcome::KeptUserSettings);
+    });
+    if (r == kUnsupported) GTEST_SKIP() << "this build's allocator ignores mallopt (a sanitizer)";
+    EXPECT_EQ(r, 1) << "GLIBC_TUNABLES named a threshold, yet the policy was applied";
 }
 
 TEST(AllocatorPolicy, MmapThresholdIsClampedToWhatGlibcAccepts) {
-    if (sanitized()) GTEST_SKIP() << "a sanitizer's allocator ignores mallopt";
-    const pid_t pid = fork();
-    if (pid == 0) {
-        unsetenv("GLIBC_TUNABLES");
-        unsetenv("MALLOC_MMAP_THRESHOLD_");
-        unsetenv("MALLOC_TRIM_THRESHOLD_");
+    const long r = inChild([] {
+        clearUserSettings();
         kpn::AllocatorPolicy huge;
         huge.mmapThresholdBytes = size_t{1} << 30;
-        auto s = kpn::applyAllocatorPolicy(huge);
-        std::_Exit(s && s->outcome == kpn::AllocatorPolicyOutcome::Applied &&
-                           s->mmapThresholdBytes == kpn::maxMmapThresholdBytes()
-                       ? 0
-                       : 1);
-    }
-    int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 0);
+        return apply(huge, kpn::AllocatorPolicyOutcome::Applied, kpn::maxMmapThresholdBytes());
+    });
+    if (r == kUnsupported) GTEST_SKIP() << "this build's allocator ignores mallopt (a sanitizer)";
+    EXPECT_EQ(r, 1);
 }
 
 }  // namespace

@@ -44,8 +44,6 @@ enum class AllocatorPolicyOutcome {
     Unsupported,       // not glibc, or a sanitizer's allocator
 };
 
-const char* allocatorPolicyOutcomeName(AllocatorPolicyOutcome outcome);
-
 // What applyAllocatorPolicy() did: the thresholds in force are set only when
 // it applied them (the mmap threshold clamped to the platform's maximum).
 struct AllocatorSettings {
