@@ -60,7 +60,6 @@ Result<AllocatorSettings> applyAllocatorPolicy(const AllocatorPolicy& policy) {
     if (auto s = set(M_TRIM_THRESHOLD, policy.trimThresholdBytes, "M_TRIM_THRESHOLD"); !s) return s.error();
     settings.outcome = AllocatorPolicyOutcome::Applied;
     settings.mmapThresholdBytes = mmapThreshold;
-    settings.trimThresholdBytes = policy.trimThresholdBytes;
 #else
     (void)policy;
 #endif

@@ -44,12 +44,12 @@ enum class AllocatorPolicyOutcome {
     Unsupported,       // not glibc, or a sanitizer's allocator
 };
 
-// What applyAllocatorPolicy() did: the thresholds in force are set only when
-// it applied them (the mmap threshold clamped to the platform's maximum).
+// What applyAllocatorPolicy() did. When it applied the policy, the mmap
+// threshold in force: the policy's, clamped to the platform's maximum (the
+// trim threshold is the policy's as given).
 struct AllocatorSettings {
     AllocatorPolicyOutcome outcome = AllocatorPolicyOutcome::Unsupported;
     size_t mmapThresholdBytes = 0;
-    size_t trimThresholdBytes = 0;
 };
 
 // The largest mmap threshold glibc accepts on this target.
