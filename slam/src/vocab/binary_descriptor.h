@@ -1,15 +1,16 @@
 #pragma once
-// 256-bit descriptors as four 64-bit words, so a Hamming distance is four
-// popcounts (NEON vcnt on the XU4, popcnt on x86) instead of 32 byte lookups.
+// 256-bit descriptors as four 64-bit words; their Hamming distance is the
+// matchers' (two vector bit counts, see slam/match/descriptor.h).
 
 #include <array>
-#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
 #include <opencv2/core.hpp>
+
+#include "slam/match/descriptor.h"
 
 namespace slam::vocab_detail {
 
@@ -28,8 +29,8 @@ inline void storeDescriptor(const Descriptor& d, std::uint8_t* bytes) {
 }
 
 inline int hamming(const Descriptor& a, const Descriptor& b) {
-    return std::popcount(a[0] ^ b[0]) + std::popcount(a[1] ^ b[1]) + std::popcount(a[2] ^ b[2]) +
-           std::popcount(a[3] ^ b[3]);
+    return descriptorDistance(reinterpret_cast<const std::uint8_t*>(a.data()),
+                              reinterpret_cast<const std::uint8_t*>(b.data()));
 }
 
 // Descriptor matrices must be N x 32 CV_8U (or empty); anything else is a

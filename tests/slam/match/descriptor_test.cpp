@@ -22,6 +22,7 @@ TEST(DescriptorDistance, EqualsBitwiseCount) {
             const uint8_t* a = buf.ptr<uint8_t>(i) + (i % 2);
             const uint8_t* b = buf.ptr<uint8_t>(j) + (j % 2);
             ASSERT_EQ(descriptorDistance(a, b), naiveDistance(a, b));
+            ASSERT_EQ(detail::descriptorDistanceWords(a, b), naiveDistance(a, b));
         }
     }
 }
@@ -30,6 +31,7 @@ TEST(DescriptorDistance, ExtremesAndMatRows) {
     cv::Mat zeros = cv::Mat::zeros(1, 32, CV_8U), ones(1, 32, CV_8U, cv::Scalar(255));
     EXPECT_EQ(descriptorDistance(zeros, ones), 256);
     EXPECT_EQ(descriptorDistance(ones, ones), 0);
+    EXPECT_EQ(descriptorDistance(ones.ptr<uint8_t>(), zeros.ptr<uint8_t>()), 256);
     cv::Mat m(3, 32, CV_8U, cv::Scalar(0));
     m.at<uint8_t>(1, 31) = 0x81;  // last word, both ends of a byte
     m.at<uint8_t>(2, 0) = 0x01;
