@@ -26,6 +26,6 @@ int main(int argc, char** argv) {
     if (options->command == "analyze") return dse::runAnalyze(*options);
     // Measured runs keep the large buffers of one keyframe for the next, as
     // slamd does (kpn/allocator.h).
-    if (auto a = kpn::applyAllocatorPolicy(); !a) KPN_LOG_WARN("slam-dse") << a.error().message;
+    kpn::applyAllocatorPolicyOrWarn("slam-dse");
     return dse::runMeasure(*options);
 }

@@ -18,6 +18,6 @@ int main(int argc, char** argv) {
         return 0;
     }
     // Keep the large buffers of one keyframe for the next (kpn/allocator.h).
-    if (auto a = kpn::applyAllocatorPolicy(); !a) KPN_LOG_WARN("slamd") << a.error().message;
+    kpn::applyAllocatorPolicyOrWarn("slamd");
     return slamd::runDaemon(*options);
 }

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <string>
 
+#include "kpn/log.h"
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -64,6 +66,10 @@ Result<AllocatorSettings> applyAllocatorPolicy(const AllocatorPolicy& policy) {
     (void)policy;
 #endif
     return settings;
+}
+
+void applyAllocatorPolicyOrWarn(const char* program) {
+    if (auto a = applyAllocatorPolicy(); !a) KPN_LOG_WARN(program) << a.error().message;
 }
 
 }  // namespace kpn

@@ -58,4 +58,8 @@ size_t maxMmapThresholdBytes();
 // Applies the policy with mallopt(3); an error names the setting glibc refused.
 Result<AllocatorSettings> applyAllocatorPolicy(const AllocatorPolicy& policy = {});
 
+// What a program's main() calls: the default policy, a refusal logged as a
+// warning under `program` (the program runs on with glibc's defaults).
+void applyAllocatorPolicyOrWarn(const char* program);
+
 }  // namespace kpn

@@ -360,7 +360,7 @@ int main(int argc, char** argv) {
     static_cast<slambench::BenchOptions&>(opt) = std::move(*parsed);
     kpn::log::setLevel(kpn::log::Level::Warning);
     // Keep the large buffers of one keyframe for the next (kpn/allocator.h).
-    if (auto a = kpn::applyAllocatorPolicy(); !a) KPN_LOG_WARN("slam-bench") << a.error().message;
+    kpn::applyAllocatorPolicyOrWarn("slam-bench");
     if (opt.loopClosing) {
         const std::string path = opt.vocabularyPath.empty() ? slam::defaultVocabularyPath() : opt.vocabularyPath;
         const auto t0 = Clock::now();

@@ -208,6 +208,6 @@ int main(int argc, char** argv) {
     }
     kpn::log::setLevel(opt->verbose ? kpn::log::Level::Debug : kpn::log::Level::Warning);
     // Keep the large buffers of one keyframe for the next (kpn/allocator.h).
-    if (auto a = kpn::applyAllocatorPolicy(); !a) KPN_LOG_WARN("slam-run") << a.error().message;
+    kpn::applyAllocatorPolicyOrWarn("slam-run");
     return run(*opt);
 }
