@@ -51,6 +51,7 @@ long faultsPerLaterRound() {
 // it returned; kChildFailed when the child died or wrote nothing.
 constexpr long kChildFailed = -1;
 constexpr long kUnsupported = -2;  // the library says mallopt does nothing here
+constexpr long kNotApplied = -3;   // another outcome than the one expected
 
 long inChild(const std::function<long()>& body) {
     int fds[2];
@@ -92,7 +93,7 @@ TEST(AllocatorPolicy, LaterRoundsOfLargeBuffersTakeNoPageFaults) {
     const long policy = inChild([] {
         clearUserSettings();
         const long a = apply({}, kpn::AllocatorPolicyOutcome::Applied);
-        return a == 1 ? faultsPerLaterRound() : (a == kUnsupported ? kUnsupported : -3);
+        return a == 1 ? faultsPerLaterRound() : (a == kUnsupported ? kUnsupported : kNotApplied);
     });
     if (policy == kUnsupported) GTEST_SKIP() << "this build's allocator ignores mallopt (a sanitizer)";
     ASSERT_GE(policy, 0) << "the policy was not applied in the child";
