@@ -244,6 +244,9 @@ Status Graph::start(const Mapping& mapping, CorePolicy policy) {
     }
     Result<std::vector<std::vector<int>>> cores = resolve(mapping, policy);
     if (!cores) return cores.error();
+    Result<CpuInfo> cpus = CpuInfo::current();
+    if (!cpus) return cpus.error();
+    allowed_ = cpus->allowed;
 
     started_.store(true);
     startNs_ = monotonicNs();
@@ -368,7 +371,7 @@ Status Graph::setMapping(const Mapping& mapping, CorePolicy policy) {
         Node& n = *nodes_[i];
         std::lock_guard lock(n.pinMutex);
         n.cores = (*cores)[i];
-        if (!n.alive) continue;
+        if (!n.alive || n.onLeadCores) continue;
         // Unpinned in the new mapping: give the thread every allowed core back.
         const std::vector<int>& target = n.cores.empty() ? cpus->allowed : n.cores;
         if (int err = pinThread(n.thread, target); err != 0) {
@@ -376,6 +379,33 @@ Status Graph::setMapping(const Mapping& mapping, CorePolicy policy) {
         }
     }
     return Status::success();
+}
+
+bool Graph::moveSerial(Node& self, const Node& lead, bool enter) {
+    // Locks self, then lead; nothing else holds two nodes' locks.
+    std::lock_guard lock(self.pinMutex);
+    if (enter) {
+        std::vector<int> target;
+        {
+            std::lock_guard leadLock(lead.pinMutex);
+            target = lead.cores;
+        }
+        // An unpinned first replica, or one on the same cores: stay.
+        if (target.empty() || target == self.cores) return false;
+        if (int err = pinThread(self.thread, target); err != 0) {
+            KPN_LOG_WARN("kpn") << pinError(self.process->name(), target, err)
+                                << "; its serial part runs on its own cores";
+            return false;
+        }
+        self.onLeadCores = true;
+        return true;
+    }
+    self.onLeadCores = false;
+    // Its own cores as they are now: setMapping() may have changed them.
+    const std::vector<int>& back = self.cores.empty() ? allowed_ : self.cores;
+    if (int err = pinThread(self.thread, back); err != 0)
+        KPN_LOG_WARN("kpn") << pinError(self.process->name(), back, err);
+    return false;
 }
 
 GraphSnapshot Graph::snapshot() const {

@@ -31,6 +31,10 @@ struct Graph::Node {
     mutable std::mutex pinMutex;
     bool alive = false;
     std::vector<int> cores;
+    // Inside a Process::SerialScope, on the first replica's cores:
+    // setMapping() records this node's new cores and leaves the thread
+    // where it is; the scope's end pins it to them.
+    bool onLeadCores = false;
 
     std::atomic<ProcessState> state{ProcessState::Idle};
     std::atomic<std::uint64_t> startNs{0};

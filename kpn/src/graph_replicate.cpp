@@ -91,6 +91,12 @@ Status Graph::addReplicated(std::string name, int replicas, const Factory& facto
         node->ringIn = options.ringIn;
         group->members.push_back(node);
         replicasIn.push_back(node->process.get());
+        if (options.serialOnFirst && i > 0) {
+            const Node* lead = group->members.front();
+            node->process->serialMove_ = [this, node, lead](bool enter) {
+                return moveSerial(*node, *lead, enter);
+            };
+        }
     }
     Process& first = *replicasIn[0];
     for (InPortBase* in : first.inputs()) {

@@ -20,6 +20,13 @@ Process::BlockedScope::~BlockedScope() {
         process_.waits_[static_cast<std::size_t>(wait_)]->ns.fetch_add(ns, std::memory_order_relaxed);
 }
 
+Process::SerialScope::SerialScope(Process& process)
+    : process_(process), moved_(process.serialMove_ && process.serialMove_(true)) {}
+
+Process::SerialScope::~SerialScope() {
+    if (moved_) process_.serialMove_(false);
+}
+
 int Process::declareWait(std::string what, std::string producer) {
     auto w = std::make_unique<WaitCounter>();
     w->what = std::move(what);

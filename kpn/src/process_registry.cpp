@@ -51,7 +51,8 @@ Status buildGraph(const Topology& topology, const ProcessRegistry& registry, Gra
         ReplicationOptions options{.ringOut = entry->ring.ringOut,
                                    .ringIn = entry->ring.ringIn,
                                    .ringCapacity = entry->ring.capacity,
-                                   .fan = spec.fan};
+                                   .fan = spec.fan,
+                                   .serialOnFirst = spec.serialOnFirst};
         Status s = graph.addReplicated(spec.name, spec.replicas, make, options);
         if (factoryError) return *factoryError;
         if (!s) return spec.mark.error(s.error().message);

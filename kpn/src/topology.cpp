@@ -128,7 +128,7 @@ Status parseCores(const Reader& r, const YAML::Node& node, const std::string& ke
 }
 
 Result<ProcessSpec> parseProcess(const Reader& r, const YAML::Node& node, const std::string& key) {
-    if (Status s = r.requireMap(node, key, {"name", "type", "replicas", "cores", "fan", "params"});
+    if (Status s = r.requireMap(node, key, {"name", "type", "replicas", "cores", "serial_on", "fan", "params"});
         !s) {
         return s.error();
     }
@@ -155,6 +155,14 @@ Result<ProcessSpec> parseProcess(const Reader& r, const YAML::Node& node, const 
     if (node["cores"]) {
         if (Status s = parseCores(r, node["cores"], Reader::join(key, "cores"), &p); !s)
             return s.error();
+    }
+    if (node["serial_on"]) {
+        const std::string sk = Reader::join(key, "serial_on");
+        Result<std::string> v = r.string(node["serial_on"], sk);
+        if (!v) return v.error();
+        if (*v != "first" && *v != "own")
+            return r.mark(node["serial_on"], sk).error("expected 'first' or 'own', got '" + *v + "'");
+        p.serialOnFirst = *v == "first";
     }
     if (node["fan"]) {
         const std::string fk = Reader::join(key, "fan");

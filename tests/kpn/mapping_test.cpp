@@ -1,9 +1,11 @@
-// Mapping: core checks (strict), the fold policy, pinning of real threads
-// and re-pinning a running graph.
+// Mapping: core checks (strict), the fold policy, pinning of real threads,
+// re-pinning a running graph, and serial work on the first replica's cores.
 #include <gtest/gtest.h>
 #include <pthread.h>
 #include <sched.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <thread>
@@ -216,6 +218,113 @@ TEST(Mapping, ReplicaEntriesAndHelperUnion) {
             EXPECT_EQ(p.cores, both);
         }
     }
+}
+
+// Records its affinity outside and inside a SerialScope for every token;
+// with `gate`, waits inside the scope of its first token until released.
+class SerialProbe : public Process {
+public:
+    InPort<std::int64_t> in{*this, "in"};
+    std::atomic<bool>* gate = nullptr;
+    std::atomic<bool> insideFirst{false};
+    void run() override {
+        while (in.read()) {
+            std::vector<int> outside = threadCores(), inside;
+            {
+                SerialScope serial(*this);
+                inside = threadCores();
+                insideFirst.store(true);
+                while (gate && !gate->load()) std::this_thread::sleep_for(1ms);
+                gate = nullptr;
+            }
+            std::lock_guard lock(mutex_);
+            outside_.push_back(std::move(outside));
+            inside_.push_back(std::move(inside));
+            after_ = threadCores();
+        }
+    }
+    std::vector<std::vector<int>> outside() const {
+        std::lock_guard lock(mutex_);
+        return outside_;
+    }
+    std::vector<std::vector<int>> inside() const {
+        std::lock_guard lock(mutex_);
+        return inside_;
+    }
+    std::vector<int> after() const {
+        std::lock_guard lock(mutex_);
+        return after_;
+    }
+
+private:
+    mutable std::mutex mutex_;
+    std::vector<std::vector<int>> outside_, inside_;
+    std::vector<int> after_;
+};
+
+TEST(Mapping, SerialScopeRunsOnTheFirstReplicasCores) {
+    const std::vector<int> allowed = threadCores();
+    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
+    const std::vector<int> a{allowed.front()}, b{allowed.back()};
+    for (bool serialOnFirst : {true, false}) {
+        SCOPED_TRACE(serialOnFirst ? "serialOnFirst" : "own cores");
+        Graph g;
+        ASSERT_TRUE(g.add("src", std::make_unique<Source>(6)));
+        ASSERT_TRUE(g.addReplicated(
+            "w", 2, [](int) { return std::make_unique<SerialProbe>(); }, {.serialOnFirst = serialOnFirst}));
+        ASSERT_TRUE(g.connect("src.out", "w.in"));
+        ASSERT_TRUE(g.start({{"w#0", a}, {"w#1", b}}));
+        ASSERT_TRUE(g.wait());
+        auto* r0 = dynamic_cast<SerialProbe*>(g.find("w#0"));
+        auto* r1 = dynamic_cast<SerialProbe*>(g.find("w#1"));
+        ASSERT_TRUE(r0 && r1);
+        ASSERT_EQ(r1->inside().size(), 3u);
+        for (std::size_t i = 0; i < 3; ++i) {
+            EXPECT_EQ(r0->outside()[i], a);
+            EXPECT_EQ(r0->inside()[i], a);
+            // The second replica moves for the scope and comes back after it.
+            EXPECT_EQ(r1->outside()[i], b);
+            EXPECT_EQ(r1->inside()[i], serialOnFirst ? a : b);
+        }
+        EXPECT_EQ(r1->after(), b);
+    }
+}
+
+TEST(Mapping, SerialScopeReturnsToCoresSetWhileInside) {
+    const std::vector<int> allowed = threadCores();
+    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
+    const std::vector<int> a{allowed.front()}, b{allowed.back()};
+    std::vector<int> both{allowed.front(), allowed.back()};
+    std::atomic<bool> gate{false};
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(2)));
+    ASSERT_TRUE(g.addReplicated(
+        "w", 2,
+        [&](int i) {
+            auto p = std::make_unique<SerialProbe>();
+            if (i == 1) p->gate = &gate;
+            return p;
+        },
+        {.serialOnFirst = true}));
+    ASSERT_TRUE(g.connect("src.out", "w.in"));
+    ASSERT_TRUE(g.start({{"w#0", a}, {"w#1", b}}));
+    auto* r1 = dynamic_cast<SerialProbe*>(g.find("w#1"));
+    ASSERT_TRUE(r1);
+    for (int i = 0; i < 2000 && !r1->insideFirst.load(); ++i) std::this_thread::sleep_for(1ms);
+    ASSERT_TRUE(r1->insideFirst.load());
+    // A profile switch while the replica works on the first one's cores:
+    // recorded, the thread stays there until the scope ends.
+    ASSERT_TRUE(g.setMapping({{"w#0", a}, {"w#1", both}}));
+    const GraphSnapshot snap = g.snapshot();
+    auto w1 = std::find_if(snap.processes.begin(), snap.processes.end(),
+                           [](const ProcessStats& p) { return p.name == "w#1"; });
+    ASSERT_NE(w1, snap.processes.end());
+    EXPECT_EQ(w1->affinity, a);
+    EXPECT_EQ(w1->cores, both);
+    gate.store(true);
+    ASSERT_TRUE(g.wait());
+    EXPECT_EQ(r1->inside().front(), a);
+    EXPECT_EQ(r1->after(), both);
 }
 
 }  // namespace

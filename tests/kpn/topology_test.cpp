@@ -1,10 +1,13 @@
 // Topology files: schema, the mapping they describe, building a graph from a
 // registry, and errors that name the file, the key and the line.
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "kpn/process_registry.h"
 #include "kpn/topology.h"
@@ -21,8 +24,9 @@ const char* kPipeline = R"(policy: fold
 defaults: {capacity: 3, wait: blocking}
 processes:
   - {name: LI, type: source, cores: [4], params: {count: 50}}
-  - {name: T, type: map, replicas: 3, cores: [[5], [0], [2]], fan: {capacity: 1, wait: spin}}
-  - {name: LM, type: map, replicas: 2, cores: [6, 7]}
+  - {name: T, type: map, replicas: 3, cores: [[5], [0], [2]], fan: {capacity: 1, wait: spin},
+     serial_on: first}
+  - {name: LM, type: map, replicas: 2, cores: [6, 7], serial_on: own}
   - {name: out, type: sink}
 channels:
   - {from: LI.out, to: T.in, capacity: 8}
@@ -60,7 +64,10 @@ TEST(Topology, ParsesSchema) {
     EXPECT_EQ(t->channels[0].options.capacity, 8u);
     EXPECT_EQ(t->channels[1].options.capacity, 3u);  // from defaults
     EXPECT_EQ(t->channels[1].options.strategy, WaitStrategy::SpinYield);
-    EXPECT_EQ(t->channels[2].mark.line, 11);
+    EXPECT_EQ(t->channels[2].mark.line, 12);
+    EXPECT_TRUE(t->processes[1].serialOnFirst);
+    EXPECT_FALSE(t->processes[2].serialOnFirst);
+    EXPECT_FALSE(t->processes[0].serialOnFirst);
     const Mapping expected{{"LI", {4}}, {"T#0", {5}}, {"T#1", {0}}, {"T#2", {2}}, {"LM", {6, 7}}};
     EXPECT_EQ(t->mapping(), expected);
 }
@@ -83,6 +90,51 @@ TEST(Topology, BuildsAndRunsAGraph) {
     for (std::int64_t k = 0; k < 50; ++k) EXPECT_EQ(sink->got[static_cast<std::size_t>(k)], 9 * k);
 }
 
+// Records, per token, the cores it ran on inside a SerialScope.
+class SerialCores : public Process {
+public:
+    InPort<std::int64_t> in{*this, "in"};
+    std::vector<std::vector<int>> seen;
+    void run() override {
+        while (in.read()) {
+            SerialScope serial(*this);
+            seen.push_back(cores());
+        }
+    }
+    static std::vector<int> cores() {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        sched_getaffinity(0, sizeof(set), &set);
+        std::vector<int> out;
+        for (int c = 0; c < CPU_SETSIZE; ++c)
+            if (CPU_ISSET(c, &set)) out.push_back(c);
+        return out;
+    }
+};
+
+TEST(Topology, SerialOnFirstReachesTheGraph) {
+    const std::vector<int> allowed = SerialCores::cores();
+    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
+    ProcessRegistry reg = testRegistry();
+    ASSERT_TRUE(reg.add("probe", [](const ProcessSpec&, int) -> Result<std::unique_ptr<Process>> {
+        return std::unique_ptr<Process>(std::make_unique<SerialCores>());
+    }));
+    const std::string yaml = "processes:\n  - {name: S, type: source, params: {count: 4}}\n"
+                             "  - {name: P, type: probe, replicas: 2, cores: [[" +
+                             std::to_string(allowed.front()) + "], [" + std::to_string(allowed.back()) +
+                             "]], serial_on: first}\nchannels:\n  - {from: S.out, to: P.in}\n";
+    Result<Topology> t = parseTopology(yaml, "serial.yaml");
+    ASSERT_TRUE(t) << t.error().message;
+    Graph g;
+    ASSERT_TRUE(buildGraph(*t, reg, g));
+    ASSERT_TRUE(g.start(t->mapping(), t->policy));
+    ASSERT_TRUE(g.wait());
+    auto* second = dynamic_cast<SerialCores*>(g.find("P#1"));
+    ASSERT_NE(second, nullptr);
+    ASSERT_EQ(second->seen.size(), 2u);
+    for (const auto& cores : second->seen) EXPECT_EQ(cores, std::vector<int>{allowed.front()});
+}
+
 TEST(Topology, LoadsExampleFiles) {
     for (const char* name : {"demo_pipeline.yaml", "demo_pipeline_xu4.yaml"}) {
         const std::string path = std::string(KPNSLAM_SOURCE_DIR) + "/kpn/examples/" + name;
@@ -100,7 +152,7 @@ TEST(TopologyErrors, NameFileKeyAndLine) {
     EXPECT_EQ(
         errorOf("processes:\n  - {name: A, type: source, replica: 2}\n"),
         "bad.yaml:2:29: processes[0].replica: unknown key (expected one of: cores, fan, name, "
-        "params, replicas, type)");
+        "params, replicas, serial_on, type)");
     EXPECT_EQ(errorOf("processes:\n  - {name: A, type: source, replicas: 0}\n"),
               "bad.yaml:2:39: processes[0].replicas: expected an integer >= 1");
     EXPECT_EQ(
@@ -124,6 +176,8 @@ TEST(TopologyErrors, NameFileKeyAndLine) {
     EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t}\nchannels:\n  - {from: A.o, to: B.i, "
                       "wait: fast}\n"),
               "bad.yaml:4:32: channels[0].wait: expected 'blocking' or 'spin', got 'fast'");
+    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t, replicas: 2, serial_on: last}\n"),
+              "bad.yaml:2:48: processes[0].serial_on: expected 'first' or 'own', got 'last'");
     EXPECT_EQ(errorOf("policy: loose\nprocesses:\n  - {name: A, type: t}\n"),
               "bad.yaml:1:9: policy: expected 'strict' or 'fold', got 'loose'");
     EXPECT_EQ(errorOf("procs: []\n"),

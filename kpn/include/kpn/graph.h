@@ -56,6 +56,12 @@ struct ReplicationOptions {
     std::size_t ringCapacity = 1;
     // Channels between distributor/collector and the replicas.
     ChannelOptions fan{.capacity = 2, .strategy = WaitStrategy::Blocking};
+    // Work a replica wraps in a Process::SerialScope runs on replica 0's
+    // cores instead of its own (topology key `serial_on: first`). For work
+    // that is serial across the replicas anyway (a ring's ordered part), so
+    // that on a big.LITTLE board it runs on the big core of the first
+    // replica whatever replica's turn it is; see docs/kpn.md.
+    bool serialOnFirst = false;
 };
 
 class Graph {
@@ -125,6 +131,9 @@ private:
     Result<std::vector<std::vector<int>>> resolve(const Mapping& mapping, CorePolicy policy) const;
     void runNode(Node& node);
     void fail(const std::string& message);
+    // Process::SerialScope's move of `self`'s thread onto `lead`'s cores
+    // (enter) and back onto its own (leave); true when it moved.
+    bool moveSerial(Node& self, const Node& lead, bool enter);
 
     std::vector<std::unique_ptr<Node>> nodes_;
     std::map<std::string, std::unique_ptr<Group>, std::less<>> groups_;
@@ -134,6 +143,9 @@ private:
     bool waited_ = false;
     std::atomic<bool> cancelled_{false};
     std::atomic<std::uint64_t> startNs_{0};
+    // The cores an unpinned thread may use (start()), for a SerialScope's
+    // way back.
+    std::vector<int> allowed_;
 
     // Threads wait at this gate until every thread is created and pinned.
     std::mutex gateMutex_;

@@ -17,6 +17,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -86,6 +87,27 @@ public:
         std::chrono::steady_clock::time_point start_;
     };
 
+    // Runs the code from its construction to its end on the cores of the
+    // replicated group's first replica when the group was added with
+    // ReplicationOptions::serialOnFirst (`serial_on: first`), and on this
+    // process's own cores otherwise (then it does nothing). Meant for work
+    // that is serial across the replicas (the part between reading and
+    // writing the ring token): it then never runs twice at once, so on the
+    // first replica's cores it takes no parallelism away. Placement only:
+    // what the work computes cannot change. Construct on the process's own
+    // thread, inside run().
+    class SerialScope {
+    public:
+        explicit SerialScope(Process& process);
+        ~SerialScope();
+        SerialScope(const SerialScope&) = delete;
+        SerialScope& operator=(const SerialScope&) = delete;
+
+    private:
+        Process& process_;
+        bool moved_;
+    };
+
 private:
     friend class Graph;
     friend class PortBase;
@@ -104,6 +126,10 @@ private:
     };
     // Fixed before the graph starts; only the counters change afterwards.
     std::vector<std::unique_ptr<WaitCounter>> waits_;
+    // Set by the Graph for a replica of a serialOnFirst group (not the
+    // first): moves the calling thread to the first replica's cores (true)
+    // or back (false); returns whether it moved.
+    std::function<bool(bool enter)> serialMove_;
 };
 
 }  // namespace kpn

@@ -6,7 +6,8 @@
 //   defaults: {capacity: 4, wait: blocking}
 //   processes:
 //     - {name: LI, type: load_images, cores: [4]}
-//     - {name: T, type: tracking, replicas: 3, cores: [[5], [0], [2]]}
+//     - {name: T, type: tracking, replicas: 3, cores: [[5], [0], [2]],
+//        serial_on: first}
 //   channels:
 //     - {from: LI.out, to: T.in, capacity: 8, wait: spin}
 //
@@ -52,6 +53,10 @@ struct ProcessSpec {
     // replica: replica i runs on cores[i].
     std::vector<std::vector<int>> cores;
     ChannelOptions fan{.capacity = 2, .strategy = WaitStrategy::Blocking};
+    // `serial_on: first` (ReplicationOptions::serialOnFirst): the replicas'
+    // serial work runs on the first replica's cores. `own`, the default:
+    // each on its own.
+    bool serialOnFirst = false;
     std::map<std::string, ParamValue, std::less<>> params;
     SourceMark mark;
 
