@@ -100,7 +100,11 @@ public:
             FrameFeatures features = system_.features((*frame)->gray);
             // Sequential part: wait for the predecessor's baton.
             if (k > 0 && !ringIn.read()) return;
-            auto outcome = system_.processFrame((*frame)->index, (*frame)->timestamp, std::move(features), results_);
+            // On the first replica's cores with `serial_on: first`.
+            auto outcome = [&] {
+                SerialScope serial(*this);
+                return system_.processFrame((*frame)->index, (*frame)->timestamp, std::move(features), results_);
+            }();
             if (!outcome) throw std::runtime_error(outcome.error().message);
             if (!ringOut.write(k)) return;
             if (!out.write(std::make_unique<FrameOutcome>(std::move(*outcome)))) return;
@@ -126,8 +130,14 @@ public:
         } guard{mailbox_};
         while (auto t = in.read()) {
             // Global adjustments are LoopClosing's.
-            for (const auto& job : (*t)->baJobs)
-                if (!job->global) mailbox_.put(solveBaJob(*job));
+            for (const auto& job : (*t)->baJobs) {
+                if (job->global) continue;
+                // At the default lag one solve is in flight at a time, so
+                // with `serial_on: first` it runs on the first replica's
+                // cores without waiting for another.
+                SerialScope serial(*this);
+                mailbox_.put(solveBaJob(*job));
+            }
             if (!out.write(std::move(*t))) return;
         }
     }

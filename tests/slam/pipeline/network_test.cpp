@@ -52,11 +52,9 @@ Trajectory sequential(Fixture& f, size_t frames = kFrames) {
     return sys.trajectory();
 }
 
-Trajectory network(Fixture& f, int t, int lm, int capacity, size_t* frames = nullptr) {
+Trajectory network(Fixture& f, const kpn::Topology& topo, size_t* frames = nullptr) {
     SlamSystem sys(*f.cam, f.config);
-    auto topo = kpn::parseTopology(topologyText(t, lm, capacity), "test-topology");
-    EXPECT_TRUE(topo.ok()) << topo.error().message;
-    SlamNetwork net(sys, *topo);
+    SlamNetwork net(sys, topo);
     auto src = makeSequenceSource(*f.seq, false, kFrames);
     size_t n = 0;
     uint64_t last = 0;
@@ -70,6 +68,12 @@ Trajectory network(Fixture& f, int t, int lm, int capacity, size_t* frames = nul
     EXPECT_TRUE(s.ok()) << s.error().message;
     if (frames) *frames = n;
     return sys.trajectory();
+}
+
+Trajectory network(Fixture& f, int t, int lm, int capacity, size_t* frames = nullptr) {
+    auto topo = kpn::parseTopology(topologyText(t, lm, capacity), "test-topology");
+    EXPECT_TRUE(topo.ok()) << topo.error().message;
+    return network(f, *topo, frames);
 }
 
 void expectIdentical(const Trajectory& a, const Trajectory& b, const std::string& what) {
@@ -89,6 +93,12 @@ TEST(SlamNetwork, EveryMappingGivesTheSequentialTrajectoryBitForBit) {
     EXPECT_EQ(frames, kFrames);  // end of stream drains every process
     expectIdentical(base, network(f, 2, 2, 8), "map2-like");
     expectIdentical(base, network(f, 3, 3, 8), "map3-like");
+    // The shipped map3, folded onto this machine's cores: its replicas are
+    // pinned, and their serial work moves to the first replica's cores.
+    auto map3 = loadSlamTopology(std::string(KPNSLAM_SOURCE_DIR) + "/config/kpn/map3.yaml");
+    ASSERT_TRUE(map3.ok()) << map3.error().message;
+    map3->policy = kpn::CorePolicy::Fold;
+    expectIdentical(base, network(f, *map3), "map3 as shipped");
 }
 
 TEST(SlamNetwork, ChannelCapacitiesDoNotChangeTheResult) {
@@ -203,6 +213,10 @@ TEST(SlamNetwork, ShippedMappingsLoad) {
         auto t = loadSlamTopology(std::string(KPNSLAM_SOURCE_DIR) + "/config/kpn/" + m + ".yaml");
         ASSERT_TRUE(t.ok()) << t.error().message;
         EXPECT_EQ(t->mapping().size(), std::string(m) == "map1" ? 4u : (std::string(m) == "map2" ? 6u : 8u));
+        // Replicated tracking and mapping keep their serial work on the
+        // first replica's (big) core.
+        for (const kpn::ProcessSpec& p : t->processes)
+            EXPECT_EQ(p.serialOnFirst, p.replicas > 1) << m << " " << p.name;
     }
 }
 
