@@ -247,6 +247,7 @@ Status Graph::start(const Mapping& mapping, CorePolicy policy) {
     Result<CpuInfo> cpus = CpuInfo::current();
     if (!cpus) return cpus.error();
     allowed_ = cpus->allowed;
+    if (coreSpeed_.empty()) coreSpeed_ = coreSpeeds(cpus->configured);
 
     started_.store(true);
     startNs_ = monotonicNs();
@@ -381,7 +382,17 @@ Status Graph::setMapping(const Mapping& mapping, CorePolicy policy) {
     return Status::success();
 }
 
-bool Graph::moveSerial(Node& self, const Node& lead, bool enter) {
+long Graph::slowest(const std::vector<int>& cores) const {
+    long speed = 0;
+    for (int c : cores) {
+        const long s = c >= 0 && static_cast<std::size_t>(c) < coreSpeed_.size() ? coreSpeed_[static_cast<std::size_t>(c)] : 0;
+        if (s <= 0) return 0;
+        speed = speed == 0 ? s : std::min(speed, s);
+    }
+    return speed;
+}
+
+bool Graph::moveSerial(Node& self, const Node& lead, SerialPlacement placement, bool enter) {
     // Locks self, then lead; nothing else holds two nodes' locks.
     std::lock_guard lock(self.pinMutex);
     if (enter) {
@@ -392,6 +403,13 @@ bool Graph::moveSerial(Node& self, const Node& lead, bool enter) {
         }
         // An unpinned first replica, or one on the same cores: stay.
         if (target.empty() || target == self.cores) return false;
+        // Faster: only onto cores known to be faster than every one of its
+        // own (an unpinned replica may run on any allowed core).
+        if (placement == SerialPlacement::Faster) {
+            const long here = slowest(self.cores.empty() ? allowed_ : self.cores);
+            const long there = slowest(target);
+            if (here <= 0 || there <= here) return false;
+        }
         if (int err = pinThread(self.thread, target); err != 0) {
             KPN_LOG_WARN("kpn") << pinError(self.process->name(), target, err)
                                 << "; its serial part runs on its own cores";

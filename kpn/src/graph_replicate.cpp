@@ -91,10 +91,10 @@ Status Graph::addReplicated(std::string name, int replicas, const Factory& facto
         node->ringIn = options.ringIn;
         group->members.push_back(node);
         replicasIn.push_back(node->process.get());
-        if (options.serialOnFirst && i > 0) {
+        if (options.serialOn != SerialPlacement::Own && i > 0) {
             const Node* lead = group->members.front();
-            node->process->serialMove_ = [this, node, lead](bool enter) {
-                return moveSerial(*node, *lead, enter);
+            node->process->serialMove_ = [this, node, lead, placement = options.serialOn](bool enter) {
+                return moveSerial(*node, *lead, placement, enter);
             };
         }
     }

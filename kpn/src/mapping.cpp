@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <optional>
 #include <string>
 
 namespace kpn {
@@ -34,6 +36,42 @@ Result<CpuInfo> CpuInfo::current() {
     if (info.allowed.empty()) return Error("sched_getaffinity: empty CPU set");
     info.configured = std::max(info.configured, info.allowed.back() + 1);
     return info;
+}
+
+const char* toString(SerialPlacement placement) {
+    switch (placement) {
+        case SerialPlacement::Own:
+            return "own";
+        case SerialPlacement::First:
+            return "first";
+        case SerialPlacement::Faster:
+            return "faster";
+    }
+    return "?";
+}
+
+std::vector<long> coreSpeeds(int configured, const std::string& root) {
+    const std::size_t n = configured > 0 ? static_cast<std::size_t>(configured) : 0;
+    // Every core's value from `file`, or nothing when a core lacks one.
+    auto read = [&](const char* file) -> std::optional<std::vector<long>> {
+        std::vector<long> v(n, 0);
+        for (std::size_t c = 0; c < n; ++c) {
+            std::ifstream in(root + "/cpu" + std::to_string(c) + "/" + file);
+            if (!(in >> v[c]) || v[c] <= 0) return std::nullopt;
+        }
+        if (n == 0) return std::nullopt;
+        return v;
+    };
+    const auto capacity = read("cpu_capacity");
+    const auto uniform = [](const std::vector<long>& v) {
+        return std::all_of(v.begin(), v.end(), [&](long x) { return x == v.front(); });
+    };
+    // A kernel without the device tree's capacities reports 1024 for every
+    // core; cpufreq's maxima may still tell the clusters apart.
+    if (capacity && !uniform(*capacity)) return *capacity;
+    if (auto freq = read("cpufreq/cpuinfo_max_freq")) return *freq;
+    if (capacity) return *capacity;
+    return std::vector<long>(n, 0);
 }
 
 std::string formatCpuList(const std::vector<int>& cores) {

@@ -52,7 +52,7 @@ Status buildGraph(const Topology& topology, const ProcessRegistry& registry, Gra
                                    .ringIn = entry->ring.ringIn,
                                    .ringCapacity = entry->ring.capacity,
                                    .fan = spec.fan,
-                                   .serialOnFirst = spec.serialOnFirst};
+                                   .serialOn = spec.serialOn};
         Status s = graph.addReplicated(spec.name, spec.replicas, make, options);
         if (factoryError) return *factoryError;
         if (!s) return spec.mark.error(s.error().message);

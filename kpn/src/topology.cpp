@@ -160,9 +160,15 @@ Result<ProcessSpec> parseProcess(const Reader& r, const YAML::Node& node, const 
         const std::string sk = Reader::join(key, "serial_on");
         Result<std::string> v = r.string(node["serial_on"], sk);
         if (!v) return v.error();
-        if (*v != "first" && *v != "own")
-            return r.mark(node["serial_on"], sk).error("expected 'first' or 'own', got '" + *v + "'");
-        p.serialOnFirst = *v == "first";
+        bool known = false;
+        for (SerialPlacement s : {SerialPlacement::Own, SerialPlacement::First, SerialPlacement::Faster})
+            if (*v == toString(s)) {
+                p.serialOn = s;
+                known = true;
+            }
+        if (!known)
+            return r.mark(node["serial_on"], sk)
+                .error("expected 'own', 'first' or 'faster', got '" + *v + "'");
     }
     if (node["fan"]) {
         const std::string fk = Reader::join(key, "fan");

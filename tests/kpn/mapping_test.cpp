@@ -7,7 +7,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <string>
 #include <thread>
 
 #include "kpn/graph.h"
@@ -266,12 +270,13 @@ TEST(Mapping, SerialScopeRunsOnTheFirstReplicasCores) {
     const std::vector<int> allowed = threadCores();
     if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
     const std::vector<int> a{allowed.front()}, b{allowed.back()};
-    for (bool serialOnFirst : {true, false}) {
-        SCOPED_TRACE(serialOnFirst ? "serialOnFirst" : "own cores");
+    for (SerialPlacement placement : {SerialPlacement::First, SerialPlacement::Own}) {
+        SCOPED_TRACE(toString(placement));
+        const bool moves = placement == SerialPlacement::First;
         Graph g;
         ASSERT_TRUE(g.add("src", std::make_unique<Source>(6)));
         ASSERT_TRUE(g.addReplicated(
-            "w", 2, [](int) { return std::make_unique<SerialProbe>(); }, {.serialOnFirst = serialOnFirst}));
+            "w", 2, [](int) { return std::make_unique<SerialProbe>(); }, {.serialOn = placement}));
         ASSERT_TRUE(g.connect("src.out", "w.in"));
         ASSERT_TRUE(g.start({{"w#0", a}, {"w#1", b}}));
         ASSERT_TRUE(g.wait());
@@ -284,7 +289,7 @@ TEST(Mapping, SerialScopeRunsOnTheFirstReplicasCores) {
             EXPECT_EQ(r0->inside()[i], a);
             // The second replica moves for the scope and comes back after it.
             EXPECT_EQ(r1->outside()[i], b);
-            EXPECT_EQ(r1->inside()[i], serialOnFirst ? a : b);
+            EXPECT_EQ(r1->inside()[i], moves ? a : b);
         }
         EXPECT_EQ(r1->after(), b);
     }
@@ -305,7 +310,7 @@ TEST(Mapping, SerialScopeReturnsToCoresSetWhileInside) {
             if (i == 1) p->gate = &gate;
             return p;
         },
-        {.serialOnFirst = true}));
+        {.serialOn = SerialPlacement::First}));
     ASSERT_TRUE(g.connect("src.out", "w.in"));
     ASSERT_TRUE(g.start({{"w#0", a}, {"w#1", b}}));
     auto* r1 = dynamic_cast<SerialProbe*>(g.find("w#1"));
@@ -325,6 +330,108 @@ TEST(Mapping, SerialScopeReturnsToCoresSetWhileInside) {
     ASSERT_TRUE(g.wait());
     EXPECT_EQ(r1->inside().front(), a);
     EXPECT_EQ(r1->after(), both);
+}
+
+// Faster moves only onto cores known to be faster than the replica's own:
+// the first replica on a big core, the second on a LITTLE one moves; equal,
+// slower or unknown speeds stay. With this machine's own speeds (sysfs; an
+// x86 host reports cpu_capacity 1024 for every core) as well.
+TEST(Mapping, SerialScopeFasterMovesOnlyOntoFasterCores) {
+    const std::vector<int> allowed = threadCores();
+    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
+    const std::size_t ia = static_cast<std::size_t>(allowed.front()), ib = static_cast<std::size_t>(allowed.back());
+    const std::vector<int> a{allowed.front()}, b{allowed.back()};
+    auto speeds = [&](long sa, long sb) {
+        std::vector<long> s(ib + 1, 0);
+        s[ia] = sa;
+        s[ib] = sb;
+        return s;
+    };
+    const std::vector<long> host = coreSpeeds(allowed.back() + 1);
+    const bool hostFaster = host[ia] > 0 && host[ib] > 0 && host[ia] > host[ib];
+    struct Case {
+        const char* what;
+        std::vector<long> speeds;  // empty: this machine's
+        bool moves;
+    };
+    for (const Case& c : {Case{"first on a big core", speeds(1024, 539), true},
+                          Case{"first on a LITTLE core", speeds(539, 1024), false},
+                          Case{"equal", speeds(1024, 1024), false},
+                          Case{"own speed unknown", speeds(1024, 0), false},
+                          Case{"this machine", {}, hostFaster}}) {
+        SCOPED_TRACE(c.what);
+        Graph g;
+        if (!c.speeds.empty()) g.setCoreSpeeds(c.speeds);
+        ASSERT_TRUE(g.add("src", std::make_unique<Source>(4)));
+        ASSERT_TRUE(g.addReplicated(
+            "w", 2, [](int) { return std::make_unique<SerialProbe>(); }, {.serialOn = SerialPlacement::Faster}));
+        ASSERT_TRUE(g.connect("src.out", "w.in"));
+        ASSERT_TRUE(g.start({{"w#0", a}, {"w#1", b}}));
+        ASSERT_TRUE(g.wait());
+        auto* r1 = dynamic_cast<SerialProbe*>(g.find("w#1"));
+        ASSERT_TRUE(r1);
+        ASSERT_EQ(r1->inside().size(), 2u);
+        for (const auto& inside : r1->inside()) EXPECT_EQ(inside, c.moves ? a : b);
+        EXPECT_EQ(r1->after(), b);
+    }
+}
+
+// A fake /sys/devices/system/cpu: cpu<N>/cpu_capacity and
+// cpu<N>/cpufreq/cpuinfo_max_freq as given ("" = no file).
+class FakeCpuSysfs {
+public:
+    FakeCpuSysfs() {
+        char dir[] = "/tmp/kpn_cpu_sysfs_XXXXXX";
+        root_ = mkdtemp(dir) ? dir : "";
+    }
+    ~FakeCpuSysfs() { std::filesystem::remove_all(root_); }
+    void core(int n, const std::string& capacity, const std::string& maxFreq) {
+        const std::string d = root_ + "/cpu" + std::to_string(n);
+        std::filesystem::create_directories(d + "/cpufreq");
+        if (!capacity.empty()) std::ofstream(d + "/cpu_capacity") << capacity << "\n";
+        if (!maxFreq.empty()) std::ofstream(d + "/cpufreq/cpuinfo_max_freq") << maxFreq << "\n";
+    }
+    const std::string& root() const { return root_; }
+
+private:
+    std::string root_;
+};
+
+TEST(CoreSpeeds, CapacityThenMaximumFrequencyThenUnknown) {
+    {
+        FakeCpuSysfs fs;  // the XU4: A7 cpu0-1, A15 cpu2-3 here
+        fs.core(0, "539", "1400000");
+        fs.core(1, "539", "1400000");
+        fs.core(2, "1024", "2000000");
+        fs.core(3, "1024", "2000000");
+        EXPECT_EQ(coreSpeeds(4, fs.root()), (std::vector<long>{539, 539, 1024, 1024}));
+    }
+    {
+        FakeCpuSysfs fs;  // a kernel without capacities: cpufreq's maxima, for every core
+        fs.core(0, "", "1400000");
+        fs.core(1, "1024", "2000000");
+        EXPECT_EQ(coreSpeeds(2, fs.root()), (std::vector<long>{1400000, 2000000}));
+    }
+    {
+        FakeCpuSysfs fs;  // equal capacities (no device tree values): the maxima tell
+        fs.core(0, "1024", "1400000");
+        fs.core(1, "1024", "2000000");
+        EXPECT_EQ(coreSpeeds(2, fs.root()), (std::vector<long>{1400000, 2000000}));
+    }
+    {
+        FakeCpuSysfs fs;  // equal capacities and no cpufreq (this x86 host): equal
+        fs.core(0, "1024", "");
+        fs.core(1, "1024", "");
+        EXPECT_EQ(coreSpeeds(2, fs.root()), (std::vector<long>{1024, 1024}));
+    }
+    {
+        FakeCpuSysfs fs;  // neither for every core, or nonsense: unknown
+        fs.core(0, "1024", "");
+        fs.core(1, "", "0");
+        EXPECT_EQ(coreSpeeds(2, fs.root()), (std::vector<long>{0, 0}));
+        EXPECT_EQ(coreSpeeds(3, fs.root()), (std::vector<long>{0, 0, 0}));  // cpu2 has no directory
+    }
+    EXPECT_EQ(coreSpeeds(2, "/nonexistent"), (std::vector<long>{0, 0}));
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ defaults: {capacity: 3, wait: blocking}
 processes:
   - {name: LI, type: source, cores: [4], params: {count: 50}}
   - {name: T, type: map, replicas: 3, cores: [[5], [0], [2]], fan: {capacity: 1, wait: spin},
-     serial_on: first}
+     serial_on: faster}
   - {name: LM, type: map, replicas: 2, cores: [6, 7], serial_on: own}
   - {name: out, type: sink}
 channels:
@@ -65,9 +65,9 @@ TEST(Topology, ParsesSchema) {
     EXPECT_EQ(t->channels[1].options.capacity, 3u);  // from defaults
     EXPECT_EQ(t->channels[1].options.strategy, WaitStrategy::SpinYield);
     EXPECT_EQ(t->channels[2].mark.line, 12);
-    EXPECT_TRUE(t->processes[1].serialOnFirst);
-    EXPECT_FALSE(t->processes[2].serialOnFirst);
-    EXPECT_FALSE(t->processes[0].serialOnFirst);
+    EXPECT_EQ(t->processes[1].serialOn, SerialPlacement::Faster);
+    EXPECT_EQ(t->processes[2].serialOn, SerialPlacement::Own);
+    EXPECT_EQ(t->processes[0].serialOn, SerialPlacement::Own);  // the default
     const Mapping expected{{"LI", {4}}, {"T#0", {5}}, {"T#1", {0}}, {"T#2", {2}}, {"LM", {6, 7}}};
     EXPECT_EQ(t->mapping(), expected);
 }
@@ -177,7 +177,7 @@ TEST(TopologyErrors, NameFileKeyAndLine) {
                       "wait: fast}\n"),
               "bad.yaml:4:32: channels[0].wait: expected 'blocking' or 'spin', got 'fast'");
     EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t, replicas: 2, serial_on: last}\n"),
-              "bad.yaml:2:48: processes[0].serial_on: expected 'first' or 'own', got 'last'");
+              "bad.yaml:2:48: processes[0].serial_on: expected 'own', 'first' or 'faster', got 'last'");
     EXPECT_EQ(errorOf("policy: loose\nprocesses:\n  - {name: A, type: t}\n"),
               "bad.yaml:1:9: policy: expected 'strict' or 'fold', got 'loose'");
     EXPECT_EQ(errorOf("procs: []\n"),

@@ -56,12 +56,12 @@ struct ReplicationOptions {
     std::size_t ringCapacity = 1;
     // Channels between distributor/collector and the replicas.
     ChannelOptions fan{.capacity = 2, .strategy = WaitStrategy::Blocking};
-    // Work a replica wraps in a Process::SerialScope runs on replica 0's
-    // cores instead of its own (topology key `serial_on: first`). For work
-    // that is serial across the replicas anyway (a ring's ordered part), so
-    // that on a big.LITTLE board it runs on the big core of the first
-    // replica whatever replica's turn it is; see docs/kpn.md.
-    bool serialOnFirst = false;
+    // Where work a replica wraps in a Process::SerialScope runs (topology
+    // key `serial_on`). For work that is serial across the replicas anyway
+    // (a ring's ordered part), so that on a big.LITTLE board it runs on the
+    // first replica's big core whatever replica's turn it is; see
+    // docs/kpn.md.
+    SerialPlacement serialOn = SerialPlacement::Own;
 };
 
 class Graph {
@@ -115,6 +115,12 @@ public:
     // start(); on error nothing is changed.
     Status setMapping(const Mapping& mapping, CorePolicy policy = CorePolicy::Strict);
 
+    // How fast each core is, indexed by core number, as coreSpeeds()
+    // reports them (0: unknown), for SerialPlacement::Faster. start()
+    // reads them from sysfs unless given here first (a board whose kernel
+    // reports none; tests).
+    void setCoreSpeeds(std::vector<long> speeds) { coreSpeed_ = std::move(speeds); }
+
     GraphSnapshot snapshot() const;
 
     Process* find(std::string_view name) const;
@@ -133,7 +139,9 @@ private:
     void fail(const std::string& message);
     // Process::SerialScope's move of `self`'s thread onto `lead`'s cores
     // (enter) and back onto its own (leave); true when it moved.
-    bool moveSerial(Node& self, const Node& lead, bool enter);
+    bool moveSerial(Node& self, const Node& lead, SerialPlacement placement, bool enter);
+    // The slowest of `cores` by coreSpeed_ (0: unknown).
+    long slowest(const std::vector<int>& cores) const;
 
     std::vector<std::unique_ptr<Node>> nodes_;
     std::map<std::string, std::unique_ptr<Group>, std::less<>> groups_;
@@ -146,6 +154,8 @@ private:
     // The cores an unpinned thread may use (start()), for a SerialScope's
     // way back.
     std::vector<int> allowed_;
+    // setCoreSpeeds(), or coreSpeeds() at start(): for SerialPlacement::Faster.
+    std::vector<long> coreSpeed_;
 
     // Threads wait at this gate until every thread is created and pinned.
     std::mutex gateMutex_;

@@ -44,6 +44,23 @@ struct CpuInfo {
 Result<std::vector<int>> resolveCores(const std::string& process, const std::vector<int>& cores,
                                       const CpuInfo& cpus, CorePolicy policy);
 
+// How fast each core 0..configured-1 is, for comparing cores of one machine
+// (0: unknown). From Linux's cpu_capacity (<root>/cpu<N>/cpu_capacity, set
+// from the device tree on big.LITTLE ARM boards) when every core has one
+// and they differ; else from cpufreq's hardware maximum (<root>/cpu<N>/
+// cpufreq/cpuinfo_max_freq) when every core has that; else the (equal)
+// capacities; else all 0. One source for all cores, so the numbers compare.
+std::vector<long> coreSpeeds(int configured, const std::string& root = "/sys/devices/system/cpu");
+
+// Where a replica runs the work it wraps in a Process::SerialScope
+// (ReplicationOptions::serialOn, topology key `serial_on`).
+enum class SerialPlacement {
+    Own,     // on the replica's own cores
+    First,   // on the first replica's cores
+    Faster,  // on the first replica's cores when they are faster (coreSpeeds())
+};
+const char* toString(SerialPlacement placement);
+
 // "0-3,5" style, for messages and reports.
 std::string formatCpuList(const std::vector<int>& cores);
 

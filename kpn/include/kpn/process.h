@@ -89,8 +89,9 @@ public:
 
     // Runs the code from its construction to its end on the cores of the
     // replicated group's first replica when the group was added with
-    // ReplicationOptions::serialOnFirst (`serial_on: first`), and on this
-    // process's own cores otherwise (then it does nothing). Meant for work
+    // ReplicationOptions::serialOn First (`serial_on: first`), or Faster
+    // and those cores are faster than this replica's (coreSpeeds()); on
+    // this process's own cores otherwise (then it does nothing). Meant for work
     // that is serial across the replicas (the part between reading and
     // writing the ring token): it then never runs twice at once, so on the
     // first replica's cores it takes no parallelism away. Placement only:
@@ -126,8 +127,8 @@ private:
     };
     // Fixed before the graph starts; only the counters change afterwards.
     std::vector<std::unique_ptr<WaitCounter>> waits_;
-    // Set by the Graph for a replica of a serialOnFirst group (not the
-    // first): moves the calling thread to the first replica's cores (true)
+    // Set by the Graph for a replica (not the first) of a group whose serial
+    // work may move: moves the calling thread to the first replica's cores (true)
     // or back (false); returns whether it moved.
     std::function<bool(bool enter)> serialMove_;
 };

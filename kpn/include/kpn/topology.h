@@ -7,7 +7,7 @@
 //   processes:
 //     - {name: LI, type: load_images, cores: [4]}
 //     - {name: T, type: tracking, replicas: 3, cores: [[5], [0], [2]],
-//        serial_on: first}
+//        serial_on: faster}
 //   channels:
 //     - {from: LI.out, to: T.in, capacity: 8, wait: spin}
 //
@@ -53,10 +53,9 @@ struct ProcessSpec {
     // replica: replica i runs on cores[i].
     std::vector<std::vector<int>> cores;
     ChannelOptions fan{.capacity = 2, .strategy = WaitStrategy::Blocking};
-    // `serial_on: first` (ReplicationOptions::serialOnFirst): the replicas'
-    // serial work runs on the first replica's cores. `own`, the default:
-    // each on its own.
-    bool serialOnFirst = false;
+    // `serial_on` (ReplicationOptions::serialOn): own (the default), first,
+    // or faster.
+    SerialPlacement serialOn = SerialPlacement::Own;
     std::map<std::string, ParamValue, std::less<>> params;
     SourceMark mark;
 

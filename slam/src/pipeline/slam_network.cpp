@@ -100,7 +100,8 @@ public:
             FrameFeatures features = system_.features((*frame)->gray);
             // Sequential part: wait for the predecessor's baton.
             if (k > 0 && !ringIn.read()) return;
-            // On the first replica's cores with `serial_on: first`.
+            // On the first replica's cores with `serial_on: first` (or
+            // `faster`, when they are faster).
             auto outcome = [&] {
                 SerialScope serial(*this);
                 return system_.processFrame((*frame)->index, (*frame)->timestamp, std::move(features), results_);
@@ -133,8 +134,8 @@ public:
             for (const auto& job : (*t)->baJobs) {
                 if (job->global) continue;
                 // At the default lag one solve is in flight at a time, so
-                // with `serial_on: first` it runs on the first replica's
-                // cores without waiting for another.
+                // with `serial_on: first` / `faster` it runs on the first
+                // replica's cores without waiting for another.
                 SerialScope serial(*this);
                 mailbox_.put(solveBaJob(*job));
             }

@@ -94,11 +94,15 @@ TEST(SlamNetwork, EveryMappingGivesTheSequentialTrajectoryBitForBit) {
     expectIdentical(base, network(f, 2, 2, 8), "map2-like");
     expectIdentical(base, network(f, 3, 3, 8), "map3-like");
     // The shipped map3, folded onto this machine's cores: its replicas are
-    // pinned, and their serial work moves to the first replica's cores.
+    // pinned; with serial_on: first their serial work moves to the first
+    // replica's cores (as it does on the XU4 with the shipped `faster`).
     auto map3 = loadSlamTopology(std::string(KPNSLAM_SOURCE_DIR) + "/config/kpn/map3.yaml");
     ASSERT_TRUE(map3.ok()) << map3.error().message;
     map3->policy = kpn::CorePolicy::Fold;
     expectIdentical(base, network(f, *map3), "map3 as shipped");
+    for (kpn::ProcessSpec& p : map3->processes)
+        if (p.replicas > 1) p.serialOn = kpn::SerialPlacement::First;
+    expectIdentical(base, network(f, *map3), "map3, serial work on the first replica's cores");
 }
 
 TEST(SlamNetwork, ChannelCapacitiesDoNotChangeTheResult) {
@@ -214,9 +218,10 @@ TEST(SlamNetwork, ShippedMappingsLoad) {
         ASSERT_TRUE(t.ok()) << t.error().message;
         EXPECT_EQ(t->mapping().size(), std::string(m) == "map1" ? 4u : (std::string(m) == "map2" ? 6u : 8u));
         // Replicated tracking and mapping keep their serial work on the
-        // first replica's (big) core.
+        // first replica's core when it is the faster (big) one.
         for (const kpn::ProcessSpec& p : t->processes)
-            EXPECT_EQ(p.serialOnFirst, p.replicas > 1) << m << " " << p.name;
+            EXPECT_EQ(p.serialOn, p.replicas > 1 ? kpn::SerialPlacement::Faster : kpn::SerialPlacement::Own)
+                << m << " " << p.name;
     }
 }
 
