@@ -396,6 +396,7 @@ bool Graph::moveSerial(Node& self, const Node& lead, SerialPlacement placement, 
     // Locks self, then lead; nothing else holds two nodes' locks.
     std::lock_guard lock(self.pinMutex);
     if (enter) {
+        self.serialScopes.fetch_add(1, std::memory_order_relaxed);
         std::vector<int> target;
         {
             std::lock_guard leadLock(lead.pinMutex);
@@ -416,6 +417,7 @@ bool Graph::moveSerial(Node& self, const Node& lead, SerialPlacement placement, 
             return false;
         }
         self.onLeadCores = true;
+        self.serialMoved.fetch_add(1, std::memory_order_relaxed);
         return true;
     }
     self.onLeadCores = false;
@@ -449,6 +451,8 @@ GraphSnapshot Graph::snapshot() const {
         p.blockedNs = std::min(n->process->blockedNs(), p.elapsedNs);
         p.busyNs = p.elapsedNs - p.blockedNs;
         p.waits = n->process->externalWaits();
+        p.serialScopes = n->serialScopes.load(std::memory_order_relaxed);
+        p.serialMoved = n->serialMoved.load(std::memory_order_relaxed);
         for (WaitStats& w : p.waits) w.blockedNs = std::min(w.blockedNs, p.blockedNs);
         s.processes.push_back(std::move(p));
     }

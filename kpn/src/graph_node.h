@@ -35,6 +35,9 @@ struct Graph::Node {
     // setMapping() records this node's new cores and leaves the thread
     // where it is; the scope's end pins it to them.
     bool onLeadCores = false;
+    // Process::SerialScope counts (ProcessStats::serialScopes, serialMoved).
+    std::atomic<std::uint64_t> serialScopes{0};
+    std::atomic<std::uint64_t> serialMoved{0};
 
     std::atomic<ProcessState> state{ProcessState::Idle};
     std::atomic<std::uint64_t> startNs{0};

@@ -25,6 +25,8 @@ GraphSnapshot snapshotDifference(const GraphSnapshot& later, const GraphSnapshot
         p.elapsedNs = minus(p.elapsedNs, e->elapsedNs);
         p.blockedNs = std::min(minus(p.blockedNs, e->blockedNs), p.elapsedNs);
         p.busyNs = p.elapsedNs - p.blockedNs;
+        p.serialScopes = minus(p.serialScopes, e->serialScopes);
+        p.serialMoved = minus(p.serialMoved, e->serialMoved);
         for (WaitStats& w : p.waits) {
             auto ew = std::find_if(e->waits.begin(), e->waits.end(), [&](const WaitStats& x) {
                 return x.what == w.what && x.producer == w.producer;

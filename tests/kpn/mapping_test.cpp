@@ -292,6 +292,14 @@ TEST(Mapping, SerialScopeRunsOnTheFirstReplicasCores) {
             EXPECT_EQ(r1->inside()[i], moves ? a : b);
         }
         EXPECT_EQ(r1->after(), b);
+        // The snapshot counts the scopes of a replica whose work may move.
+        const GraphSnapshot snap = g.snapshot();
+        auto w1 = std::find_if(snap.processes.begin(), snap.processes.end(),
+                               [](const ProcessStats& p) { return p.name == "w#1"; });
+        ASSERT_NE(w1, snap.processes.end());
+        EXPECT_EQ(w1->serialScopes, moves ? 3u : 0u);
+        EXPECT_EQ(w1->serialMoved, moves ? 3u : 0u);
+        EXPECT_EQ(snapshotDifference(snap, snap).processes[2].serialMoved, 0u);
     }
 }
 
@@ -373,6 +381,12 @@ TEST(Mapping, SerialScopeFasterMovesOnlyOntoFasterCores) {
         ASSERT_EQ(r1->inside().size(), 2u);
         for (const auto& inside : r1->inside()) EXPECT_EQ(inside, c.moves ? a : b);
         EXPECT_EQ(r1->after(), b);
+        const GraphSnapshot snap = g.snapshot();
+        auto w1 = std::find_if(snap.processes.begin(), snap.processes.end(),
+                               [](const ProcessStats& p) { return p.name == "w#1"; });
+        ASSERT_NE(w1, snap.processes.end());
+        EXPECT_EQ(w1->serialScopes, 2u);
+        EXPECT_EQ(w1->serialMoved, c.moves ? 2u : 0u);
     }
 }
 

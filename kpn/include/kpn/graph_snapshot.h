@@ -35,6 +35,11 @@ struct ProcessStats {
     // allowed core when unpinned. Empty before start and after the end.
     std::vector<int> affinity;
     std::vector<WaitStats> waits;
+    // Process::SerialScope: how many it ran, and how many of them on the
+    // first replica's cores (ReplicationOptions::serialOn), so a board can
+    // be seen to move the work (or not).
+    std::uint64_t serialScopes = 0;
+    std::uint64_t serialMoved = 0;
 };
 
 struct GraphSnapshot {
@@ -46,7 +51,7 @@ struct GraphSnapshot {
 // What a graph did between two of its snapshots, as a snapshot of that
 // window (for a report over the last seconds rather than the whole run):
 // every counter (elapsed, blocked, busy, declared waits; tokens, written,
-// blocked on full/empty) is `later`'s minus `earlier`'s, matched by name; a
+// blocked on full/empty, serial scopes) is `later`'s minus `earlier`'s, matched by name; a
 // process or channel `earlier` lacks counts from zero. State, cores,
 // affinity, fill, high-water and closed are `later`'s. A `later` that is
 // not later (another graph's snapshot) is returned as it is.

@@ -340,6 +340,17 @@ void print(const ModeResult& r, double baseFps) {
                         100 * w.blockedShare);
         std::printf("\n");
     }
+    // Where replicas ran their serial work (serial_on): on the first
+    // replica's cores, or their own.
+    bool anySerial = false;
+    for (const auto& p : r.report.snapshot.processes) {
+        if (p.serialScopes == 0) continue;
+        if (!anySerial) std::printf("   serial work on the first replica's cores (serial_on):");
+        anySerial = true;
+        std::printf("  %s %llu/%llu", p.name.c_str(), static_cast<unsigned long long>(p.serialMoved),
+                    static_cast<unsigned long long>(p.serialScopes));
+    }
+    if (anySerial) std::printf("\n");
     std::printf("   bottleneck: %s (%s)\n", r.report.bottleneck.c_str(), r.report.reason.c_str());
 }
 
