@@ -180,6 +180,8 @@ BackendStats KpnSlamBackend::stats() const {
         ProcessStats ps{p.name, replica, p.affinity.empty() ? p.cores : p.affinity,
                         1e-9 * static_cast<double>(p.busyNs), 1e-9 * static_cast<double>(p.blockedNs), {}};
         for (const auto& w : p.waits) ps.waits.push_back({w.what, w.producer, 1e-9 * static_cast<double>(w.blockedNs)});
+        ps.serialScopes = p.serialScopes;
+        ps.serialMoved = p.serialMoved;
         s.processes.push_back(std::move(ps));
     }
     if (!snap.processes.empty() && snap.elapsedNs > 0) {

@@ -53,7 +53,8 @@ json Manager::status() {
         for (const auto& w : p.waits)
             waits.push_back({{"what", w.what}, {"producer", w.producer}, {"blocked_s", w.blockedS}});
         processes.push_back({{"name", p.name}, {"replica", p.replica}, {"cpus", p.cpus}, {"busy_s", p.busyS},
-                             {"blocked_s", p.blockedS}, {"waits", waits}});
+                             {"blocked_s", p.blockedS}, {"waits", waits}, {"serial_scopes", p.serialScopes},
+                             {"serial_moved", p.serialMoved}});
     }
     json bottleneck = nullptr;
     if (s.bottleneck)

@@ -44,6 +44,10 @@ struct ProcessStats {
     double blockedS = 0.0;
     // Waits outside the channels (tracking for an adjustment in shared memory).
     std::vector<ProcessWait> waits;
+    // Serial work (topology key serial_on): scopes run, and how many of them
+    // on the first replica's cores (kpn::ProcessStats).
+    std::uint64_t serialScopes = 0;
+    std::uint64_t serialMoved = 0;
 };
 
 // The monitor's verdict (kpn/report.h) over the last seconds of the

@@ -218,11 +218,15 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_FALSE(st["bottleneck"]["reason"].get<std::string>().empty());
     EXPECT_GT(st["bottleneck"]["window_s"].get<double>(), 0.0);
     EXPECT_LE(st["bottleneck"]["window_s"].get<double>(), 11.0);
-    for (const auto& p : st["processes"])
+    for (const auto& p : st["processes"]) {
         if (p["name"] == "T#0") {
             ASSERT_EQ(p["waits"].size(), 2u) << p.dump();
             EXPECT_EQ(p["waits"][0]["producer"], "LM");
         }
+        // This topology leaves serial work on each replica's own cores.
+        EXPECT_EQ(p["serial_scopes"], 0) << p.dump();
+        EXPECT_EQ(p["serial_moved"], 0) << p.dump();
+    }
     EXPECT_EQ(st["policy"]["cpuset"]["version"], "v2");
     EXPECT_EQ(st["policy"]["cpuset"]["error"], "");
     EXPECT_EQ(st["policy"]["last_error"], "");
