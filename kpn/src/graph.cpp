@@ -385,7 +385,9 @@ Status Graph::setMapping(const Mapping& mapping, CorePolicy policy) {
 long Graph::slowest(const std::vector<int>& cores) const {
     long speed = 0;
     for (int c : cores) {
-        const long s = c >= 0 && static_cast<std::size_t>(c) < coreSpeed_.size() ? coreSpeed_[static_cast<std::size_t>(c)] : 0;
+        const long s = c >= 0 && static_cast<std::size_t>(c) < coreSpeed_.size()
+                           ? coreSpeed_[static_cast<std::size_t>(c)]
+                           : 0;
         if (s <= 0) return 0;
         speed = speed == 0 ? s : std::min(speed, s);
     }

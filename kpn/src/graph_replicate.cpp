@@ -93,7 +93,8 @@ Status Graph::addReplicated(std::string name, int replicas, const Factory& facto
         replicasIn.push_back(node->process.get());
         if (options.serialOn != SerialPlacement::Own && i > 0) {
             const Node* lead = group->members.front();
-            node->process->serialMove_ = [this, node, lead, placement = options.serialOn](bool enter) {
+            node->process->serialMove_ = [this, node, lead,
+                                          placement = options.serialOn](bool enter) {
                 return moveSerial(*node, *lead, placement, enter);
             };
         }

@@ -128,7 +128,8 @@ Status parseCores(const Reader& r, const YAML::Node& node, const std::string& ke
 }
 
 Result<ProcessSpec> parseProcess(const Reader& r, const YAML::Node& node, const std::string& key) {
-    if (Status s = r.requireMap(node, key, {"name", "type", "replicas", "cores", "serial_on", "fan", "params"});
+    if (Status s = r.requireMap(
+            node, key, {"name", "type", "replicas", "cores", "serial_on", "fan", "params"});
         !s) {
         return s.error();
     }
@@ -161,7 +162,8 @@ Result<ProcessSpec> parseProcess(const Reader& r, const YAML::Node& node, const 
         Result<std::string> v = r.string(node["serial_on"], sk);
         if (!v) return v.error();
         bool known = false;
-        for (SerialPlacement s : {SerialPlacement::Own, SerialPlacement::First, SerialPlacement::Faster})
+        for (SerialPlacement s :
+             {SerialPlacement::Own, SerialPlacement::First, SerialPlacement::Faster})
             if (*v == toString(s)) {
                 p.serialOn = s;
                 known = true;

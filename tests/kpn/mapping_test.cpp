@@ -268,15 +268,16 @@ private:
 
 TEST(Mapping, SerialScopeRunsOnTheFirstReplicasCores) {
     const std::vector<int> allowed = threadCores();
-    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
+    if (allowed.size() < 2)
+        GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
     const std::vector<int> a{allowed.front()}, b{allowed.back()};
     for (SerialPlacement placement : {SerialPlacement::First, SerialPlacement::Own}) {
         SCOPED_TRACE(toString(placement));
         const bool moves = placement == SerialPlacement::First;
         Graph g;
         ASSERT_TRUE(g.add("src", std::make_unique<Source>(6)));
-        ASSERT_TRUE(g.addReplicated(
-            "w", 2, [](int) { return std::make_unique<SerialProbe>(); }, {.serialOn = placement}));
+        ASSERT_TRUE(g.addReplicated("w", 2, [](int) { return std::make_unique<SerialProbe>(); },
+                                    {.serialOn = placement}));
         ASSERT_TRUE(g.connect("src.out", "w.in"));
         ASSERT_TRUE(g.start({{"w#0", a}, {"w#1", b}}));
         ASSERT_TRUE(g.wait());
@@ -305,20 +306,20 @@ TEST(Mapping, SerialScopeRunsOnTheFirstReplicasCores) {
 
 TEST(Mapping, SerialScopeReturnsToCoresSetWhileInside) {
     const std::vector<int> allowed = threadCores();
-    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
+    if (allowed.size() < 2)
+        GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
     const std::vector<int> a{allowed.front()}, b{allowed.back()};
     std::vector<int> both{allowed.front(), allowed.back()};
     std::atomic<bool> gate{false};
     Graph g;
     ASSERT_TRUE(g.add("src", std::make_unique<Source>(2)));
-    ASSERT_TRUE(g.addReplicated(
-        "w", 2,
-        [&](int i) {
-            auto p = std::make_unique<SerialProbe>();
-            if (i == 1) p->gate = &gate;
-            return p;
-        },
-        {.serialOn = SerialPlacement::First}));
+    ASSERT_TRUE(g.addReplicated("w", 2,
+                                [&](int i) {
+                                    auto p = std::make_unique<SerialProbe>();
+                                    if (i == 1) p->gate = &gate;
+                                    return p;
+                                },
+                                {.serialOn = SerialPlacement::First}));
     ASSERT_TRUE(g.connect("src.out", "w.in"));
     ASSERT_TRUE(g.start({{"w#0", a}, {"w#1", b}}));
     auto* r1 = dynamic_cast<SerialProbe*>(g.find("w#1"));
@@ -346,8 +347,10 @@ TEST(Mapping, SerialScopeReturnsToCoresSetWhileInside) {
 // x86 host reports cpu_capacity 1024 for every core) as well.
 TEST(Mapping, SerialScopeFasterMovesOnlyOntoFasterCores) {
     const std::vector<int> allowed = threadCores();
-    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
-    const std::size_t ia = static_cast<std::size_t>(allowed.front()), ib = static_cast<std::size_t>(allowed.back());
+    if (allowed.size() < 2)
+        GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
+    const std::size_t ia = static_cast<std::size_t>(allowed.front()),
+                      ib = static_cast<std::size_t>(allowed.back());
     const std::vector<int> a{allowed.front()}, b{allowed.back()};
     auto speeds = [&](long sa, long sb) {
         std::vector<long> s(ib + 1, 0);
@@ -371,8 +374,8 @@ TEST(Mapping, SerialScopeFasterMovesOnlyOntoFasterCores) {
         Graph g;
         if (!c.speeds.empty()) g.setCoreSpeeds(c.speeds);
         ASSERT_TRUE(g.add("src", std::make_unique<Source>(4)));
-        ASSERT_TRUE(g.addReplicated(
-            "w", 2, [](int) { return std::make_unique<SerialProbe>(); }, {.serialOn = SerialPlacement::Faster}));
+        ASSERT_TRUE(g.addReplicated("w", 2, [](int) { return std::make_unique<SerialProbe>(); },
+                                    {.serialOn = SerialPlacement::Faster}));
         ASSERT_TRUE(g.connect("src.out", "w.in"));
         ASSERT_TRUE(g.start({{"w#0", a}, {"w#1", b}}));
         ASSERT_TRUE(g.wait());

@@ -114,15 +114,17 @@ public:
 
 TEST(Topology, SerialOnFirstReachesTheGraph) {
     const std::vector<int> allowed = SerialCores::cores();
-    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
+    if (allowed.size() < 2)
+        GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
     ProcessRegistry reg = testRegistry();
     ASSERT_TRUE(reg.add("probe", [](const ProcessSpec&, int) -> Result<std::unique_ptr<Process>> {
         return std::unique_ptr<Process>(std::make_unique<SerialCores>());
     }));
-    const std::string yaml = "processes:\n  - {name: S, type: source, params: {count: 4}}\n"
-                             "  - {name: P, type: probe, replicas: 2, cores: [[" +
-                             std::to_string(allowed.front()) + "], [" + std::to_string(allowed.back()) +
-                             "]], serial_on: first}\nchannels:\n  - {from: S.out, to: P.in}\n";
+    const std::string yaml =
+        "processes:\n  - {name: S, type: source, params: {count: 4}}\n"
+        "  - {name: P, type: probe, replicas: 2, cores: [[" +
+        std::to_string(allowed.front()) + "], [" + std::to_string(allowed.back()) +
+        "]], serial_on: first}\nchannels:\n  - {from: S.out, to: P.in}\n";
     Result<Topology> t = parseTopology(yaml, "serial.yaml");
     ASSERT_TRUE(t) << t.error().message;
     Graph g;
@@ -176,8 +178,9 @@ TEST(TopologyErrors, NameFileKeyAndLine) {
     EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t}\nchannels:\n  - {from: A.o, to: B.i, "
                       "wait: fast}\n"),
               "bad.yaml:4:32: channels[0].wait: expected 'blocking' or 'spin', got 'fast'");
-    EXPECT_EQ(errorOf("processes:\n  - {name: A, type: t, replicas: 2, serial_on: last}\n"),
-              "bad.yaml:2:48: processes[0].serial_on: expected 'own', 'first' or 'faster', got 'last'");
+    EXPECT_EQ(
+        errorOf("processes:\n  - {name: A, type: t, replicas: 2, serial_on: last}\n"),
+        "bad.yaml:2:48: processes[0].serial_on: expected 'own', 'first' or 'faster', got 'last'");
     EXPECT_EQ(errorOf("policy: loose\nprocesses:\n  - {name: A, type: t}\n"),
               "bad.yaml:1:9: policy: expected 'strict' or 'fold', got 'loose'");
     EXPECT_EQ(errorOf("procs: []\n"),
