@@ -198,15 +198,13 @@ Status Graph::connect(std::string_view from, std::string_view to, const ChannelO
     return connect(**out, **in, options);
 }
 
-Result<std::vector<std::vector<int>>> Graph::resolve(const Mapping& mapping,
-                                                     CorePolicy policy) const {
+Result<std::vector<std::vector<int>>> Graph::resolve(const Mapping& mapping, CorePolicy policy,
+                                                     const CpuInfo& cpus) const {
     for (const auto& [name, cores] : mapping) {
         if (!find(name) && !groups_.count(name)) {
             return Error("mapping names '" + name + "', which is not a process of this graph");
         }
     }
-    Result<CpuInfo> cpus = CpuInfo::current();
-    if (!cpus) return cpus.error();
 
     std::vector<std::vector<int>> out(nodes_.size());
     std::map<std::string, std::set<int>, std::less<>> groupUnion;
@@ -216,7 +214,7 @@ Result<std::vector<std::vector<int>>> Graph::resolve(const Mapping& mapping,
         auto it = mapping.find(n.process->name());
         if (it == mapping.end() && !n.group.empty()) it = mapping.find(n.group);
         if (it == mapping.end()) continue;
-        Result<std::vector<int>> cores = resolveCores(n.process->name(), it->second, *cpus, policy);
+        Result<std::vector<int>> cores = resolveCores(n.process->name(), it->second, cpus, policy);
         if (!cores) return cores.error();
         out[i] = std::move(*cores);
         if (!n.group.empty() && !n.helper) groupUnion[n.group].insert(out[i].begin(), out[i].end());
@@ -242,10 +240,10 @@ Status Graph::start(const Mapping& mapping, CorePolicy policy) {
             if (!p->connected()) return Error("port " + p->fullName() + " is not connected");
         }
     }
-    Result<std::vector<std::vector<int>>> cores = resolve(mapping, policy);
-    if (!cores) return cores.error();
     Result<CpuInfo> cpus = CpuInfo::current();
     if (!cpus) return cpus.error();
+    Result<std::vector<std::vector<int>>> cores = resolve(mapping, policy, *cpus);
+    if (!cores) return cores.error();
     allowed_ = cpus->allowed;
     if (coreSpeed_.empty()) coreSpeed_ = coreSpeeds(cpus->configured);
 
@@ -364,10 +362,10 @@ Status Graph::wait() {
 Status Graph::setMapping(const Mapping& mapping, CorePolicy policy) {
     if (!started_.load())
         return Error("setMapping: the graph has not started (pass the mapping to start())");
-    Result<std::vector<std::vector<int>>> cores = resolve(mapping, policy);
-    if (!cores) return cores.error();
     Result<CpuInfo> cpus = CpuInfo::current();
     if (!cpus) return cpus.error();
+    Result<std::vector<std::vector<int>>> cores = resolve(mapping, policy, *cpus);
+    if (!cores) return cores.error();
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
         Node& n = *nodes_[i];
         std::lock_guard lock(n.pinMutex);

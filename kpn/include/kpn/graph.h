@@ -134,7 +134,8 @@ private:
     Node* addNode(std::string name, std::unique_ptr<Process> process);
     Result<InPortBase*> findInPort(std::string_view ref) const;
     Result<OutPortBase*> findOutPort(std::string_view ref) const;
-    Result<std::vector<std::vector<int>>> resolve(const Mapping& mapping, CorePolicy policy) const;
+    Result<std::vector<std::vector<int>>> resolve(const Mapping& mapping, CorePolicy policy,
+                                                  const CpuInfo& cpus) const;
     void runNode(Node& node);
     void fail(const std::string& message);
     // Process::SerialScope's move of `self`'s thread onto `lead`'s cores
