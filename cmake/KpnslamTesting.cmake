@@ -19,6 +19,8 @@ function(kpnslam_add_test name)
                           kpnslam::warnings)
     target_compile_definitions(${name} PRIVATE
         KPNSLAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    # Helpers every suite may use (temp_dir.h).
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
     gtest_discover_tests(${name}
         DISCOVERY_TIMEOUT 60
         PROPERTIES

@@ -7,14 +7,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "kpn/graph.h"
+#include "temp_dir.h"
 #include "test_processes.h"
 
 namespace kpn {
@@ -397,21 +395,16 @@ TEST(Mapping, SerialScopeFasterMovesOnlyOntoFasterCores) {
 // cpu<N>/cpufreq/cpuinfo_max_freq as given ("" = no file).
 class FakeCpuSysfs {
 public:
-    FakeCpuSysfs() {
-        char dir[] = "/tmp/kpn_cpu_sysfs_XXXXXX";
-        root_ = mkdtemp(dir) ? dir : "";
+    void core(int n, const std::string& capacity, const std::string& maxFreq) const {
+        const std::string d = "cpu" + std::to_string(n);
+        dir_.write(d + "/uevent", "");
+        if (!capacity.empty()) dir_.write(d + "/cpu_capacity", capacity + "\n");
+        if (!maxFreq.empty()) dir_.write(d + "/cpufreq/cpuinfo_max_freq", maxFreq + "\n");
     }
-    ~FakeCpuSysfs() { std::filesystem::remove_all(root_); }
-    void core(int n, const std::string& capacity, const std::string& maxFreq) {
-        const std::string d = root_ + "/cpu" + std::to_string(n);
-        std::filesystem::create_directories(d + "/cpufreq");
-        if (!capacity.empty()) std::ofstream(d + "/cpu_capacity") << capacity << "\n";
-        if (!maxFreq.empty()) std::ofstream(d + "/cpufreq/cpuinfo_max_freq") << maxFreq << "\n";
-    }
-    const std::string& root() const { return root_; }
+    const std::string& root() const { return dir_.path(); }
 
 private:
-    std::string root_;
+    kpnslam::test::TempDir dir_;
 };
 
 TEST(CoreSpeeds, CapacityThenMaximumFrequencyThenUnknown) {
