@@ -9,6 +9,7 @@ if(KPNSLAM_BUILD_BENCHMARKS)
     find_package(benchmark REQUIRED)
     # Micro benchmark, not a test: ./bench_orb [--benchmark_filter=...]
     add_executable(bench_orb bench_orb.cpp)
+    target_include_directories(bench_orb PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
     target_link_libraries(bench_orb PRIVATE slam::slam benchmark::benchmark kpnslam::warnings)
     target_compile_definitions(bench_orb PRIVATE KPNSLAM_DATA_DIR="${KPNSLAM_DATA_DIR}")
 endif()

@@ -12,6 +12,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "bench_main.h"
 #include "slam/feature/orb_extractor.h"
 #include "synthetic_texture.h"
 
@@ -66,9 +67,5 @@ BENCHMARK(BM_OrbEuroc752x480)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecon
 
 int main(int argc, char** argv) {
     cv::setNumThreads(1);
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
+    return kpnslam::test::runBenchmarks(argc, argv);
 }

@@ -8,5 +8,6 @@ if(KPNSLAM_BUILD_BENCHMARKS)
     find_package(benchmark REQUIRED)
     # Micro benchmark, not a test: ./bench_descriptor
     add_executable(bench_descriptor bench_descriptor.cpp)
+    target_include_directories(bench_descriptor PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
     target_link_libraries(bench_descriptor PRIVATE slam::slam benchmark::benchmark kpnslam::warnings)
 endif()

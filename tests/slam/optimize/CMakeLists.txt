@@ -12,6 +12,7 @@ if(KPNSLAM_BUILD_BENCHMARKS)
     find_package(benchmark REQUIRED)
     # Micro benchmark, not a test: ./bench_bundle_adjust [--benchmark_filter=...]
     add_executable(bench_bundle_adjust bench_bundle_adjust.cpp)
+    target_include_directories(bench_bundle_adjust PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
     target_link_libraries(bench_bundle_adjust PRIVATE slam::slam benchmark::benchmark
                                                       kpnslam::warnings)
     target_include_directories(bench_bundle_adjust PRIVATE ${CMAKE_SOURCE_DIR}/tests/slam/solve)

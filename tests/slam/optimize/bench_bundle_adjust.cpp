@@ -17,6 +17,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_main.h"
 #include "slam/optimize/bundle_adjuster.h"
 #include "synthetic.h"
 
@@ -97,7 +98,8 @@ public:
             (name.substr(b + 1) == "1" ? sparse_ : dense_)[poses] = r.GetAdjustedCPUTime();
         }
     }
-    void printRatios() const {
+    void Finalize() override {
+        ConsoleReporter::Finalize();
         std::printf("\nfree poses   dense ms   sparse ms   sparse/dense\n");
         for (const auto& [poses, d] : dense_) {
             const auto s = sparse_.find(poses);
@@ -113,11 +115,6 @@ private:
 }  // namespace
 
 int main(int argc, char** argv) {
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     RatioReporter reporter;
-    benchmark::RunSpecifiedBenchmarks(&reporter);
-    reporter.printRatios();
-    benchmark::Shutdown();
-    return 0;
+    return kpnslam::test::runBenchmarks(argc, argv, &reporter);
 }
