@@ -9,6 +9,38 @@ using nlohmann::json;
 
 namespace {
 
+// A reply's fields are read without trusting its shape: a missing key, or
+// a value of another type, prints as "-" (or 0 for a count) instead of
+// throwing (nlohmann's const operator[] on a missing key is undefined).
+const json& null() {
+    static const json kNull;
+    return kNull;
+}
+
+const json& field(const json& j, const char* key) {
+    if (!j.is_object()) return null();
+    const auto it = j.find(key);
+    return it == j.end() ? null() : *it;
+}
+
+// The elements of an array, none for anything else.
+const json& items(const json& j) {
+    static const json kEmpty = json::array();
+    return j.is_array() ? j : kEmpty;
+}
+
+bool flag(const json& j, const char* key) {
+    const json& v = field(j, key);
+    return v.is_boolean() && v.get<bool>();
+}
+
+double number(const json& v) { return v.is_number() ? v.get<double>() : 0.0; }
+
+long long count(const json& j, const char* key) {
+    const json& v = field(j, key);
+    return v.is_number() ? v.get<long long>() : 0;
+}
+
 // Fixed-point with `decimals` digits, "-" for a missing value.
 std::string num(const json& v, int decimals) {
     if (!v.is_number()) return "-";
@@ -17,103 +49,147 @@ std::string num(const json& v, int decimals) {
     return buf;
 }
 
+std::string num(double v, int decimals) { return num(json(v), decimals); }
+
+std::string percent(double part, double whole) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f %%", whole > 0 ? 100.0 * part / whole : 0.0);
+    return buf;
+}
+
 std::string str(const json& j, const char* key) {
-    return j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "-";
+    const json& v = field(j, key);
+    return v.is_string() ? v.get<std::string>() : "-";
 }
 
 std::string cpus(const json& list) {
     std::string s;
-    for (const auto& c : list) {
+    for (const auto& c : items(list)) {
+        if (!c.is_number_integer()) continue;
         if (!s.empty()) s += ',';
         s += std::to_string(c.get<int>());
     }
     return s.empty() ? "-" : s;
 }
 
+// What `status` lists under "processes": one line per process with its
+// CPUs, busy share and what its blocked time waited for.
+void formatProcesses(std::ostream& os, const json& list) {
+    os << "processes:";
+    if (!list.is_array() || list.empty()) {
+        os << "  -\n";
+        return;
+    }
+    os << "\n";
+    for (const auto& pr : list) {
+        const double busy = number(field(pr, "busy_s")), blocked = number(field(pr, "blocked_s"));
+        char head[96];
+        // A replica's name already says which one it is ("T#1").
+        std::snprintf(head, sizeof head, "  %-14s cpus %-8s", str(pr, "name").c_str(), cpus(field(pr, "cpus")).c_str());
+        os << head;
+        if (busy + blocked > 0) {
+            os << "busy " << percent(busy, busy + blocked) << " of " << num(busy + blocked, 1) << " s";
+            std::string waits;
+            for (const auto& w : items(field(pr, "waits")))
+                if (100.0 * number(field(w, "blocked_s")) >= 0.5 * (busy + blocked))  // shown as >= 1 %
+                    waits += (waits.empty() ? "" : ", ") + str(w, "what") + " from " + str(w, "producer") + " " +
+                         percent(number(field(w, "blocked_s")), busy + blocked);
+            if (!waits.empty()) os << ", waiting for " << waits;
+        } else {
+            os << "not started";
+        }
+        // Only replicas that may move (serial_on: first / faster) count.
+        if (count(pr, "serial_scopes") > 0)
+            os << ", serial work moved " << count(pr, "serial_moved") << " of " << count(pr, "serial_scopes");
+        os << "\n";
+    }
+}
+
 }  // namespace
 
 std::string formatStatus(const json& s) {
     std::ostringstream os;
-    const json& f = s["frames"];
+    const json& f = field(s, "frames");
+    const json& capture = field(s, "capture");
     os << "state:      " << str(s, "state") << " (backend " << str(s, "backend") << ", up "
-       << num(s["uptime_s"], 0) << " s)\n"
+       << num(field(s, "uptime_s"), 0) << " s)\n"
        << "tracking:   " << str(s, "tracking") << "\n"
-       << "rate:       " << num(s["fps"], 2) << " fps, latency " << num(s["latency_ms"], 1) << " ms\n"
-       << "frames:     " << f.value("captured", 0) << " captured, " << f.value("processed", 0) << " processed, "
-       << f.value("dropped", 0) << " dropped\n"
-       << "capture:    " << str(s["capture"], "source") << " [" << str(s["capture"], "state") << "]\n";
-    if (s["pose"].is_object()) {
-        const json& t = s["pose"]["t"];
-        os << "pose Twc:   t = (" << num(t[0], 3) << ", " << num(t[1], 3) << ", " << num(t[2], 3)
-           << ")\n";
+       << "rate:       " << num(field(s, "fps"), 2) << " fps, latency " << num(field(s, "latency_ms"), 1) << " ms\n"
+       << "frames:     " << count(f, "captured") << " captured, " << count(f, "processed") << " processed, "
+       << count(f, "dropped") << " dropped\n"
+       << "capture:    " << str(capture, "source") << " [" << str(capture, "state") << "]\n";
+    const json& pose = field(s, "pose");
+    if (pose.is_object()) {
+        const json& t = field(pose, "t");
+        auto at = [&t](std::size_t i) -> const json& { return t.is_array() && i < t.size() ? t[i] : null(); };
+        os << "pose Twc:   t = (" << num(at(0), 3) << ", " << num(at(1), 3) << ", " << num(at(2), 3) << ")\n";
     } else {
         os << "pose:       none\n";
     }
-    const json& p = s["profile"];
-    os << "profile:    " << (p["active"].is_string() ? p["active"].get<std::string>() : "-") << " ("
-       << str(p, "mode") << ")";
-    for (const auto& pr : p["profiles"])
-        if (pr["name"] == p["active"])
-            os << ", mapping " << str(pr, "mapping") << ", expected " << num(pr["expected_fps"], 2) << " fps / "
-               << num(pr["expected_power_w"], 2) << " W";
+    const json& p = field(s, "profile");
+    os << "profile:    " << str(p, "active") << " (" << str(p, "mode") << ")";
+    for (const auto& pr : items(field(p, "profiles")))
+        if (field(p, "active").is_string() && field(pr, "name") == field(p, "active"))
+            os << ", mapping " << str(pr, "mapping") << ", expected " << num(field(pr, "expected_fps"), 2)
+               << " fps / " << num(field(pr, "expected_power_w"), 2) << " W";
     os << "\n";
-    const json& g = s["governor"];
+    const json& g = field(s, "governor");
     os << "governor:   " << str(g, "reason") << "\n"
-       << "flight:     required " << num(g["required_flight_time_s"], 0) << " s, endurance "
-       << num(g["endurance_s"], 0) << " s\n";
-    const json& b = s["battery"];
-    os << "battery:    " << (b.value("valid", false) ? num(b["remaining_wh"], 2) + " Wh, " +
-                                                           num(b["percent"], 1) + " %"
-                                                     : "unknown (" + str(b, "problem") + ")")
+       << "flight:     required " << num(field(g, "required_flight_time_s"), 0) << " s, endurance "
+       << num(field(g, "endurance_s"), 0) << " s\n";
+    const json& b = field(s, "battery");
+    os << "battery:    "
+       << (flag(b, "valid") ? num(field(b, "remaining_wh"), 2) + " Wh, " + num(field(b, "percent"), 1) + " %"
+                 : "unknown (" + str(b, "problem") + ")")
        << " [" << str(b, "source") << "]\n";
+    const json& policy = field(s, "policy");
     os << "cpufreq:   ";
-    for (const auto& c : s["policy"]["clusters"])
-        os << " " << str(c, "cluster") << "=" << (c["cur_khz"].is_number() ? num(c["cur_khz"], 0) + " kHz" : "?");
-    if (s["policy"].value("dry_run", false)) os << " (dry run)";
-    if (s["policy"]["cpufreq"].is_object() && !str(s["policy"]["cpufreq"], "error").empty() &&
-        str(s["policy"]["cpufreq"], "error") != "-")
-        os << " (not set: " << str(s["policy"]["cpufreq"], "error") << ")";
+    for (const auto& c : items(field(policy, "clusters")))
+        os << " " << str(c, "cluster") << "="
+           << (field(c, "cur_khz").is_number() ? num(field(c, "cur_khz"), 0) + " kHz" : "?");
+    if (flag(policy, "dry_run")) os << " (dry run)";
+    if (const std::string e = str(field(policy, "cpufreq"), "error"); e != "-" && !e.empty())
+        os << " (not set: " << e << ")";
     os << "\n";
-    if (s["policy"]["cpuset"].is_object() && !str(s["policy"]["cpuset"], "error").empty() &&
-        str(s["policy"]["cpuset"], "error") != "-")
-        os << "cpuset:     not used: " << str(s["policy"]["cpuset"], "error") << "\n";
-    if (!s["policy"]["last_error"].get<std::string>().empty())
-        os << "policy err: " << s["policy"]["last_error"].get<std::string>() << "\n";
-    os << "processes: ";
-    for (const auto& pr : s["processes"]) os << " " << str(pr, "name") << "#" << pr.value("replica", 0) << "@" << cpus(pr["cpus"]);
-    os << "\nchannels:  ";
-    for (const auto& c : s["channels"])
-        os << " " << str(c, "name") << " " << c.value("fill", 0) << "/" << c.value("capacity", 0) << " ("
-           << c.value("tokens", 0) << " tokens)";
+    if (const std::string e = str(field(policy, "cpuset"), "error"); e != "-" && !e.empty())
+        os << "cpuset:     not used: " << e << "\n";
+    if (const std::string e = str(policy, "last_error"); e != "-" && !e.empty()) os << "policy err: " << e << "\n";
+    formatProcesses(os, field(s, "processes"));
+    os << "channels:  ";
+    for (const auto& c : items(field(s, "channels")))
+        os << " " << str(c, "name") << " " << count(c, "fill") << "/" << count(c, "capacity") << " ("
+           << count(c, "tokens") << " tokens)";
     os << "\n";
-    if (s.contains("bottleneck") && s["bottleneck"].is_object())
+    const json& bn = field(s, "bottleneck");
+    if (bn.is_object()) {
         os << "bottleneck: "
-           << (s["bottleneck"].value("input_bound", false) ? "none, keeping up with the input (busiest: " +
-                                                                  str(s["bottleneck"], "name") + ")"
-                                                            : str(s["bottleneck"], "name"))
-           << " over the last " << num(s["bottleneck"]["window_s"], 1)
-           << " s - " << str(s["bottleneck"], "reason") << "\n";
+           << (flag(bn, "input_bound") ? "none, keeping up with the input (busiest: " + str(bn, "name") + ")" : str(bn, "name"))
+           << " over the last " << num(field(bn, "window_s"), 1) << " s - " << str(bn, "reason") << "\n";
+    }
     return os.str();
 }
 
 std::string formatWatchLine(const json& s) {
     std::ostringstream os;
-    os << str(s, "tracking") << "  " << num(s["fps"], 2) << " fps  " << num(s["latency_ms"], 1)
-       << " ms  frames " << s["frames"].value("processed", 0) << "  dropped " << s["frames"].value("dropped", 0)
-       << "  profile " << (s["profile"]["active"].is_string() ? s["profile"]["active"].get<std::string>() : "-")
-       << " (" << str(s["profile"], "mode") << ")  battery "
-       << (s["battery"].value("valid", false) ? num(s["battery"]["percent"], 1) + " %" : "?");
+    const json& f = field(s, "frames");
+    os << str(s, "tracking") << "  " << num(field(s, "fps"), 2) << " fps  " << num(field(s, "latency_ms"), 1)
+       << " ms  frames " << count(f, "processed") << "  dropped " << count(f, "dropped") << "  profile "
+       << str(field(s, "profile"), "active") << " (" << str(field(s, "profile"), "mode") << ")  battery "
+       << (flag(field(s, "battery"), "valid") ? num(field(field(s, "battery"), "percent"), 1) + " %" : "?");
     return os.str();
 }
 
 std::string formatProfile(const json& p) {
     std::ostringstream os;
-    os << "active: " << (p["active"].is_string() ? p["active"].get<std::string>() : "-") << " (" << str(p, "mode")
-       << ")\n";
-    for (const auto& pr : p["profiles"]) {
-        os << (pr["name"] == p["active"] ? "* " : "  ") << str(pr, "name") << "  " << str(pr, "mapping") << "  ";
-        for (const auto& [cl, khz] : pr["freq_khz"].items()) os << cl << "=" << khz.get<long>() / 1000 << "MHz ";
-        os << num(pr["expected_fps"], 2) << " fps  " << num(pr["expected_power_w"], 2) << " W\n";
+    os << "active: " << str(p, "active") << " (" << str(p, "mode") << ")\n";
+    for (const auto& pr : items(field(p, "profiles"))) {
+        const bool active = field(p, "active").is_string() && field(pr, "name") == field(p, "active");
+        os << (active ? "* " : "  ") << str(pr, "name") << "  " << str(pr, "mapping") << "  ";
+        const json& freq = field(pr, "freq_khz");
+        if (freq.is_object())
+            for (const auto& [cl, khz] : freq.items())
+                os << cl << "=" << (khz.is_number() ? std::to_string(khz.get<long long>() / 1000) : "?") << "MHz ";
+        os << num(field(pr, "expected_fps"), 2) << " fps  " << num(field(pr, "expected_power_w"), 2) << " W\n";
     }
     return os.str();
 }

@@ -251,7 +251,9 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_NE(human.out.find("tracking:   tracking"), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("pose Twc:   t = ("), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("profile:    A (manual), mapping map3"), std::string::npos) << human.out;
-    EXPECT_NE(human.out.find("processes:  LI#0@"), std::string::npos) << human.out;
+    EXPECT_NE(human.out.find("\nprocesses:\n  LI "), std::string::npos) << human.out;
+    EXPECT_NE(human.out.find("\n  LM#2 "), std::string::npos) << human.out;
+    EXPECT_NE(human.out.find("% of "), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("\nbottleneck: "), std::string::npos) << human.out;
     EXPECT_NE(human.out.find(" s - "), std::string::npos) << human.out;
 
