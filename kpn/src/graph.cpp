@@ -15,11 +15,15 @@
 namespace kpn {
 namespace {
 
-int pinThread(std::thread& thread, const std::vector<int>& cores) {
+int pinThread(pthread_t thread, const std::vector<int>& cores) {
     cpu_set_t set;
     CPU_ZERO(&set);
     for (int c : cores) CPU_SET(c, &set);
-    return pthread_setaffinity_np(thread.native_handle(), sizeof(set), &set);
+    return pthread_setaffinity_np(thread, sizeof(set), &set);
+}
+
+int pinThread(std::thread& thread, const std::vector<int>& cores) {
+    return pinThread(thread.native_handle(), cores);
 }
 
 std::vector<int> threadAffinity(const std::thread& thread) {
@@ -87,6 +91,9 @@ Graph::Node* Graph::addNode(std::string name, std::unique_ptr<Process> process) 
     auto node = std::make_unique<Node>();
     process->name_ = std::move(name);
     node->process = std::move(process);
+    node->process->startWorker_ = [this, n = node.get()](std::function<void()> body) {
+        return startWorker(*n, std::move(body));
+    };
     nodes_.push_back(std::move(node));
     return nodes_.back().get();
 }
@@ -370,14 +377,44 @@ Status Graph::setMapping(const Mapping& mapping, CorePolicy policy) {
         Node& n = *nodes_[i];
         std::lock_guard lock(n.pinMutex);
         n.cores = (*cores)[i];
-        if (!n.alive || n.onLeadCores) continue;
-        // Unpinned in the new mapping: give the thread every allowed core back.
+        // Unpinned in the new mapping: give the threads every allowed core back.
         const std::vector<int>& target = n.cores.empty() ? cpus->allowed : n.cores;
+        {
+            std::lock_guard workers(n.workers->mutex);
+            for (const WorkerSet::Entry& w : n.workers->running)
+                if (int err = pinThread(w.handle, target); err != 0)
+                    return Error(pinError(n.process->name(), target, err) + " (a worker thread)");
+        }
+        if (!n.alive || n.onLeadCores) continue;
         if (int err = pinThread(n.thread, target); err != 0) {
             return Error(pinError(n.process->name(), target, err));
         }
     }
     return Status::success();
+}
+
+std::thread Graph::startWorker(Node& node, std::function<void()> body) {
+    // Registered and pinned before `body` runs: the thread waits for the
+    // set's lock, which is held until then, so setMapping() never misses it
+    // and never touches it once it has left the set.
+    std::lock_guard pin(node.pinMutex);
+    const std::shared_ptr<WorkerSet> set = node.workers;
+    std::lock_guard lock(set->mutex);
+    auto entry = set->running.emplace(set->running.end(), WorkerSet::Entry{{}, monotonicNs()});
+    std::thread t([set, entry, body = std::move(body)] {
+        { std::lock_guard wait(set->mutex); }
+        body();
+        std::lock_guard done(set->mutex);
+        set->finishedNs += monotonicNs() - entry->startNs;
+        set->running.erase(entry);
+    });
+    entry->handle = t.native_handle();
+    const std::vector<int>& cores = node.cores.empty() ? allowed_ : node.cores;
+    if (!cores.empty())
+        if (int err = pinThread(t, cores); err != 0)
+            KPN_LOG_WARN("kpn") << pinError(node.process->name(), cores, err)
+                                << " (a worker thread)";
+    return t;
 }
 
 long Graph::slowest(const std::vector<int>& cores) const {
@@ -453,6 +490,12 @@ GraphSnapshot Graph::snapshot() const {
         p.waits = n->process->externalWaits();
         p.serialScopes = n->serialScopes.load(std::memory_order_relaxed);
         p.serialMoved = n->serialMoved.load(std::memory_order_relaxed);
+        {
+            std::lock_guard lock(n->workers->mutex);
+            p.workers = static_cast<int>(n->workers->running.size());
+            p.workerNs = n->workers->finishedNs;
+            for (const WorkerSet::Entry& w : n->workers->running) p.workerNs += now - w.startNs;
+        }
         for (WaitStats& w : p.waits) w.blockedNs = std::min(w.blockedNs, p.blockedNs);
         s.processes.push_back(std::move(p));
     }

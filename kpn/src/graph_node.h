@@ -1,8 +1,11 @@
 #pragma once
 // Graph's private bookkeeping, shared by graph.cpp and graph_replicate.cpp.
 
+#include <pthread.h>
+
 #include <atomic>
 #include <cstdint>
+#include <list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -13,6 +16,19 @@
 #include "kpn/graph.h"
 
 namespace kpn {
+
+// A node's Process::Worker threads. Shared with each worker's thread,
+// which may end after the node (it only must not outlive its Worker).
+// Lock order: the node's pinMutex, then this mutex.
+struct WorkerSet {
+    struct Entry {
+        pthread_t handle;
+        std::uint64_t startNs;
+    };
+    std::mutex mutex;
+    std::list<Entry> running;
+    std::uint64_t finishedNs = 0;  // total running time of the ended ones
+};
 
 struct Graph::Node {
     std::unique_ptr<Process> process;
@@ -38,6 +54,8 @@ struct Graph::Node {
     // Process::SerialScope counts (ProcessStats::serialScopes, serialMoved).
     std::atomic<std::uint64_t> serialScopes{0};
     std::atomic<std::uint64_t> serialMoved{0};
+
+    std::shared_ptr<WorkerSet> workers = std::make_shared<WorkerSet>();
 
     std::atomic<ProcessState> state{ProcessState::Idle};
     std::atomic<std::uint64_t> startNs{0};

@@ -27,6 +27,7 @@ GraphSnapshot snapshotDifference(const GraphSnapshot& later, const GraphSnapshot
         p.busyNs = p.elapsedNs - p.blockedNs;
         p.serialScopes = minus(p.serialScopes, e->serialScopes);
         p.serialMoved = minus(p.serialMoved, e->serialMoved);
+        p.workerNs = minus(p.workerNs, e->workerNs);
         for (WaitStats& w : p.waits) {
             auto ew = std::find_if(e->waits.begin(), e->waits.end(), [&](const WaitStats& x) {
                 return x.what == w.what && x.producer == w.producer;

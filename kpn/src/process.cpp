@@ -1,5 +1,7 @@
 #include "kpn/process.h"
 
+#include <utility>
+
 #include "kpn/port_base.h"
 
 namespace kpn {
@@ -25,6 +27,27 @@ Process::SerialScope::SerialScope(Process& process)
 
 Process::SerialScope::~SerialScope() {
     if (moved_) process_.serialMove_(false);
+}
+
+Process::Worker::Worker(Process& process, std::function<void()> work) {
+    std::function<void()> body = [this, work = std::move(work)] {
+        try {
+            work();
+        } catch (...) {
+            error_ = std::current_exception();
+        }
+    };
+    thread_ =
+        process.startWorker_ ? process.startWorker_(std::move(body)) : std::thread(std::move(body));
+}
+
+Process::Worker::~Worker() {
+    if (thread_.joinable()) thread_.join();
+}
+
+void Process::Worker::join() {
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
 int Process::declareWait(std::string what, std::string producer) {

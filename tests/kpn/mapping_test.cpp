@@ -8,6 +8,8 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -337,6 +339,113 @@ TEST(Mapping, SerialScopeReturnsToCoresSetWhileInside) {
     ASSERT_TRUE(g.wait());
     EXPECT_EQ(r1->inside().front(), a);
     EXPECT_EQ(r1->after(), both);
+}
+
+// Starts one Process::Worker per token (inside a SerialScope when asked)
+// and records the worker's cores at its start and after `release`.
+class WorkerProbe : public Process {
+public:
+    InPort<std::int64_t> in{*this, "in"};
+    bool inScope = false;
+    std::atomic<bool> release{false};
+    std::atomic<bool> started{false};
+    std::vector<int> atStart, atEnd;
+    void run() override {
+        while (in.read()) {
+            std::optional<SerialScope> serial;
+            if (inScope) serial.emplace(*this);
+            Worker w(*this, [this] {
+                atStart = threadCores();
+                started.store(true);
+                while (!release.load()) std::this_thread::sleep_for(1ms);
+                atEnd = threadCores();
+            });
+            serial.reset();
+            w.join();
+        }
+    }
+};
+
+const ProcessStats& statsOf(const GraphSnapshot& s, const std::string& name) {
+    auto it = std::find_if(s.processes.begin(), s.processes.end(),
+                           [&](const ProcessStats& p) { return p.name == name; });
+    if (it == s.processes.end()) throw std::runtime_error("no process " + name);
+    return *it;
+}
+
+// A worker starts on its process's cores, follows a profile switch and is
+// counted in the snapshot while it runs and after.
+TEST(Mapping, WorkerRunsOnItsProcessesCoresAndFollowsASwitch) {
+    const std::vector<int> allowed = threadCores();
+    if (allowed.size() < 2) GTEST_SKIP() << "needs 2 allowed CPUs to see a worker move";
+    const std::vector<int> a{allowed.front()}, b{allowed.back()};
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(1)));
+    ASSERT_TRUE(g.add("lc", std::make_unique<WorkerProbe>()));
+    ASSERT_TRUE(g.connect("src.out", "lc.in"));
+    ASSERT_TRUE(g.start({{"lc", a}}));
+    auto* probe = dynamic_cast<WorkerProbe*>(g.find("lc"));
+    ASSERT_TRUE(probe);
+    for (int i = 0; i < 2000 && !probe->started.load(); ++i) std::this_thread::sleep_for(1ms);
+    ASSERT_TRUE(probe->started.load());
+    std::this_thread::sleep_for(20ms);
+    GraphSnapshot running = g.snapshot();
+    EXPECT_EQ(statsOf(running, "lc").workers, 1);
+    EXPECT_GE(statsOf(running, "lc").workerNs, 20'000'000u);
+    EXPECT_EQ(statsOf(running, "src").workers, 0);
+    ASSERT_TRUE(g.setMapping({{"lc", b}}));
+    probe->release.store(true);
+    ASSERT_TRUE(g.wait());
+    EXPECT_EQ(probe->atStart, a);
+    EXPECT_EQ(probe->atEnd, b);
+    const GraphSnapshot done = g.snapshot();
+    EXPECT_EQ(statsOf(done, "lc").workers, 0);
+    EXPECT_GE(statsOf(done, "lc").workerNs, statsOf(running, "lc").workerNs);
+    EXPECT_EQ(snapshotDifference(done, done).processes[1].workerNs, 0u);
+}
+
+// Started inside a SerialScope on the first replica's cores, a worker still
+// runs on its own process's cores: the scope moves only the serial part.
+TEST(Mapping, WorkerStartedInsideASerialScopeRunsOnItsOwnCores) {
+    const std::vector<int> allowed = threadCores();
+    if (allowed.size() < 2)
+        GTEST_SKIP() << "needs 2 allowed CPUs for two replicas on different cores";
+    const std::vector<int> a{allowed.front()}, b{allowed.back()};
+    Graph g;
+    ASSERT_TRUE(g.add("src", std::make_unique<Source>(2)));
+    ASSERT_TRUE(g.addReplicated("w", 2,
+                                [](int) {
+                                    auto p = std::make_unique<WorkerProbe>();
+                                    p->inScope = true;
+                                    p->release.store(true);
+                                    return p;
+                                },
+                                {.serialOn = SerialPlacement::First}));
+    ASSERT_TRUE(g.connect("src.out", "w.in"));
+    ASSERT_TRUE(g.start({{"w#0", a}, {"w#1", b}}));
+    ASSERT_TRUE(g.wait());
+    auto* r1 = dynamic_cast<WorkerProbe*>(g.find("w#1"));
+    ASSERT_TRUE(r1);
+    EXPECT_EQ(r1->atStart, b);
+    EXPECT_EQ(statsOf(g.snapshot(), "w#1").serialMoved, 1u);
+}
+
+// Outside a graph a worker is a plain thread; what its work throws reaches
+// join().
+TEST(ProcessWorker, OutsideAGraphRunsAndRethrowsFromJoin) {
+    test::Sink unattached;
+    bool ran = false;
+    Process::Worker ok(unattached, [&] { ran = true; });
+    ok.join();
+    EXPECT_TRUE(ran);
+    Process::Worker bad(unattached, [] { throw std::runtime_error("solver failed"); });
+    try {
+        bad.join();
+        ADD_FAILURE() << "join() did not rethrow";
+    } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "solver failed");
+    }
+    bad.join();  // the exception is handed over once
 }
 
 // Faster moves only onto cores known to be faster than the replica's own:

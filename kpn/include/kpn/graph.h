@@ -141,6 +141,9 @@ private:
     // Process::SerialScope's move of `self`'s thread onto `lead`'s cores
     // (enter) and back onto its own (leave); true when it moved.
     bool moveSerial(Node& self, const Node& lead, SerialPlacement placement, bool enter);
+    // Process::Worker's thread for `node`, on its cores (Graph::setMapping()
+    // re-pins it) and counted in its snapshot.
+    std::thread startWorker(Node& node, std::function<void()> body);
     // The slowest of `cores` by coreSpeed_ (0: unknown).
     long slowest(const std::vector<int>& cores) const;
 

@@ -40,6 +40,10 @@ struct ProcessStats {
     // be seen to move the work (or not).
     std::uint64_t serialScopes = 0;
     std::uint64_t serialMoved = 0;
+    // Process::Worker threads: how many run now, and their running time
+    // so far, ended ones included (not part of elapsed, blocked or busy).
+    int workers = 0;
+    std::uint64_t workerNs = 0;
 };
 
 struct GraphSnapshot {
@@ -51,10 +55,11 @@ struct GraphSnapshot {
 // What a graph did between two of its snapshots, as a snapshot of that
 // window (for a report over the last seconds rather than the whole run):
 // every counter (elapsed, blocked, busy, declared waits; tokens, written,
-// blocked on full/empty, serial scopes) is `later`'s minus `earlier`'s, matched by name; a
-// process or channel `earlier` lacks counts from zero. State, cores,
-// affinity, fill, high-water and closed are `later`'s. A `later` that is
-// not later (another graph's snapshot) is returned as it is.
+// blocked on full/empty, serial scopes, worker time) is `later`'s minus
+// `earlier`'s, matched by name; a process or channel `earlier` lacks counts
+// from zero. State, cores, affinity, workers running, fill, high-water and
+// closed are `later`'s. A `later` that is not later (another graph's
+// snapshot) is returned as it is.
 GraphSnapshot snapshotDifference(const GraphSnapshot& later, const GraphSnapshot& earlier);
 
 // The last stretch of a graph's run, for a live report: fed the snapshots a

@@ -17,10 +17,12 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "kpn/graph_snapshot.h"
@@ -109,6 +111,29 @@ public:
         bool moved_;
     };
 
+    // A thread of this process's own, for work that must not hold up run()
+    // (a long solve whose result another process awaits in shared memory,
+    // say). In a graph it starts on this process's cores (its own, not those
+    // of a SerialScope it may be in), Graph::setMapping() re-pins it with
+    // the process, and the snapshot counts it (ProcessStats::workers,
+    // workerNs); outside one it is a plain thread. join(), or the
+    // destructor, waits for it: join every worker before run() returns
+    // (a Worker local to run(), or held by it, does). An exception leaving
+    // `work` is kept and rethrown by join(); the destructor drops it.
+    // Construct on the process's own thread, inside run().
+    class Worker {
+    public:
+        Worker(Process& process, std::function<void()> work);
+        ~Worker();
+        Worker(const Worker&) = delete;
+        Worker& operator=(const Worker&) = delete;
+        void join();
+
+    private:
+        std::thread thread_;
+        std::exception_ptr error_;
+    };
+
 private:
     friend class Graph;
     friend class PortBase;
@@ -131,6 +156,9 @@ private:
     // work may move: moves the calling thread to the first replica's cores (true)
     // or back (false); returns whether it moved.
     std::function<bool(bool enter)> serialMove_;
+    // Set by the Graph when the process is added: starts a Worker's thread
+    // on this process's cores and keeps it re-pinned and counted.
+    std::function<std::thread(std::function<void()>)> startWorker_;
 };
 
 }  // namespace kpn
