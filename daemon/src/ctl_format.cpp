@@ -98,6 +98,8 @@ void formatProcesses(std::ostream& os, const json& list) {
         } else {
             os << "not started";
         }
+        if (count(pr, "workers") > 0 || number(field(pr, "worker_s")) > 0)
+            os << ", workers " << num(field(pr, "worker_s"), 1) << " s (" << count(pr, "workers") << " running)";
         // Only replicas that may move (serial_on: first / faster) count.
         if (count(pr, "serial_scopes") > 0)
             os << ", serial work moved " << count(pr, "serial_moved") << " of " << count(pr, "serial_scopes");

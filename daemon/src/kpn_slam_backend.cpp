@@ -182,6 +182,8 @@ BackendStats KpnSlamBackend::stats() const {
         for (const auto& w : p.waits) ps.waits.push_back({w.what, w.producer, 1e-9 * static_cast<double>(w.blockedNs)});
         ps.serialScopes = p.serialScopes;
         ps.serialMoved = p.serialMoved;
+        ps.workers = p.workers;
+        ps.workerS = 1e-9 * static_cast<double>(p.workerNs);
         s.processes.push_back(std::move(ps));
     }
     if (!snap.processes.empty() && snap.elapsedNs > 0) {

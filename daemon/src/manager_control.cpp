@@ -54,7 +54,7 @@ json Manager::status() {
             waits.push_back({{"what", w.what}, {"producer", w.producer}, {"blocked_s", w.blockedS}});
         processes.push_back({{"name", p.name}, {"replica", p.replica}, {"cpus", p.cpus}, {"busy_s", p.busyS},
                              {"blocked_s", p.blockedS}, {"waits", waits}, {"serial_scopes", p.serialScopes},
-                             {"serial_moved", p.serialMoved}});
+                             {"serial_moved", p.serialMoved}, {"workers", p.workers}, {"worker_s", p.workerS}});
     }
     json bottleneck = nullptr;
     if (s.bottleneck)

@@ -48,6 +48,10 @@ struct ProcessStats {
     // on the first replica's cores (kpn::ProcessStats).
     std::uint64_t serialScopes = 0;
     std::uint64_t serialMoved = 0;
+    // Worker threads of the process (kpn::Process::Worker: LC's global
+    // adjustments): how many run now, and their running time so far.
+    int workers = 0;
+    double workerS = 0.0;
 };
 
 // The monitor's verdict (kpn/report.h) over the last seconds of the

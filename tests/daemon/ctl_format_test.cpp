@@ -38,7 +38,9 @@ json kpnStatus() {
           {"name": "T#1", "replica": 1, "cpus": [0], "busy_s": 3.0, "blocked_s": 7.0, "waits": [],
            "serial_scopes": 70, "serial_moved": 69},
           {"name": "LM#2", "replica": 2, "cpus": [], "busy_s": 0, "blocked_s": 0, "waits": [],
-           "serial_scopes": 0, "serial_moved": 0}],
+           "serial_scopes": 0, "serial_moved": 0},
+          {"name": "LC", "replica": 0, "cpus": [7], "busy_s": 0.5, "blocked_s": 9.5, "waits": [],
+           "serial_scopes": 0, "serial_moved": 0, "workers": 1, "worker_s": 0.64}],
       "channels": [{"name": "frames", "fill": 1, "capacity": 8, "tokens": 208}],
       "bottleneck": {"name": "LM", "input_bound": false, "window_s": 5.0, "reason": "T waits for it"}
     })");
@@ -62,6 +64,8 @@ TEST(CtlFormat, StatusListsEveryProcessWithBusyShareWaitsAndSerialPlacement) {
         << out;
     EXPECT_TRUE(has(out, "  T#1            cpus 0       busy 30 % of 10.0 s, serial work moved 69 of 70\n")) << out;
     EXPECT_TRUE(has(out, "  LM#2           cpus -       not started\n")) << out;
+    // A worker thread (LC's global adjustment) is not part of the busy share.
+    EXPECT_TRUE(has(out, "  LC             cpus 7       busy 5 % of 10.0 s, workers 0.6 s (1 running)\n")) << out;
     EXPECT_TRUE(has(out, "channels:   frames 1/8 (208 tokens)\n")) << out;
     EXPECT_TRUE(has(out, "bottleneck: LM over the last 5.0 s - T waits for it\n")) << out;
 }

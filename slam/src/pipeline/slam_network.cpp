@@ -1,8 +1,8 @@
 #include "slam/pipeline/slam_network.h"
 
+#include <memory>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include "ba_mailbox.h"
@@ -149,10 +149,11 @@ private:
 
 // Delivers each frame's outcome, and solves the global bundle adjustments
 // that follow loop closures. A global adjustment takes many frames' time, so
-// it runs on a worker thread started here (on this process's core, whose
-// affinity it inherits, as ORB-SLAM2 starts a thread from LoopClosing):
-// reading outcomes never waits for it, so LocalMapping is never blocked on
-// a full channel while tracking goes on to the frame where the result is due.
+// it runs on a worker thread of this process (kpn::Process::Worker: on LC's
+// cores, re-pinned with it by a profile switch, its time in the snapshot),
+// as ORB-SLAM2 starts a thread from LoopClosing: reading outcomes never
+// waits for it, so LocalMapping is never blocked on a full channel while
+// tracking goes on to the frame where the result is due.
 class LoopClosingProcess final : public kpn::Process {
 public:
     LoopClosingProcess(const SlamNetwork::FrameCallback& onFrame, BaMailbox& mailbox)
@@ -161,10 +162,10 @@ public:
 
     void run() override {
         struct JoinOnExit {
-            std::vector<std::thread>& workers;
+            std::vector<std::unique_ptr<Worker>>& workers;
             BaMailbox& m;
             ~JoinOnExit() {
-                for (auto& w : workers) w.join();
+                workers.clear();  // joins
                 // A worker that died leaves its waiter to the close.
                 m.close();
             }
@@ -172,13 +173,13 @@ public:
         while (auto t = in.read()) {
             for (const auto& job : (*t)->baJobs)
                 if (job->global)
-                    workers_.emplace_back([this, job] {
+                    workers_.push_back(std::make_unique<Worker>(*this, [this, job] {
                         try {
                             mailbox_.put(solveBaJob(*job));
                         } catch (...) {
                             mailbox_.close();  // the waiter reports the missing solution
                         }
-                    });
+                    }));
             if (onFrame_) onFrame_(**t);
         }
     }
@@ -186,7 +187,7 @@ public:
 private:
     const SlamNetwork::FrameCallback& onFrame_;
     BaMailbox& mailbox_;
-    std::vector<std::thread> workers_;
+    std::vector<std::unique_ptr<Worker>> workers_;
 };
 
 }  // namespace

@@ -351,6 +351,11 @@ void print(const ModeResult& r, double baseFps) {
                     static_cast<unsigned long long>(p.serialScopes));
     }
     if (anySerial) std::printf("\n");
+    // Worker threads (LC's global adjustments), outside busy/blocked.
+    for (const auto& p : r.report.snapshot.processes)
+        if (p.workerNs > 0)
+            std::printf("   %s's worker threads (global adjustments): %.2f s\n", p.name.c_str(),
+                        1e-9 * static_cast<double>(p.workerNs));
     std::printf("   bottleneck: %s (%s)\n", r.report.bottleneck.c_str(), r.report.reason.c_str());
 }
 
