@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ba_mailbox.h"
+#include "kpn/log.h"
 #include "kpn/port.h"
 #include "kpn/process.h"
 #include "kpn/process_registry.h"
@@ -229,9 +230,21 @@ kpn::Status SlamNetwork::run(FrameSource& source, FrameCallback onFrame) {
     Shared& sh = *shared_;
     using Made = kpn::Result<std::unique_ptr<kpn::Process>>;
     std::string localMappingName, loopClosingName;
+    const SlamConfig& config = system_.config();
     for (const auto& p : topology_.processes) {
         if (p.type == "local_mapping") localMappingName = p.name;
         if (p.type == "loop_closing") loopClosingName = p.name;
+        // A lag longer than the keyframe gap puts several solves in flight,
+        // which a move onto the first replica's cores would run on one core.
+        if (p.type == "local_mapping" && p.replicas > 1 && p.serialOn != kpn::SerialPlacement::Own &&
+            config.baLagFrames > config.tracking.minFramesBetweenKeyFrames)
+            KPN_LOG_WARN("slam-network")
+                << topology_.file << ": process '" << p.name << "' has serial_on: "
+                << kpn::toString(p.serialOn) << ", but at a bundle-adjustment lag of "
+                << config.baLagFrames << " frames (more than the keyframe gap of "
+                << config.tracking.minFramesBetweenKeyFrames
+                << ") several adjustments are solved at once, and it may put them on one core; "
+                   "serial_on: own lets them run side by side";
     }
     kpn::ProcessRegistry registry;
     (void)registry.add("load_images", [&](const kpn::ProcessSpec&, int) -> Made {

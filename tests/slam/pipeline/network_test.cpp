@@ -2,8 +2,13 @@
 // every mapping and channel capacity; faults stop it cleanly.
 #include <gtest/gtest.h>
 
+#include <mutex>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "kpn/log.h"
 #include "kpn/report.h"
 #include "kpn/topology.h"
 #include "run_helpers.h"
@@ -210,6 +215,37 @@ TEST(SlamNetwork, TopologyWithoutMappingIsRejected) {
     ASSERT_FALSE(s.ok());
     EXPECT_NE(s.error().message.find("bad.yaml"), std::string::npos);
     EXPECT_NE(s.error().message.find("local_mapping"), std::string::npos);
+}
+
+// At a lag longer than the keyframe gap, several adjustments are solved at
+// once; moving LM's solves onto one replica's cores would serialise them, so
+// a run says so (docs/determinism.md). Tracking's serial_on is no concern.
+TEST(SlamNetwork, SerialPlacementOfMappingAtALongLagIsWarnedAbout) {
+    auto map3 = loadSlamTopology(std::string(KPNSLAM_SOURCE_DIR) + "/config/kpn/map3.yaml");
+    ASSERT_TRUE(map3.ok()) << map3.error().message;
+    map3->policy = kpn::CorePolicy::Fold;
+    std::mutex mutex;
+    std::vector<std::string> warnings;
+    kpn::log::setSink([&](kpn::log::Level level, std::string_view, std::string_view message) {
+        std::lock_guard lock(mutex);
+        if (level == kpn::log::Level::Warning) warnings.emplace_back(message);
+    });
+    auto runWithLag = [&](int lag) {
+        Fixture f;
+        f.config.baLagFrames = lag;
+        SlamSystem sys(*f.cam, f.config);
+        SlamNetwork net(sys, *map3);
+        auto src = makeSequenceSource(*f.seq, false, 3);
+        EXPECT_TRUE(net.run(*src, nullptr).ok());
+        std::lock_guard lock(mutex);
+        return std::exchange(warnings, {});
+    };
+    const std::vector<std::string> atDefault = runWithLag(2), atFour = runWithLag(4);
+    kpn::log::setSink(nullptr);
+    EXPECT_TRUE(atDefault.empty()) << atDefault.front();
+    ASSERT_EQ(atFour.size(), 1u);
+    EXPECT_NE(atFour[0].find("map3.yaml: process 'LM' has serial_on: faster"), std::string::npos) << atFour[0];
+    EXPECT_NE(atFour[0].find("lag of 4 frames (more than the keyframe gap of 3)"), std::string::npos) << atFour[0];
 }
 
 TEST(SlamNetwork, ShippedMappingsLoad) {

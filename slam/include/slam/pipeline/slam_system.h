@@ -90,6 +90,8 @@ public:
     SlamSystem(const SlamSystem&) = delete;
     SlamSystem& operator=(const SlamSystem&) = delete;
 
+    const SlamConfig& config() const { return config_; }
+
     // Order-independent part: ORB extraction and undistortion. Thread-safe.
     // (While initialising, the sequential part re-extracts the frame with
     // more features itself, so this part never depends on tracking state.)
