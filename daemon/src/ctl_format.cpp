@@ -1,5 +1,6 @@
 #include "ctl_format.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -107,6 +108,32 @@ void formatProcesses(std::ostream& os, const json& list) {
     }
 }
 
+// One line per channel: fill now, the most it held, tokens through it and
+// the time its writer waited on full and its reader on empty. One channel
+// (the passthrough backend's input) stays on the heading's line.
+void formatChannels(std::ostream& os, const json& list) {
+    os << "channels:";
+    const json& channels = items(list);
+    if (channels.empty()) {
+        os << "   -\n";
+        return;
+    }
+    size_t width = 0;
+    for (const auto& c : channels) width = std::max(width, str(c, "name").size());
+    for (const auto& c : channels) {
+        os << (channels.size() == 1 ? "   " : "\n  ");
+        std::string name = str(c, "name");
+        if (channels.size() > 1) name.resize(width, ' ');
+        os << name << " " << count(c, "fill") << "/" << count(c, "capacity") << " (" << count(c, "tokens")
+           << " tokens";
+        if (field(c, "high_water").is_number()) os << ", high water " << count(c, "high_water");
+        const double full = number(field(c, "writer_blocked_s")), empty = number(field(c, "reader_blocked_s"));
+        if (full > 0 || empty > 0) os << ", blocked on full " << num(full, 1) << " s, on empty " << num(empty, 1) << " s";
+        os << ")";
+    }
+    os << "\n";
+}
+
 }  // namespace
 
 std::string formatStatus(const json& s) {
@@ -157,11 +184,7 @@ std::string formatStatus(const json& s) {
         os << "cpuset:     not used: " << e << "\n";
     if (const std::string e = str(policy, "last_error"); e != "-" && !e.empty()) os << "policy err: " << e << "\n";
     formatProcesses(os, field(s, "processes"));
-    os << "channels:  ";
-    for (const auto& c : items(field(s, "channels")))
-        os << " " << str(c, "name") << " " << count(c, "fill") << "/" << count(c, "capacity") << " ("
-           << count(c, "tokens") << " tokens)";
-    os << "\n";
+    formatChannels(os, field(s, "channels"));
     const json& bn = field(s, "bottleneck");
     if (bn.is_object()) {
         os << "bottleneck: "

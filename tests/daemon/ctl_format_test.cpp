@@ -41,7 +41,10 @@ json kpnStatus() {
            "serial_scopes": 0, "serial_moved": 0},
           {"name": "LC", "replica": 0, "cpus": [7], "busy_s": 0.5, "blocked_s": 9.5, "waits": [],
            "serial_scopes": 0, "serial_moved": 0, "workers": 1, "worker_s": 0.64}],
-      "channels": [{"name": "frames", "fill": 1, "capacity": 8, "tokens": 208}],
+      "channels": [{"name": "LI.out->T#split.in.in", "fill": 1, "capacity": 4, "tokens": 208, "high_water": 4,
+                    "writer_blocked_s": 0.25, "reader_blocked_s": 3.5},
+                   {"name": "LM#merge.out.out->LC.in", "fill": 0, "capacity": 8, "tokens": 207, "high_water": 2,
+                    "writer_blocked_s": 0, "reader_blocked_s": 0}],
       "bottleneck": {"name": "LM", "input_bound": false, "window_s": 5.0, "reason": "T waits for it"}
     })");
 }
@@ -66,7 +69,11 @@ TEST(CtlFormat, StatusListsEveryProcessWithBusyShareWaitsAndSerialPlacement) {
     EXPECT_TRUE(has(out, "  LM#2           cpus -       not started\n")) << out;
     // A worker thread (LC's global adjustment) is not part of the busy share.
     EXPECT_TRUE(has(out, "  LC             cpus 7       busy 5 % of 10.0 s, workers 0.6 s (1 running)\n")) << out;
-    EXPECT_TRUE(has(out, "channels:   frames 1/8 (208 tokens)\n")) << out;
+    // One channel per line, names padded to the longest.
+    EXPECT_TRUE(has(out, "channels:\n"
+                         "  LI.out->T#split.in.in   1/4 (208 tokens, high water 4, blocked on full 0.2 s, on empty 3.5 s)\n"
+                         "  LM#merge.out.out->LC.in 0/8 (207 tokens, high water 2)\n"))
+        << out;
     EXPECT_TRUE(has(out, "bottleneck: LM over the last 5.0 s - T waits for it\n")) << out;
 }
 
@@ -96,6 +103,7 @@ TEST(CtlFormat, RepliesOfAnotherShapePrintDashesInsteadOfThrowing) {
         EXPECT_TRUE(has(status, "state:      - (backend -, up - s)\n")) << status;
         EXPECT_TRUE(has(status, "frames:     0 captured, 0 processed, 0 dropped\n")) << status;
         EXPECT_TRUE(has(status, "processes:  -\n")) << status;
+        EXPECT_TRUE(has(status, "channels:   -\n")) << status;
         EXPECT_TRUE(has(watch, "-  - fps")) << watch;
         EXPECT_TRUE(has(profile, "active: - (-)")) << profile;
     }
