@@ -401,13 +401,19 @@ std::thread Graph::startWorker(Node& node, std::function<void()> body) {
     const std::shared_ptr<WorkerSet> set = node.workers;
     std::lock_guard lock(set->mutex);
     auto entry = set->running.emplace(set->running.end(), WorkerSet::Entry{{}, monotonicNs()});
-    std::thread t([set, entry, body = std::move(body)] {
-        { std::lock_guard wait(set->mutex); }
-        body();
-        std::lock_guard done(set->mutex);
-        set->finishedNs += monotonicNs() - entry->startNs;
-        set->running.erase(entry);
-    });
+    std::thread t;
+    try {
+        t = std::thread([set, entry, body = std::move(body)] {
+            { std::lock_guard wait(set->mutex); }
+            body();
+            std::lock_guard done(set->mutex);
+            set->finishedNs += monotonicNs() - entry->startNs;
+            set->running.erase(entry);
+        });
+    } catch (...) {
+        set->running.erase(entry);  // no thread: nothing to pin or count
+        throw;
+    }
     entry->handle = t.native_handle();
     const std::vector<int>& cores = node.cores.empty() ? allowed_ : node.cores;
     if (!cores.empty())
