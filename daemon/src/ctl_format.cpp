@@ -151,7 +151,12 @@ std::string formatStatus(const json& s) {
     if (pose.is_object()) {
         const json& t = field(pose, "t");
         auto at = [&t](std::size_t i) -> const json& { return t.is_array() && i < t.size() ? t[i] : null(); };
-        os << "pose Twc:   t = (" << num(at(0), 3) << ", " << num(at(1), 3) << ", " << num(at(2), 3) << ")\n";
+        os << "pose Twc:   t = (" << num(at(0), 3) << ", " << num(at(1), 3) << ", " << num(at(2), 3) << ")";
+        if (field(pose, "frame_id").is_number())
+            os << ", frame " << count(pose, "frame_id") << " at " << num(field(pose, "timestamp"), 3) << " s, resets "
+               << count(pose, "reset_counter");
+        if (field(pose, "current").is_boolean() && !flag(pose, "current")) os << " (last tracked frame, not the latest)";
+        os << "\n";
     } else {
         os << "pose:       none\n";
     }

@@ -128,7 +128,7 @@ bool KpnSlamBackend::trySubmit(const Frame& frame) {
     std::lock_guard lock(mutex_);
     ++nextIndex_;
     ++submitted_;
-    inFlight_.emplace_back(index, std::chrono::steady_clock::now());
+    inFlight_.push_back({index, frame.timestamp, std::chrono::steady_clock::now()});
     return true;
 }
 
@@ -137,14 +137,19 @@ void KpnSlamBackend::onFrame(const slam::FrameOutcome& o) {
     std::lock_guard lock(mutex_);
     ++processed_;
     state_ = slam::toString(o.state);
-    if (o.Tcw) pose_ = o.Tcw->inverse();
-    while (!inFlight_.empty() && inFlight_.front().first <= o.frameId) {
-        if (inFlight_.front().first == o.frameId) {
-            recentLatency_.push_back(std::chrono::duration<double>(now - inFlight_.front().second).count());
+    lastFrameId_ = o.frameId;
+    // Before this frame's pose: a reset, loop or merge moved the map it is in.
+    if (o.mapReset || !o.loops.empty() || o.globalBa) ++resetCounter_;
+    double timestamp = 0.0;
+    while (!inFlight_.empty() && inFlight_.front().index <= o.frameId) {
+        if (inFlight_.front().index == o.frameId) {
+            timestamp = inFlight_.front().timestamp;
+            recentLatency_.push_back(std::chrono::duration<double>(now - inFlight_.front().submitted).count());
             if (recentLatency_.size() > 50) recentLatency_.pop_front();
         }
         inFlight_.pop_front();
     }
+    if (o.Tcw) pose_ = PoseSample{o.Tcw->inverse(), o.frameId, timestamp, resetCounter_};
     recentDone_.push_back(now);
     while (recentDone_.size() > 2 && now - recentDone_.front() > std::chrono::seconds(5)) recentDone_.pop_front();
 }
@@ -157,7 +162,8 @@ BackendStats KpnSlamBackend::stats() const {
         s.framesSubmitted = submitted_;
         s.framesProcessed = processed_;
         s.trackingState = lastError_ ? state_ : "failed: " + lastError_.error().message;
-        s.poseTwc = pose_;
+        s.pose = pose_;
+        s.lastFrameId = lastFrameId_;
         s.mapping = mapping_;
         if (recentDone_.size() >= 2) {
             const double span = std::chrono::duration<double>(recentDone_.back() - recentDone_.front()).count();

@@ -62,8 +62,15 @@ private:
     bool started_ = false;
     uint64_t submitted_ = 0, processed_ = 0, nextIndex_ = 0;
     std::string state_ = "not-initialized";
-    std::optional<slam::SE3> pose_;
-    std::deque<std::pair<uint64_t, std::chrono::steady_clock::time_point>> inFlight_;
+    std::optional<PoseSample> pose_;
+    std::optional<uint64_t> lastFrameId_;
+    uint32_t resetCounter_ = 0;
+    struct InFlight {
+        uint64_t index;
+        double timestamp;  // capture time
+        std::chrono::steady_clock::time_point submitted;
+    };
+    std::deque<InFlight> inFlight_;
     std::deque<std::chrono::steady_clock::time_point> recentDone_;
     std::deque<double> recentLatency_;
     // The live bottleneck is judged over the last kBottleneckWindow/2 to

@@ -18,7 +18,8 @@ json kpnStatus() {
       "fps": 17.25, "latency_ms": 61.0,
       "frames": {"captured": 210, "processed": 208, "dropped": 2},
       "capture": {"source": "replay room_short", "state": "streaming"},
-      "pose": {"frame": "Twc", "t": [1.0, -0.25, 0.5], "q_wxyz": [1, 0, 0, 0]},
+      "pose": {"frame": "Twc", "t": [1.0, -0.25, 0.5], "q_wxyz": [1, 0, 0, 0], "frame_id": 207,
+               "timestamp": 1000010.35, "reset_counter": 1, "current": true},
       "profile": {"active": "A", "mode": "auto", "profiles": [
           {"name": "A", "mapping": "map3", "freq_khz": {"big": 1800000, "little": 1000000},
            "expected_fps": 17.24, "expected_power_w": 11.7},
@@ -55,7 +56,11 @@ TEST(CtlFormat, StatusListsEveryProcessWithBusyShareWaitsAndSerialPlacement) {
     const std::string out = formatStatus(kpnStatus());
     EXPECT_TRUE(has(out, "state:      running (backend kpn-slam, up 12 s)\n")) << out;
     EXPECT_TRUE(has(out, "frames:     210 captured, 208 processed, 2 dropped\n")) << out;
-    EXPECT_TRUE(has(out, "pose Twc:   t = (1.000, -0.250, 0.500)\n")) << out;
+    EXPECT_TRUE(has(out, "pose Twc:   t = (1.000, -0.250, 0.500), frame 207 at 1000010.350 s, resets 1\n")) << out;
+    json lost = kpnStatus();
+    lost["tracking"] = "lost";
+    lost["pose"]["current"] = false;
+    EXPECT_TRUE(has(formatStatus(lost), ", resets 1 (last tracked frame, not the latest)\n")) << formatStatus(lost);
     EXPECT_TRUE(has(out, "profile:    A (auto), mapping map3, expected 17.24 fps / 11.70 W\n")) << out;
     EXPECT_TRUE(has(out, "cpufreq:    big=1800000 kHz little=?\n")) << out;
     EXPECT_FALSE(has(out, "policy err")) << out;

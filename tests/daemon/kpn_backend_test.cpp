@@ -226,5 +226,50 @@ TEST(KpnSlamBackend, ReconfigureWhileFramesArriveLosesNoFrameAndKeepsTracking) {
     std::printf("[ measured ] %zu poses, ATE RMSE %.4f m\n", ate->matched, ate->rmse);
 }
 
+// The pose a status shows carries its frame's index and capture time; once
+// tracking loses the camera it is marked as no longer current, and a map
+// reset moves the counter a flight controller's estimator watches.
+TEST(KpnSlamBackend, PoseCarriesFrameAndTimeAndAMapResetMovesItsCounter) {
+    constexpr int kFrames = 60, kBlankFrom = 30, kBlankTo = 36;  // blank frames [30, 36)
+    const std::string spec = "synthetic:room_short?frames=" + std::to_string(kFrames);
+    auto seq = slam::openSequence(spec);
+    ASSERT_TRUE(seq) << seq.error().message;
+    TempDir t;
+    auto backend = kpnBackend(spec);
+    ASSERT_TRUE(backend);
+    ASSERT_TRUE(backend->start(mappingOn("one", writeTopology(t, "one", 1), 1, firstAllowedCpu())));
+    std::vector<BackendStats> after;  // stats once frame i was processed
+    for (int i = 0; i < kFrames; ++i) {
+        auto img = (*seq)->image(static_cast<size_t>(i));
+        ASSERT_TRUE(img) << img.error().message;
+        const bool blank = i >= kBlankFrom && i < kBlankTo;
+        const Frame f{(*seq)->timestamp(static_cast<size_t>(i)), static_cast<uint64_t>(i),
+                      blank ? cv::Mat(img->size(), img->type(), cv::Scalar(0)) : *img};
+        ASSERT_TRUE(waitUntil(30, [&] { return backend->trySubmit(f); }));
+        ASSERT_TRUE(waitUntil(30, [&] { return backend->stats().framesProcessed == static_cast<uint64_t>(i + 1); }));
+        after.push_back(backend->stats());
+    }
+    ASSERT_TRUE(backend->drainAndStop());
+    const BackendStats& beforeBlank = after[kBlankFrom - 1];
+    ASSERT_EQ(beforeBlank.trackingState, "tracking");
+    ASSERT_TRUE(beforeBlank.pose);
+    EXPECT_EQ(beforeBlank.pose->frameId, static_cast<uint64_t>(kBlankFrom - 1));
+    EXPECT_EQ(beforeBlank.pose->timestamp, (*seq)->timestamp(kBlankFrom - 1));
+    EXPECT_EQ(beforeBlank.pose->resetCounter, 0u);
+    EXPECT_EQ(beforeBlank.lastFrameId, std::optional<uint64_t>(kBlankFrom - 1));
+    // Blank frames: no pose for them; the last one stays, not current.
+    const BackendStats& blank = after[kBlankFrom + 1];
+    EXPECT_NE(blank.trackingState, "tracking");
+    ASSERT_TRUE(blank.pose);
+    EXPECT_LT(blank.pose->frameId, static_cast<uint64_t>(kBlankFrom));
+    EXPECT_EQ(blank.lastFrameId, std::optional<uint64_t>(kBlankFrom + 1));
+    // With so few keyframes the map is reset and started again: the counter
+    // moved, and the new map's poses carry it.
+    const BackendStats& last = after.back();
+    ASSERT_TRUE(last.pose);
+    EXPECT_GE(last.pose->resetCounter, 1u) << last.trackingState;
+    EXPECT_GE(last.pose->frameId, static_cast<uint64_t>(kBlankTo));
+}
+
 }  // namespace
 }  // namespace slamd

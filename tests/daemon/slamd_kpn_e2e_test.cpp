@@ -212,6 +212,18 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_EQ(st["frames"]["dropped"], 0);  // unpaced replay: nothing dropped
     ASSERT_TRUE(st["pose"].is_object()) << st.dump(1);
     EXPECT_EQ(st["pose"]["frame"], "Twc");
+    // The pose says which frame it is and when that frame was captured (the
+    // replay's 20 Hz clock), for an estimator that fuses it.
+    const auto poseFrame = st["pose"]["frame_id"].get<int64_t>();
+    EXPECT_LT(poseFrame, st["frames"]["processed"].get<int64_t>());
+    EXPECT_GE(poseFrame, 20);
+    EXPECT_NEAR(st["pose"]["timestamp"].get<double>() - 0.05 * static_cast<double>(poseFrame),
+                st["capture"]["last_timestamp"].get<double>() -
+                    0.05 * static_cast<double>(st["frames"]["captured"].get<int64_t>() - 1),
+                1e-6)
+        << st.dump(1);
+    EXPECT_EQ(st["pose"]["reset_counter"], 0);
+    EXPECT_EQ(st["pose"]["current"], true);  // tracking: the latest frame's pose
     EXPECT_EQ(st["profile"]["active"], "A");
     EXPECT_EQ(st["mapping"], "map3");
     ASSERT_TRUE(st["bottleneck"].is_object()) << st.dump(1);
