@@ -20,6 +20,7 @@ struct DispatchResult {
     nlohmann::json reply;
     std::optional<double> watchRateHz;  // set: start (or re-rate) a watch
     bool unwatch = false;
+    std::optional<bool> poses;  // set: start (true) or stop (false) the pose stream
 };
 
 class CommandDispatcher {

@@ -139,6 +139,10 @@ void ControlServer::handleLine(Client& c, const LineBuffer::Item& item) {
     send(c, r.reply);
     if (!clients_.count(fd)) return;  // dropped while sending: `c` is gone
     if (r.unwatch) c.watch.reset();
+    if (r.poses) {
+        if (*r.poses && !c.poses) c.posesSeq = 0;
+        c.poses = *r.poses;
+    }
     if (r.watchRateHz) {
         c.watch = std::make_unique<PeriodicTimer>();
         c.watchSeq = 0;
@@ -151,6 +155,20 @@ void ControlServer::handleLine(Client& c, const LineBuffer::Item& item) {
         });
         if (!st) send(c, CommandDispatcher::error("failed", st.error().message));
     }
+}
+
+void ControlServer::publishPoses(const std::vector<nlohmann::json>& results) {
+    if (results.empty()) return;
+    std::vector<int> fds;
+    for (const auto& [fd, c] : clients_)
+        if (c->poses) fds.push_back(fd);
+    for (int fd : fds)
+        for (const auto& r : results) {
+            auto it = clients_.find(fd);
+            if (it == clients_.end()) break;  // dropped for not reading
+            Client& c = *it->second;
+            send(c, {{"event", "pose"}, {"seq", ++c.posesSeq}, {"result", r}});
+        }
 }
 
 void ControlServer::send(Client& c, const nlohmann::json& msg) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "command_dispatcher.h"
 #include "event_loop.h"
@@ -37,6 +38,9 @@ public:
     void stop();
 
     std::size_t clients() const { return clients_.size(); }
+    // Sends each result as {"event":<event>,"seq":n,"result":...} to every
+    // client streaming poses (the `poses` command), seq counting per client.
+    void publishPoses(const std::vector<nlohmann::json>& results);
     bool activated() const { return activated_; }
 
 private:
@@ -47,6 +51,8 @@ private:
         std::string out;
         std::unique_ptr<PeriodicTimer> watch;
         uint64_t watchSeq = 0;
+        bool poses = false;
+        uint64_t posesSeq = 0;
         bool closing = false;
     };
 

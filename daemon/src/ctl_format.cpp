@@ -224,4 +224,27 @@ std::string formatProfile(const json& p) {
     return os.str();
 }
 
+std::string formatPoseEvent(const json& e, long long* lastReset) {
+    std::ostringstream os;
+    const long long reset = count(e, "reset_counter");
+    if (lastReset && *lastReset >= 0 && reset != *lastReset)
+        os << "# reset_counter " << reset << " from frame " << count(e, "frame_id")
+           << ": the map was reset or moved (loop, global adjustment)\n";
+    if (lastReset) *lastReset = reset;
+    const json& pose = field(e, "pose");
+    const json& t = field(pose, "t");
+    const json& q = field(pose, "q_wxyz");
+    char ts[32];
+    std::snprintf(ts, sizeof ts, "%.6f", number(field(e, "timestamp")));
+    if (!pose.is_object() || !t.is_array() || t.size() != 3 || !q.is_array() || q.size() != 4) {
+        os << "# frame " << count(e, "frame_id") << " at " << ts << " s: " << str(e, "tracking") << ", no pose";
+        return os.str();
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "%s %.6f %.6f %.6f %.9f %.9f %.9f %.9f", ts, number(t[0]), number(t[1]),
+                  number(t[2]), number(q[1]), number(q[2]), number(q[3]), number(q[0]));
+    os << line;
+    return os.str();
+}
+
 }  // namespace slamd

@@ -165,6 +165,8 @@ int runDaemon(const SlamdOptions& options) {
         KPN_LOG_INFO("slamd") << "capture: " << manager.summary();
         if (manager.captureEnded() && manager.config().daemon.exitAtEnd) requestStop("end of replay");
     });
+    if (manager.poseEventFd() >= 0)
+        (void)loop.add(manager.poseEventFd(), EPOLLIN, [&](uint32_t) { server.publishPoses(manager.takePoseEvents()); });
     PeriodicTimer governorTimer, watchdogTimer;
     (void)governorTimer.start(loop, config->daemon.tickMs * 1e-3, [&]() {
         manager.tick();

@@ -36,6 +36,7 @@ public:
     kpn::Status start(const Mapping& mapping) override;
     bool trySubmit(const Frame& frame) override;
     BackendStats stats() const override;
+    void setPoseFeed(PoseFeed* feed) override { feed_ = feed; }
     kpn::Status setAffinity(const Mapping& mapping) override;
     kpn::Status reconfigure(const Mapping& mapping) override;
     kpn::Status saveMap(const std::string& path) override;
@@ -64,6 +65,7 @@ private:
     std::string state_ = "not-initialized";
     std::optional<PoseSample> pose_;
     std::optional<uint64_t> lastFrameId_;
+    PoseFeed* feed_ = nullptr;
     uint32_t resetCounter_ = 0;
     struct InFlight {
         uint64_t index;

@@ -29,7 +29,15 @@ Manager::Manager(DaemonConfig config, ProfileSet profiles, std::unique_ptr<SlamB
       backend_(std::move(backend)),
       source_(std::move(source)),
       battery_(std::move(battery)),
-      clock_(std::move(clock)) {}
+      clock_(std::move(clock)) {
+    if (backend_) backend_->setPoseFeed(&poseFeed_);
+}
+
+std::vector<nlohmann::json> Manager::takePoseEvents() {
+    std::vector<nlohmann::json> out;
+    for (const PoseEvent& e : poseFeed_.drain()) out.push_back(toJson(e));
+    return out;
+}
 
 Manager::~Manager() {
     if (!stopped_) (void)shutdown();

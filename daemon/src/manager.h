@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "battery_source.h"
 #include "control_api.h"
@@ -19,6 +20,7 @@
 #include "governor.h"
 #include "mapping.h"
 #include "policy_applier.h"
+#include "pose_feed.h"
 #include "profile_set.h"
 #include "slam_backend.h"
 
@@ -51,6 +53,10 @@ public:
         if (pump_) pump_->clearEvent();
     }
     bool captureEnded() const { return pump_ && pump_->stats().ended; }
+    // Every processed frame's pose event since the last call (the `poses`
+    // stream); poseEventFd() polls readable when there are some.
+    int poseEventFd() const { return poseFeed_.eventFd(); }
+    std::vector<nlohmann::json> takePoseEvents();
     const DaemonConfig& config() const { return config_; }
 
     // ControlApi
@@ -70,6 +76,7 @@ private:
 
     DaemonConfig config_;
     ProfileSet profiles_;
+    PoseFeed poseFeed_;  // outlives the backend, which pushes into it
     std::unique_ptr<SlamBackend> backend_;
     std::unique_ptr<FrameSource> source_;
     std::unique_ptr<BatterySource> battery_;

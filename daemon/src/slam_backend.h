@@ -16,6 +16,7 @@
 #include "frame.h"
 #include "kpn/result.h"
 #include "mapping.h"
+#include "pose_feed.h"
 #include "slam/geometry/se3.h"
 
 namespace slamd {
@@ -113,6 +114,11 @@ public:
     virtual bool trySubmit(const Frame& frame) = 0;
 
     virtual BackendStats stats() const = 0;
+
+    // Where to push every processed frame's outcome, in frame order, from
+    // the backend's own thread (nullptr: nowhere). Borrowed; set before
+    // start(). A backend without poses (passthrough) pushes nothing.
+    virtual void setPoseFeed(PoseFeed* feed) { (void)feed; }
 
     // Re-pins the live threads of a mapping with the same topology and
     // replication counts. No frame is lost.

@@ -16,6 +16,9 @@ const char* kUsage =
     "usage: slamctl [--socket PATH] [--json] COMMAND\n"
     "  status                     state, fps, frames, pose, profile, battery, governor\n"
     "  watch [--rate HZ] [--count N]  stream status (default 1 Hz, until interrupted)\n"
+    "  poses [--count N]          every frame's pose as it is tracked: TUM lines\n"
+    "                             (t tx ty tz qx qy qz qw), '#' lines for frames without\n"
+    "                             one and for map resets; until interrupted\n"
     "  profile get | set NAME | auto\n"
     "  flight-time [SECONDS]      get or set the flight time still required\n"
     "  map save PATH              PATH relative to (or inside) slamd's state directory\n"
@@ -87,6 +90,8 @@ int main(int argc, char** argv) {
         human = slamd::formatStatus;
     } else if (cmd == "watch" && args.size() == 1) {
         req = {{"cmd", "watch"}, {"rate_hz", rate}};
+    } else if (cmd == "poses" && args.size() == 1) {
+        req = {{"cmd", "poses"}};
     } else if (cmd == "profile" && args.size() >= 2 && args[1] == "get" && args.size() == 2) {
         req = {{"cmd", "profile"}, {"action", "get"}};
         human = slamd::formatProfile;
@@ -118,15 +123,18 @@ int main(int argc, char** argv) {
     if (auto st = client.send(req); !st) return fail(st.error().message);
     auto reply = client.readReply(10000);
     if (!reply) return fail(reply.error().message);
-    if (cmd != "watch") return show(*reply, json, human);
+    if (cmd != "watch" && cmd != "poses") return show(*reply, json, human);
 
     if (!reply->value("ok", false)) return show(*reply, json, nullptr);
     std::signal(SIGPIPE, SIG_IGN);
+    long long lastReset = -1;
     for (long n = 0; count < 0 || n < count; ++n) {
         auto ev = client.readReply(-1);
         if (!ev) return fail(ev.error().message);
         if (json)
             std::cout << ev->dump() << std::endl;
+        else if (cmd == "poses")
+            std::cout << slamd::formatPoseEvent((*ev)["result"], &lastReset) << std::endl;
         else
             std::cout << slamd::formatWatchLine((*ev)["result"]) << std::endl;
     }

@@ -39,6 +39,7 @@ add_library(daemon_core STATIC
     ${CMAKE_CURRENT_LIST_DIR}/manager_control.cpp
     ${CMAKE_CURRENT_LIST_DIR}/daemon_factory.cpp
     ${CMAKE_CURRENT_LIST_DIR}/daemon_runner.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/pose_feed.cpp
     # slamctl
     ${CMAKE_CURRENT_LIST_DIR}/ctl_client.cpp
     ${CMAKE_CURRENT_LIST_DIR}/ctl_format.cpp

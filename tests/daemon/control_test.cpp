@@ -15,6 +15,7 @@
 
 #include "control_server.h"
 #include "ctl_client.h"
+#include "pose_feed.h"
 #include "temp_dir.h"
 
 namespace slamd {
@@ -64,6 +65,12 @@ public:
         auto st = server_.start(inheritedFd);
         EXPECT_TRUE(st) << (st ? "" : st.error().message);
         (void)loop_.add(stopFd_, EPOLLIN, [this](uint32_t) { loop_.quit(); });
+        // As slamd's runner: the backend's poses reach the streaming clients.
+        (void)loop_.add(poses.eventFd(), EPOLLIN, [this](uint32_t) {
+            std::vector<json> events;
+            for (const PoseEvent& e : poses.drain()) events.push_back(toJson(e));
+            server_.publishPoses(events);
+        });
         thread_ = std::thread([this] { (void)loop_.run(); });
     }
     ~Harness() {
@@ -76,6 +83,7 @@ public:
     bool activated() const { return server_.activated(); }
 
     FakeApi api;
+    PoseFeed poses;  // what a backend pushes into, from any thread
     std::string path;
 
 private:
@@ -158,6 +166,52 @@ TEST(ControlSocket, EveryCommand) {
     }
     r = ask(c, {{"cmd", "status"}, {"id", "after"}});
     EXPECT_EQ(r["id"], "after");
+}
+
+// `poses` streams every frame's pose event, in order, to the clients that
+// asked, until they stop it; others get none.
+TEST(ControlSocket, PoseStreamReachesOnlyItsSubscribersInFrameOrder) {
+    TempDir t;
+    Harness h(allowNobody(), serverConfig(t));  // reading needs no permission
+    CtlClient sub, other;
+    ASSERT_TRUE(sub.connect(h.path));
+    ASSERT_TRUE(other.connect(h.path));
+    json r = ask(sub, {{"cmd", "poses"}, {"id", 1}});
+    EXPECT_EQ(r["ok"], true) << r.dump();
+    EXPECT_EQ(r["result"]["streaming"], true);
+    for (uint64_t k = 0; k < 5; ++k) {
+        PoseEvent e{100 + k, 1000.0 + 0.05 * static_cast<double>(k), "tracking", slam::SE3(), 0};
+        e.Twc->translation() = Eigen::Vector3d(0.1 * static_cast<double>(k), 0, 0);
+        if (k == 3) e = {103, 1000.15, "lost", std::nullopt, 1};
+        h.poses.push(e);
+    }
+    for (uint64_t k = 0; k < 5; ++k) {
+        auto ev = sub.readReply(5000);
+        ASSERT_TRUE(ev) << ev.error().message;
+        EXPECT_EQ((*ev)["event"], "pose");
+        EXPECT_EQ((*ev)["seq"], k + 1);
+        const json& p = (*ev)["result"];
+        EXPECT_EQ(p["frame_id"], 100 + k);
+        if (k == 3) {
+            EXPECT_EQ(p["tracking"], "lost");
+            EXPECT_TRUE(p["pose"].is_null());
+            EXPECT_EQ(p["reset_counter"], 1);
+        } else {
+            EXPECT_DOUBLE_EQ(p["timestamp"].get<double>(), 1000.0 + 0.05 * static_cast<double>(k));
+            EXPECT_DOUBLE_EQ(p["pose"]["t"][0].get<double>(), 0.1 * static_cast<double>(k));
+            EXPECT_EQ(p["pose"]["q_wxyz"][0], 1.0);
+        }
+    }
+    // The other client saw none: its next message is the reply to its request.
+    r = ask(other, {{"cmd", "status"}, {"id", "other"}});
+    EXPECT_EQ(r["id"], "other") << r.dump();
+    r = ask(sub, {{"cmd", "poses"}, {"action", "stop"}, {"id", 2}});
+    EXPECT_EQ(r["result"]["streaming"], false) << r.dump();
+    h.poses.push({105, 1000.25, "tracking", slam::SE3(), 1});
+    r = ask(sub, {{"cmd", "status"}, {"id", "after"}});
+    EXPECT_EQ(r["id"], "after") << r.dump();
+    r = ask(sub, {{"cmd", "poses"}, {"action", "pause"}});
+    EXPECT_EQ(r["error"]["code"], "bad_request") << r.dump();
 }
 
 TEST(ControlSocket, MalformedRequestsGetErrorRepliesAndTheConnectionSurvives) {

@@ -94,6 +94,26 @@ TEST(CtlFormat, WatchLine) {
               "tracking  17.25 fps  61.0 ms  frames 208  dropped 2  profile A (auto)  battery 99.7 %");
 }
 
+// `slamctl poses` writes a TUM trajectory of the live poses, with comment
+// lines for frames without one and for map jumps.
+TEST(CtlFormat, PoseEventsAsTumLines) {
+    long long lastReset = -1;
+    const json tracked = json::parse(R"({"frame_id": 40, "timestamp": 1000002.0, "tracking": "tracking",
+        "reset_counter": 0, "pose": {"frame": "Twc", "t": [1.5, -2, 0.25], "q_wxyz": [0.5, 0.5, -0.5, 0.5]}})");
+    EXPECT_EQ(formatPoseEvent(tracked, &lastReset),
+              "1000002.000000 1.500000 -2.000000 0.250000 0.500000000 -0.500000000 0.500000000 0.500000000");
+    EXPECT_EQ(lastReset, 0);
+    const json lost = json::parse(R"({"frame_id": 41, "timestamp": 1000002.05, "tracking": "lost",
+        "reset_counter": 0, "pose": null})");
+    EXPECT_EQ(formatPoseEvent(lost, &lastReset), "# frame 41 at 1000002.050000 s: lost, no pose");
+    json again = tracked;
+    again["frame_id"] = 52;
+    again["reset_counter"] = 1;
+    EXPECT_EQ(formatPoseEvent(again, &lastReset).rfind("# reset_counter 1 from frame 52: the map was reset", 0), 0u);
+    EXPECT_EQ(lastReset, 1);
+    EXPECT_EQ(formatPoseEvent(json::object(), nullptr), "# frame 0 at 0.000000 s: -, no pose");
+}
+
 // A reply from another daemon version, or a truncated one, shows what it has.
 TEST(CtlFormat, RepliesOfAnotherShapePrintDashesInsteadOfThrowing) {
     for (const json& reply : {json::object(), json(nullptr), json::array(), json("text"),

@@ -288,6 +288,39 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_GE(watched.front(), before);
     EXPECT_GT(status(sock)["frames"]["processed"].get<int>(), before);
 
+    // The pose stream: every frame from now on, in order, each once, with
+    // its capture time (the replay's 20 Hz clock), as a TUM trajectory.
+    const CtlRun poses = slamctl(sock, "--json poses --count 12");
+    ASSERT_EQ(poses.rc, 0) << poses.out;
+    std::istringstream events(poses.out);
+    std::vector<json> stream;
+    while (std::getline(events, line)) stream.push_back(json::parse(line));
+    ASSERT_EQ(stream.size(), 12u) << poses.out;
+    for (size_t i = 0; i < stream.size(); ++i) {
+        const json& e = stream[i];
+        EXPECT_EQ(e["event"], "pose");
+        EXPECT_EQ(e["seq"], i + 1);
+        EXPECT_EQ(e["result"]["tracking"], "tracking") << e.dump();
+        EXPECT_TRUE(e["result"]["pose"].is_object()) << e.dump();
+        if (i > 0) {
+            const json& prev = stream[i - 1]["result"];
+            EXPECT_EQ(e["result"]["frame_id"].get<int64_t>(), prev["frame_id"].get<int64_t>() + 1) << e.dump();
+            EXPECT_NEAR(e["result"]["timestamp"].get<double>() - prev["timestamp"].get<double>(), 0.05, 1e-6);
+        }
+    }
+    const CtlRun tum = slamctl(sock, "poses --count 3");
+    ASSERT_EQ(tum.rc, 0) << tum.out;
+    std::istringstream tumLines(tum.out);
+    int tumCount = 0;
+    while (std::getline(tumLines, line)) {
+        std::istringstream fields(line);
+        double v[8];
+        for (double& x : v) fields >> x;
+        EXPECT_TRUE(fields && fields.eof()) << "not a TUM line: " << line;
+        ++tumCount;
+    }
+    EXPECT_EQ(tumCount, 3) << tum.out;
+
     // Profile C: other frequencies, and every network thread moves.
     const CtlRun set = slamctl(sock, "profile set C");
     EXPECT_EQ(set.rc, 0) << set.out;
