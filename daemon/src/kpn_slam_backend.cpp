@@ -149,10 +149,12 @@ void KpnSlamBackend::onFrame(const slam::FrameOutcome& o) {
         }
         inFlight_.pop_front();
     }
-    if (o.Tcw) pose_ = PoseSample{o.Tcw->inverse(), o.frameId, timestamp, resetCounter_};
-    if (feed_)
-        feed_->push({o.frameId, timestamp, state_, o.Tcw ? std::optional<slam::SE3>(o.Tcw->inverse()) : std::nullopt,
-                     resetCounter_});
+    PoseEvent event{o.frameId, timestamp, state_, std::nullopt, resetCounter_};
+    if (o.Tcw) {
+        event.Twc = o.Tcw->inverse();
+        pose_ = event;
+    }
+    if (feed_) feed_->push(std::move(event));
     recentDone_.push_back(now);
     while (recentDone_.size() > 2 && now - recentDone_.front() > std::chrono::seconds(5)) recentDone_.pop_front();
 }

@@ -63,7 +63,7 @@ private:
     bool started_ = false;
     uint64_t submitted_ = 0, processed_ = 0, nextIndex_ = 0;
     std::string state_ = "not-initialized";
-    std::optional<PoseSample> pose_;
+    std::optional<PoseEvent> pose_;
     std::optional<uint64_t> lastFrameId_;
     PoseFeed* feed_ = nullptr;
     uint32_t resetCounter_ = 0;

@@ -38,17 +38,13 @@ json Manager::status() {
     const BackendStats s = backend_->stats();
     const PumpStats ps = pump_ ? pump_->stats() : PumpStats{};
     json pose = nullptr;
-    if (s.pose) {
-        const auto& q = s.pose->Twc.rotation();
-        const auto& t = s.pose->Twc.translation();
-        pose = {{"frame", "Twc"},
-                {"t", {t.x(), t.y(), t.z()}},
-                {"q_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                {"frame_id", s.pose->frameId},
-                {"timestamp", s.pose->timestamp},
-                {"reset_counter", s.pose->resetCounter},
-                // false: tracking has not placed the frames since (lost).
-                {"current", s.lastFrameId && *s.lastFrameId == s.pose->frameId}};
+    if (s.pose && s.pose->Twc) {
+        pose = toJson(*s.pose->Twc);
+        pose["frame_id"] = s.pose->frameId;
+        pose["timestamp"] = s.pose->timestamp;
+        pose["reset_counter"] = s.pose->resetCounter;
+        // false: tracking has not placed the frames since (lost).
+        pose["current"] = s.lastFrameId && *s.lastFrameId == s.pose->frameId;
     }
     json channels = json::array(), processes = json::array();
     for (const auto& c : s.channels)

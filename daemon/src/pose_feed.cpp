@@ -3,20 +3,24 @@
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <utility>
+
+#include "kpn/log.h"
+
 namespace slamd {
 
+nlohmann::json toJson(const slam::SE3& Twc) {
+    const auto& q = Twc.rotation();
+    const auto& t = Twc.translation();
+    return {{"frame", "Twc"}, {"t", {t.x(), t.y(), t.z()}}, {"q_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
 nlohmann::json toJson(const PoseEvent& e) {
-    nlohmann::json pose = nullptr;
-    if (e.Twc) {
-        const auto& q = e.Twc->rotation();
-        const auto& t = e.Twc->translation();
-        pose = {{"frame", "Twc"}, {"t", {t.x(), t.y(), t.z()}}, {"q_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-    }
     return {{"frame_id", e.frameId},
             {"timestamp", e.timestamp},
             {"tracking", e.tracking},
             {"reset_counter", e.resetCounter},
-            {"pose", pose}};
+            {"pose", e.Twc ? toJson(*e.Twc) : nlohmann::json(nullptr)}};
 }
 
 PoseFeed::PoseFeed(std::size_t capacity)
@@ -46,15 +50,18 @@ std::vector<PoseEvent> PoseFeed::drain() {
         uint64_t v;
         (void)!::read(eventFd_, &v, sizeof v);
     }
-    std::lock_guard lock(mutex_);
-    std::vector<PoseEvent> out(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
-    queue_.clear();
+    uint64_t dropped;
+    std::vector<PoseEvent> out;
+    {
+        std::lock_guard lock(mutex_);
+        out.assign(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
+        queue_.clear();
+        dropped = std::exchange(dropped_, 0);
+    }
+    if (dropped > 0)
+        KPN_LOG_WARN("poses") << dropped << " frames' pose events dropped: the event loop fell more than "
+                              << capacity_ << " frames behind";
     return out;
-}
-
-uint64_t PoseFeed::dropped() const {
-    std::lock_guard lock(mutex_);
-    return dropped_;
 }
 
 }  // namespace slamd

@@ -71,26 +71,13 @@ struct Bottleneck {
 // all of it.
 inline constexpr std::chrono::seconds kBottleneckWindow{10};
 
-// The pose of the latest frame that tracking placed, with what a consumer
-// (a flight controller's estimator) needs to use it: the frame's index and
-// capture time, and a counter that moves whenever the map's frame jumps, as
-// MAVLink's VISION_POSITION_ESTIMATE.reset_counter expects.
-struct PoseSample {
-    slam::SE3 Twc;              // camera -> world (map units: monocular, no metric scale)
-    uint64_t frameId = 0;       // the backend's frame index, from 0 for the first submitted
-    double timestamp = 0.0;     // that frame's capture time (Frame::timestamp), seconds
-    // +1 at every map reset (the map starts again in a new frame), loop
-    // correction and global adjustment merge (the map moves under the pose).
-    uint32_t resetCounter = 0;
-};
-
 struct BackendStats {
     uint64_t framesSubmitted = 0;  // accepted by trySubmit
     uint64_t framesProcessed = 0;  // left the pipeline
     std::string trackingState;     // e.g. "ok", "lost", "not-initialized"; "no-slam" for passthrough
     double fps = 0.0;              // processed frames per second, recent window
     double latencyS = 0.0;         // submit -> result, recent mean
-    std::optional<PoseSample> pose;    // of the last tracked frame (may be older than the last processed)
+    std::optional<PoseEvent> pose;     // the last frame tracking placed (Twc set; may be older than the last processed)
     std::optional<uint64_t> lastFrameId;  // the last processed frame's index
     std::string mapping;               // mapping currently running
     std::vector<ChannelStats> channels;
