@@ -1,5 +1,7 @@
 #include "command_dispatcher.h"
 
+#include <utility>
+
 namespace slamd {
 
 using nlohmann::json;
@@ -10,6 +12,13 @@ json ok(json result, const json& id) {
     json r = {{"ok", true}, {"result", std::move(result)}};
     if (!id.is_null()) r["id"] = id;
     return r;
+}
+
+// A plain reply: no watch or stream to start or stop.
+DispatchResult reply(json r) {
+    DispatchResult d;
+    d.reply = std::move(r);
+    return d;
 }
 
 std::string who(const PeerCredentials& p) {
@@ -29,87 +38,96 @@ DispatchResult CommandDispatcher::dispatch(const std::string& line, const PeerCr
     try {
         req = json::parse(line);
     } catch (const json::parse_error& e) {
-        return {error("bad_json", std::string("request is not valid JSON: ") + e.what()), {}, false, {}};
+        return reply(error("bad_json", std::string("request is not valid JSON: ") + e.what()));
     }
-    if (!req.is_object()) return {error("bad_request", "request must be a JSON object"), {}, false, {}};
+    if (!req.is_object()) return reply(error("bad_request", "request must be a JSON object"));
     try {
         return run(req, peer);
     } catch (const json::exception& e) {
         // type_error and friends from a field of the wrong type
-        return {error("bad_request", std::string("bad argument: ") + e.what(), req.value("id", json())), {}, false, {}};
+        return reply(error("bad_request", std::string("bad argument: ") + e.what(), req.value("id", json())));
     }
 }
 
 DispatchResult CommandDispatcher::run(const json& req, const PeerCredentials& peer) {
     const json id = req.contains("id") ? req["id"] : json();
     if (!req.contains("cmd") || !req["cmd"].is_string())
-        return {error("bad_request", "missing string field 'cmd'", id), {}, false, {}};
+        return reply(error("bad_request", "missing string field 'cmd'", id));
     const std::string cmd = req["cmd"];
     const std::string action = req.contains("action") && req["action"].is_string() ? req["action"].get<std::string>() : "";
     auto denied = [&]() {
-        return DispatchResult{error("permission_denied", "'" + cmd + (action.empty() ? "" : " " + action) +
-                                                             "' needs root, the daemon's user or the slam group; peer is " +
-                                                             who(peer) + " gid " + std::to_string(peer.gid),
-                                    id),
-                              {}, false, {}};
+        return reply(error("permission_denied",
+                           "'" + cmd + (action.empty() ? "" : " " + action) +
+                               "' needs root, the daemon's user or the slam group; peer is " + who(peer) + " gid " +
+                               std::to_string(peer.gid),
+                           id));
     };
     auto fromResult = [&](kpn::Result<json> r) {
-        if (!r) return DispatchResult{error("failed", r.error().message, id), {}, false, {}};
-        return DispatchResult{ok(std::move(r.value()), id), {}, false, {}};
+        if (!r) return reply(error("failed", r.error().message, id));
+        return reply(ok(std::move(r.value()), id));
     };
     const bool control = policy_.permitsControl(peer);
 
-    if (cmd == "status") return {ok(api_.status(), id), {}, false, {}};
+    if (cmd == "status") return reply(ok(api_.status(), id));
     if (cmd == "watch") {
         double rate = 1.0;
         if (req.contains("rate_hz")) {
-            if (!req["rate_hz"].is_number()) return {error("bad_request", "'rate_hz' must be a number", id), {}, false, {}};
+            if (!req["rate_hz"].is_number()) return reply(error("bad_request", "'rate_hz' must be a number", id));
             rate = req["rate_hz"];
         }
         if (!(rate >= 0.1 && rate <= 50.0))
-            return {error("bad_request", "'rate_hz' must be within 0.1..50", id), {}, false, {}};
-        return {ok({{"watching", true}, {"rate_hz", rate}}, id), rate, false, {}};
+            return reply(error("bad_request", "'rate_hz' must be within 0.1..50", id));
+        DispatchResult d = reply(ok({{"watching", true}, {"rate_hz", rate}}, id));
+        d.watchRateHz = rate;
+        return d;
     }
-    if (cmd == "unwatch") return {ok({{"watching", false}}, id), {}, true, {}};
+    if (cmd == "unwatch") {
+        DispatchResult d = reply(ok({{"watching", false}}, id));
+        d.unwatch = true;
+        return d;
+    }
     if (cmd == "poses") {
-        if (action.empty() || action == "start") return {ok({{"streaming", true}}, id), {}, false, true};
-        if (action == "stop") return {ok({{"streaming", false}}, id), {}, false, false};
-        return {error("bad_request", "poses action must be start or stop, got '" + action + "'", id), {}, false, {}};
+        if (!action.empty() && action != "start" && action != "stop")
+            return reply(error("bad_request", "poses action must be start or stop, got '" + action + "'", id));
+        const bool start = action != "stop";
+        DispatchResult d = reply(ok({{"streaming", start}}, id));
+        d.poses = start;
+        return d;
     }
     if (cmd == "profile") {
-        if (action.empty() || action == "get") return {ok(api_.profile(), id), {}, false, {}};
+        if (action.empty() || action == "get") return reply(ok(api_.profile(), id));
         if (action == "set") {
             if (!control) return denied();
             if (!req.contains("name") || !req["name"].is_string())
-                return {error("bad_request", "'profile set' needs a string field 'name'", id), {}, false, {}};
+                return reply(error("bad_request", "'profile set' needs a string field 'name'", id));
             return fromResult(api_.setProfile(req["name"], who(peer)));
         }
         if (action == "auto") {
             if (!control) return denied();
             return fromResult(api_.setAutomatic(who(peer)));
         }
-        return {error("bad_request", "profile action must be get, set or auto, got '" + action + "'", id), {}, false, {}};
+        return reply(error("bad_request", "profile action must be get, set or auto, got '" + action + "'", id));
     }
     if (cmd == "flight_time") {
-        if (action.empty() || action == "get") return {ok(api_.flightTime(), id), {}, false, {}};
+        if (action.empty() || action == "get") return reply(ok(api_.flightTime(), id));
         if (action == "set") {
             if (!control) return denied();
             if (!req.contains("seconds") || !req["seconds"].is_number())
-                return {error("bad_request", "'flight_time set' needs a number field 'seconds'", id), {}, false, {}};
+                return reply(error("bad_request", "'flight_time set' needs a number field 'seconds'", id));
             return fromResult(api_.setFlightTime(req["seconds"], who(peer)));
         }
-        return {error("bad_request", "flight_time action must be get or set, got '" + action + "'", id), {}, false, {}};
+        return reply(error("bad_request", "flight_time action must be get or set, got '" + action + "'", id));
     }
     if (cmd == "map") {
         if (action != "save")
-            return {error("bad_request", "map action must be save, got '" + action + "'", id), {}, false, {}};
+            return reply(error("bad_request", "map action must be save, got '" + action + "'", id));
         if (!control) return denied();
         if (!req.contains("path") || !req["path"].is_string())
-            return {error("bad_request", "'map save' needs a string field 'path'", id), {}, false, {}};
+            return reply(error("bad_request", "'map save' needs a string field 'path'", id));
         return fromResult(api_.saveMap(req["path"], who(peer)));
     }
-    return {error("unknown_command", "unknown command '" + cmd + "' (status, watch, unwatch, poses, profile, flight_time, map)", id),
-            {}, false, {}};
+    return reply(error("unknown_command",
+                       "unknown command '" + cmd + "' (status, watch, unwatch, poses, profile, flight_time, map)", id));
 }
 
 }  // namespace slamd
