@@ -251,7 +251,6 @@ Status Graph::start(const Mapping& mapping, CorePolicy policy) {
     if (!cpus) return cpus.error();
     Result<std::vector<std::vector<int>>> cores = resolve(mapping, policy, *cpus);
     if (!cores) return cores.error();
-    allowed_ = cpus->allowed;
     if (coreSpeed_.empty()) coreSpeed_ = coreSpeeds(cpus->configured);
 
     started_.store(true);
@@ -265,6 +264,7 @@ Status Graph::start(const Mapping& mapping, CorePolicy policy) {
             // thread waits at the gate and takes this lock only when it ends.
             std::lock_guard lock(n.pinMutex);
             n.cores = (*cores)[i];
+            n.runOn = n.cores.empty() ? cpus->allowed : n.cores;
             try {
                 n.thread = std::thread([this, &n] { runNode(n); });
                 n.alive = true;
@@ -378,7 +378,8 @@ Status Graph::setMapping(const Mapping& mapping, CorePolicy policy) {
         std::lock_guard lock(n.pinMutex);
         n.cores = (*cores)[i];
         // Unpinned in the new mapping: give the threads every allowed core back.
-        const std::vector<int>& target = n.cores.empty() ? cpus->allowed : n.cores;
+        n.runOn = n.cores.empty() ? cpus->allowed : n.cores;
+        const std::vector<int>& target = n.runOn;
         {
             std::lock_guard workers(n.workers->mutex);
             for (const WorkerSet::Entry& w : n.workers->running)
@@ -415,11 +416,9 @@ std::thread Graph::startWorker(Node& node, std::function<void()> body) {
         throw;
     }
     entry->handle = t.native_handle();
-    const std::vector<int>& cores = node.cores.empty() ? allowed_ : node.cores;
-    if (!cores.empty())
-        if (int err = pinThread(t, cores); err != 0)
-            KPN_LOG_WARN("kpn") << pinError(node.process->name(), cores, err)
-                                << " (a worker thread)";
+    if (int err = pinThread(t, node.runOn); err != 0)
+        KPN_LOG_WARN("kpn") << pinError(node.process->name(), node.runOn, err)
+                            << " (a worker thread)";
     return t;
 }
 
@@ -450,7 +449,7 @@ bool Graph::moveSerial(Node& self, const Node& lead, SerialPlacement placement, 
         // Faster: only onto cores known to be faster than every one of its
         // own (an unpinned replica may run on any allowed core).
         if (placement == SerialPlacement::Faster) {
-            const long here = slowest(self.cores.empty() ? allowed_ : self.cores);
+            const long here = slowest(self.runOn);
             const long there = slowest(target);
             if (here <= 0 || there <= here) return false;
         }
@@ -465,9 +464,8 @@ bool Graph::moveSerial(Node& self, const Node& lead, SerialPlacement placement, 
     }
     self.onLeadCores = false;
     // Its own cores as they are now: setMapping() may have changed them.
-    const std::vector<int>& back = self.cores.empty() ? allowed_ : self.cores;
-    if (int err = pinThread(self.thread, back); err != 0)
-        KPN_LOG_WARN("kpn") << pinError(self.process->name(), back, err);
+    if (int err = pinThread(self.thread, self.runOn); err != 0)
+        KPN_LOG_WARN("kpn") << pinError(self.process->name(), self.runOn, err);
     return false;
 }
 

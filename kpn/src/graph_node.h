@@ -47,6 +47,10 @@ struct Graph::Node {
     mutable std::mutex pinMutex;
     bool alive = false;
     std::vector<int> cores;
+    // Where its threads run: `cores`, or every allowed core when unpinned,
+    // as of start() or the last setMapping() (which may follow a cpuset
+    // change); a SerialScope's way back and a Worker's start use it.
+    std::vector<int> runOn;
     // Inside a Process::SerialScope, on the first replica's cores:
     // setMapping() records this node's new cores and leaves the thread
     // where it is; the scope's end pins it to them.

@@ -155,9 +155,6 @@ private:
     bool waited_ = false;
     std::atomic<bool> cancelled_{false};
     std::atomic<std::uint64_t> startNs_{0};
-    // The cores an unpinned thread may use (start()), for a SerialScope's
-    // way back.
-    std::vector<int> allowed_;
     // setCoreSpeeds(), or coreSpeeds() at start(): for SerialPlacement::Faster.
     std::vector<long> coreSpeed_;
 
