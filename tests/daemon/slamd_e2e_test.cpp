@@ -117,6 +117,7 @@ TEST(SlamdEndToEnd, ReplayStatusProfileSwitchWatchdogAndSigterm) {
     const std::string sock = t / "slamd.sock";
     const pid_t pid = spawnSlamd({"--config", conf}, {"NOTIFY_SOCKET=" + (t / "notify.sock"), "WATCHDOG_USEC=400000"},
                                  t / "slamd.log");
+    const test::ReapOnExit reap{pid};
     ASSERT_GT(pid, 0);
     ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
 
@@ -198,6 +199,7 @@ TEST(SlamdEndToEnd, ReplayToTheEndExitsCleanlyAndProcessesEveryFrameWhenFast) {
     const std::string conf = writeConfig(t);
     const pid_t pid = spawnSlamd({"--config", conf, "--rate", "0", "--set", "daemon.exit_at_end=true"}, {},
                                  t / "slamd.log");
+    const test::ReapOnExit reap{pid};
     EXPECT_EQ(waitExit(pid, 30000), 0) << TempDir::read(t / "slamd.log");
     const std::string traj = TempDir::read(t / "state/trajectory.txt");
     EXPECT_EQ(std::count(traj.begin(), traj.end(), '\n'), 2 + kFrames);
@@ -207,6 +209,7 @@ TEST(SlamdEndToEnd, BadConfigurationFailsNamingFileAndKey) {
     TempDir t;
     const std::string conf = t.write("slamd.conf", "[governor]\nmin_dwell = 3\n");
     const pid_t pid = spawnSlamd({"--config", conf}, {}, t / "slamd.log");
+    const test::ReapOnExit reap{pid};
     EXPECT_EQ(waitExit(pid, 10000), 2);
     EXPECT_NE(TempDir::read(t / "slamd.log").find(conf + ":2: key 'governor.min_dwell': unknown key"), std::string::npos)
         << TempDir::read(t / "slamd.log");
@@ -221,6 +224,7 @@ TEST(SlamdEndToEnd, RefusedSysfsWriteKeepsRunningOnTheLastGoodProfile) {
     // C's big frequency goes to policy1: make that attribute unwritable for
     // anyone, root included, by turning it into a directory after start.
     const pid_t pid = spawnSlamd({"--config", conf}, {}, t / "slamd.log");
+    const test::ReapOnExit reap{pid};
     const std::string sock = t / "slamd.sock";
     for (int i = 0; i < 200 && !std::filesystem::exists(sock); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
     const std::string f = t / "sys/devices/system/cpu/cpufreq/policy1/scaling_setspeed";
@@ -247,6 +251,7 @@ TEST(SlamdEndToEnd, CpufreqRefusedAtStartRunsWithoutItAndSaysSo) {
     // A board whose big cluster has no cpufreq policy at all.
     std::filesystem::remove_all(t / "sys/devices/system/cpu/cpufreq/policy1");
     const pid_t pid = spawnSlamd({"--config", conf}, {}, t / "slamd.log");
+    const test::ReapOnExit reap{pid};
     const std::string sock = t / "slamd.sock";
     json st;
     for (int i = 0; i < 200; ++i) {
@@ -283,6 +288,7 @@ TEST(SlamdEndToEnd, WatchdogOnlyWhileThePipelineMakesProgress) {
     // progresses although a frame is outstanding, so WATCHDOG=1 is withheld.
     const pid_t pid = spawnSlamd({"--config", conf, "--rate", "0", "--set", "daemon.passthrough_work_ms=1500"},
                                  {"NOTIFY_SOCKET=" + (t / "notify.sock"), "WATCHDOG_USEC=200000"}, t / "slamd.log");
+    const test::ReapOnExit reap{pid};
     ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
     EXPECT_EQ(notify.count("WATCHDOG=1"), 0);
@@ -298,6 +304,7 @@ TEST(SlamdEndToEnd, SighupReloadsTheGovernorSettings) {
     const std::string conf = writeConfig(t);
     NotifySocket notify(t / "notify.sock");
     const pid_t pid = spawnSlamd({"--config", conf}, {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "slamd.log");
+    const test::ReapOnExit reap{pid};
     ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
     const std::string sock = t / "slamd.sock";
     EXPECT_EQ(json::parse(slamctl(sock, "--json flight-time").out)["result"]["required_flight_time_s"], 60.0);

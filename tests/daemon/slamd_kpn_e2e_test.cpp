@@ -197,6 +197,7 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     const std::string sock = t / "slamd.sock";
     const pid_t pid = spawnSlamd({"--config", conf}, {"NOTIFY_SOCKET=" + (t / "notify.sock"), "WATCHDOG_USEC=2000000"},
                                  t / "slamd.log");
+    const test::ReapOnExit reap{pid};
     ASSERT_GT(pid, 0);
     ASSERT_TRUE(notify.waitFor("READY=1", 30000)) << TempDir::read(t / "slamd.log");
 
@@ -385,6 +386,7 @@ TEST(SlamdKpnEndToEnd, RefusedCgroupCpusetAtStartKeepsRunningWithoutItAndSaysSo)
     const std::string sock = t / "slamd.sock";
     const pid_t pid = spawnSlamd({"--config", conf, "--set", "profiles.initial=C"},
                                  {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "slamd.log");
+    const test::ReapOnExit reap{pid};
     ASSERT_GT(pid, 0);
     ASSERT_TRUE(notify.waitFor("READY=1", 30000)) << TempDir::read(t / "slamd.log");
 

@@ -120,6 +120,18 @@ inline int waitExit(pid_t pid, int timeoutMs) {
     return -1;
 }
 
+// Kills and reaps the slamd it holds when the test leaves early (a failed
+// ASSERT returns from the test body before its SIGTERM), so that no daemon
+// outlives its test. One already reaped by waitExit() is left alone.
+struct ReapOnExit {
+    pid_t pid;
+    ~ReapOnExit() {
+        if (pid <= 0 || ::waitpid(pid, nullptr, WNOHANG) != 0) return;  // reaped, gone or not ours
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, nullptr, 0);
+    }
+};
+
 struct CtlRun {
     int rc;
     std::string out;
