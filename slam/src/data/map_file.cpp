@@ -14,6 +14,9 @@ namespace slam {
 namespace {
 
 constexpr char kMagic[8] = {'K', 'P', 'N', 'S', 'M', 'A', 'P', '\0'};
+// One feature of a keyframe: x, y, angle, size, response (float), octave
+// (int32) and its 32-byte descriptor.
+constexpr size_t kFeatureRecordBytes = 5 * sizeof(float) + sizeof(int32_t) + 32;
 
 uint64_t fnv1a(const std::string& bytes) {
     uint64_t h = 1469598103934665603ull;
@@ -59,13 +62,20 @@ public:
         pos_ += n;
         return true;
     }
-    bool pose(SE3& T) {
+    // False when truncated; `valid` false when the numbers are no rigid
+    // transformation (not finite, or the quaternion not of unit length).
+    bool pose(SE3& T, bool& valid) {
         double q[4], t[3];
         for (double& v : q)
             if (!get(v)) return false;
         for (double& v : t)
             if (!get(v)) return false;
-        T = SE3(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(t[0], t[1], t[2]));
+        valid = true;
+        for (double v : q) valid = valid && std::isfinite(v);
+        for (double v : t) valid = valid && std::isfinite(v);
+        const double norm2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+        valid = valid && std::abs(norm2 - 1.0) <= 1e-6;
+        if (valid) T = SE3(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(t[0], t[1], t[2]));
         return true;
     }
     size_t pos() const { return pos_; }
@@ -134,8 +144,14 @@ kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera
     w.put(map.peekNextKeyFrameId());
     w.put(map.peekNextMapPointId());
 
-    w.put(static_cast<uint64_t>(map.numKeyFrames()));
+    // Keyframes culled but not purged yet stay out, as bad points do:
+    // loading would bring them back to life.
+    size_t goodKeyFrames = 0;
+    for (const auto& [id, kf] : map.keyframes())
+        if (!kf->isBad()) ++goodKeyFrames;
+    w.put(static_cast<uint64_t>(goodKeyFrames));
     for (const auto& [id, kf] : map.keyframes()) {
+        if (kf->isBad()) continue;
         w.put(kf->id());
         w.put(kf->frameId());
         w.put(kf->timestamp());
@@ -181,8 +197,15 @@ kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const Pinhol
                                  const ScaleLevels& levels, uint64_t expectedVocabularyId) {
     std::ifstream f(path, std::ios::binary);
     if (!f) return kpn::Error(path + ": cannot open map file");
-    std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    auto bad = [&](const std::string& what) { return kpn::Error(path + ": " + what); };
+    const std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (f.bad()) return kpn::Error(path + ": read failed");
+    return parseMap(buf, path, map, camera, levels, expectedVocabularyId);
+}
+
+kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& name, Map& map,
+                                  const PinholeCamera& camera, const ScaleLevels& levels,
+                                  uint64_t expectedVocabularyId) {
+    auto bad = [&](const std::string& what) { return kpn::Error(name + ": " + what); };
     if (buf.size() < sizeof(kMagic) + 4 + 8) return bad("not a kpnslam map file (too short)");
     if (std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0) return bad("not a kpnslam map file (bad magic)");
     uint64_t stored = 0;
@@ -219,43 +242,64 @@ kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const Pinhol
         c.width != cur.width || c.height != cur.height)
         return bad("made with another camera calibration (fx " + std::to_string(c.fx) + ", " + std::to_string(c.width) +
                    "x" + std::to_string(c.height) + ")");
-    if (nl != levels.levels || std::abs(info.scaleFactor - levels.scaleFactor) > 1e-6f)
+    if (nl != levels.levels || !(std::abs(info.scaleFactor - levels.scaleFactor) <= 1e-6f))
         return bad("made with other ORB pyramid settings (" + std::to_string(nl) + " levels)");
     uint64_t nextKf = 0, nextMp = 0, nkf = 0;
     if (!r.get(nextKf) || !r.get(nextMp) || !r.get(nkf)) return truncated();
 
+    // Built aside and handed over only when the whole file is consistent:
+    // a refused file leaves `map` as it was.
+    Map loaded;
     std::map<uint64_t, int64_t> parents;
     std::map<uint64_t, std::vector<uint64_t>> loops;
     for (uint64_t k = 0; k < nkf; ++k) {
         KeyFrameData d;
         int64_t parent = -1;
         uint32_t nloop = 0, n = 0;
-        if (!r.get(d.id) || !r.get(d.frameId) || !r.get(d.timestamp) || !r.pose(d.Tcw) || !r.get(parent) ||
-            !r.get(nloop))
+        bool poseValid = false;
+        if (!r.get(d.id) || !r.get(d.frameId) || !r.get(d.timestamp) || !r.pose(d.Tcw, poseValid) ||
+            !r.get(parent) || !r.get(nloop))
             return truncated();
+        const std::string kfName = "keyframe " + std::to_string(d.id);
+        if (loaded.keyframes().count(d.id)) return bad(kfName + " appears twice");
+        if (d.id >= nextKf)
+            return bad(kfName + ": id not below the file's next keyframe id " + std::to_string(nextKf));
+        if (!std::isfinite(d.timestamp)) return bad(kfName + ": timestamp is not a finite number");
+        if (!poseValid) return bad(kfName + ": pose is not a finite rigid transformation");
         for (uint32_t i = 0; i < nloop; ++i) {
             uint64_t l = 0;
             if (!r.get(l)) return truncated();
             loops[d.id].push_back(l);
         }
-        if (!r.get(n) || n > 1000000) return truncated();
+        if (!r.get(n)) return truncated();
+        if (static_cast<uint64_t>(n) * kFeatureRecordBytes > payload.size() - r.pos()) return truncated();
         d.keysUn.resize(n);
-        for (auto& kp : d.keysUn) {
+        for (uint32_t i = 0; i < n; ++i) {
+            cv::KeyPoint& kp = d.keysUn[i];
             int32_t oct = 0;
             if (!r.get(kp.pt.x) || !r.get(kp.pt.y) || !r.get(kp.angle) || !r.get(kp.size) || !r.get(kp.response) ||
                 !r.get(oct))
                 return truncated();
-            if (oct < 0 || oct >= levels.levels) return bad("keyframe " + std::to_string(d.id) + ": bad pyramid level");
+            const auto feature = [&](const std::string& what) {
+                return bad(kfName + " feature " + std::to_string(i) + ": " + what);
+            };
+            if (oct < 0 || oct >= levels.levels) return feature("bad pyramid level " + std::to_string(oct));
+            if (!std::isfinite(kp.pt.x) || !std::isfinite(kp.pt.y) || !std::isfinite(kp.size) ||
+                !std::isfinite(kp.response))
+                return feature("position, size or response is not a finite number");
+            if (!(kp.angle >= 0.f && kp.angle <= 360.f))
+                return feature("orientation " + std::to_string(kp.angle) + " outside [0, 360] degrees");
             kp.octave = oct;
         }
         d.descriptors = cv::Mat(static_cast<int>(n), 32, CV_8U);
         if (n && !r.bytes(d.descriptors.data, static_cast<size_t>(n) * 32)) return truncated();
+        if (parent == static_cast<int64_t>(d.id)) return bad(kfName + ": is its own parent");
         parents[d.id] = parent;
-        map.addKeyFrame(std::make_shared<KeyFrame>(d, camera, levels));
+        loaded.addKeyFrame(std::make_shared<KeyFrame>(d, camera, levels));
     }
     uint64_t nmp = 0;
     if (!r.get(nmp)) return truncated();
-    const auto& kfs = map.keyframes();
+    const auto& kfs = loaded.keyframes();
     for (uint64_t k = 0; k < nmp; ++k) {
         uint64_t id = 0, first = 0;
         double p[3];
@@ -265,25 +309,70 @@ kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const Pinhol
         if (!r.get(id) || !r.get(p[0]) || !r.get(p[1]) || !r.get(p[2]) || !r.get(ref) || !r.get(first) ||
             !r.get(visible) || !r.get(found) || !r.get(nobs))
             return truncated();
-        auto refIt = ref >= 0 ? kfs.find(static_cast<uint64_t>(ref)) : kfs.end();
-        auto mp = std::make_shared<MapPoint>(id, Eigen::Vector3d(p[0], p[1], p[2]),
-                                             refIt == kfs.end() ? nullptr : refIt->second);
-        mp->restore(visible, found, first);
+        const std::string mpName = "map point " + std::to_string(id);
+        if (loaded.mapPoints().count(id)) return bad(mpName + " appears twice");
+        if (id >= nextMp)
+            return bad(mpName + ": id not below the file's next map point id " + std::to_string(nextMp));
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+            return bad(mpName + ": position is not finite");
+        if (visible < 0 || found < 0)
+            return bad(mpName + ": negative visible or found count (" + std::to_string(visible) + ", " +
+                       std::to_string(found) + ")");
+        if (nobs == 0) return bad(mpName + ": no observation");
+        std::vector<std::pair<KeyFramePtr, int>> seen;
         for (uint32_t i = 0; i < nobs; ++i) {
             uint64_t kid = 0;
             int32_t idx = 0;
             if (!r.get(kid) || !r.get(idx)) return truncated();
             auto it = kfs.find(kid);
             if (it == kfs.end() || idx < 0 || idx >= it->second->numFeatures())
-                return bad("map point " + std::to_string(id) + ": observation of unknown keyframe " +
-                           std::to_string(kid) + " feature " + std::to_string(idx));
-            mp->addObservation(it->second, idx);
-            it->second->setMapPoint(idx, mp);
+                return bad(mpName + ": observation of unknown keyframe " + std::to_string(kid) + " feature " +
+                           std::to_string(idx));
+            const KeyFramePtr& kf = it->second;
+            for (const auto& [okf, oidx] : seen)
+                if (okf == kf) return bad(mpName + ": observed twice by keyframe " + std::to_string(kid));
+            if (const MapPointPtr& other = kf->mapPoint(idx))
+                return bad(mpName + ": keyframe " + std::to_string(kid) + " feature " + std::to_string(idx) +
+                           " already belongs to map point " + std::to_string(other->id()));
+            seen.emplace_back(kf, idx);
         }
-        map.addMapPoint(mp);
+        // A reference keyframe culled before the save (or one that does not
+        // observe the point) falls back to the oldest observing keyframe, as
+        // when a reference is erased at run time.
+        KeyFramePtr reference;
+        for (const auto& [kf, idx] : seen)
+            if (ref >= 0 && kf->id() == static_cast<uint64_t>(ref)) reference = kf;
+        if (!reference)
+            for (const auto& [kf, idx] : seen)
+                if (!reference || kf->id() < reference->id()) reference = kf;
+        auto mp = std::make_shared<MapPoint>(id, Eigen::Vector3d(p[0], p[1], p[2]), reference);
+        mp->restore(visible, found, first);
+        for (const auto& [kf, idx] : seen) {
+            mp->addObservation(kf, idx);
+            kf->setMapPoint(idx, mp);
+        }
+        loaded.addMapPoint(mp);
     }
     if (r.pos() != payload.size()) return bad("unexpected data after the map points");
-    for (const auto& [id, mp] : map.mapPoints()) {
+    // The spanning tree must be a forest: every chain of parents ends (a
+    // parent culled before the save makes its child a root).
+    std::map<uint64_t, int> state;  // 1: on the chain being walked, 2: known to end
+    for (const auto& [start, p0] : parents) {
+        std::vector<uint64_t> chain;
+        uint64_t at = start;
+        while (true) {
+            int& st = state[at];
+            if (st == 2) break;
+            if (st == 1) return bad("keyframe " + std::to_string(start) + ": its chain of parents loops");
+            st = 1;
+            chain.push_back(at);
+            const int64_t up = parents[at];
+            if (up < 0 || !kfs.count(static_cast<uint64_t>(up))) break;
+            at = static_cast<uint64_t>(up);
+        }
+        for (uint64_t done : chain) state[done] = 2;
+    }
+    for (const auto& [id, mp] : loaded.mapPoints()) {
         mp->computeDistinctiveDescriptor();
         mp->updateNormalAndDepth(levels);
     }
@@ -294,11 +383,12 @@ kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const Pinhol
         kf->changeParent(it == kfs.end() ? nullptr : it->second);
         for (uint64_t l : loops[id]) {
             auto lt = kfs.find(l);
-            if (lt != kfs.end()) kf->addLoopEdge(lt->second);
+            if (lt != kfs.end() && l != id) kf->addLoopEdge(lt->second);
         }
     }
-    if (!kfs.empty()) map.setFirstKeyFrame(kfs.begin()->second);
-    map.setNextIds(nextKf, nextMp);
+    if (!kfs.empty()) loaded.setFirstKeyFrame(kfs.begin()->second);
+    loaded.setNextIds(nextKf, nextMp);
+    map.swap(loaded);
     info.keyframes = map.numKeyFrames();
     info.points = map.numMapPoints();
     return info;

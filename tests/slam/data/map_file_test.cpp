@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -75,6 +76,79 @@ TEST(MapFile, CorruptTruncatedAndForeignFilesAreErrors) {
     auto e = loadMap(tempPath("missing.map"), m2, f.camera, f.levels, 0);
     ASSERT_FALSE(e.ok());
     EXPECT_NE(e.error().message.find("missing.map"), std::string::npos);
+}
+
+// A file another build (or a bug) wrote with a sound frame but inconsistent
+// content: saveMap() writes whatever the map holds, so the cases are made by
+// breaking a map in memory. Each is refused with the culprit named, and the
+// map it was loaded into stays empty.
+class MapFileContent : public ::testing::Test {
+protected:
+    test::MapFixture f{4, 80};
+
+    std::string refusal() {
+        const std::string path = tempPath("content.map");
+        EXPECT_TRUE(saveMap(path, f.map, f.camera, f.levels, 0).ok());
+        Map m;
+        auto r = loadMap(path, m, f.camera, f.levels, 0);
+        EXPECT_EQ(m.numKeyFrames(), 0u);
+        EXPECT_EQ(m.numMapPoints(), 0u);
+        if (r.ok()) return "loaded";
+        EXPECT_NE(r.error().message.find(path), std::string::npos) << r.error().message;
+        return r.error().message;
+    }
+    const KeyFramePtr& kf(uint64_t id) { return f.map.keyframes().at(id); }
+};
+
+TEST_F(MapFileContent, ACycleInTheSpanningTreeIsRefused) {
+    kf(1)->changeParent(kf(3));
+    kf(3)->changeParent(kf(2));
+    kf(2)->changeParent(kf(1));
+    EXPECT_NE(refusal().find("chain of parents loops"), std::string::npos);
+}
+
+TEST_F(MapFileContent, ANonFinitePoseOrPositionIsRefused) {
+    kf(2)->setPose(SE3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, std::nan(""), 0)));
+    EXPECT_NE(refusal().find("keyframe 2: pose is not a finite rigid transformation"), std::string::npos);
+    kf(2)->setPose(SE3());
+    f.map.mapPoints().at(7)->setPosition(Eigen::Vector3d(1, 2, HUGE_VAL));
+    EXPECT_NE(refusal().find("map point 7: position is not finite"), std::string::npos);
+}
+
+TEST_F(MapFileContent, AFeatureClaimedByTwoPointsIsRefused) {
+    // Point 5 also claims the feature point 4 has in keyframe 0.
+    const auto& p4 = f.map.mapPoints().at(4);
+    const auto& p5 = f.map.mapPoints().at(5);
+    p5->addObservation(kf(0), p4->indexIn(*kf(0)));
+    EXPECT_NE(refusal().find("keyframe 0 feature 4 already belongs to map point 4"), std::string::npos);
+}
+
+TEST_F(MapFileContent, IdCountersBelowTheIdsAreRefused) {
+    f.map.setNextIds(2, 1000);
+    EXPECT_NE(refusal().find("keyframe 2: id not below the file's next keyframe id 2"), std::string::npos);
+    f.map.setNextIds(100, 10);
+    EXPECT_NE(refusal().find("map point 10: id not below"), std::string::npos);
+}
+
+TEST(MapFile, CulledKeyFramesAreNotSaved) {
+    test::MapFixture f(4, 80);
+    const KeyFramePtr culled = f.map.keyframes().at(2);
+    culled->setBad();
+    ASSERT_TRUE(f.map.keyframes().count(2));  // not purged yet
+    const std::string path = tempPath("culled.map");
+    ASSERT_TRUE(saveMap(path, f.map, f.camera, f.levels, 0).ok());
+    Map m;
+    auto info = loadMap(path, m, f.camera, f.levels, 0);
+    ASSERT_TRUE(info.ok()) << info.error().message;
+    EXPECT_EQ(info->keyframes, 3u);
+    EXPECT_FALSE(m.keyframes().count(2));
+    // Every loaded point has a reference that observes it, and every
+    // observation is the keyframe's own association.
+    for (const auto& [id, mp] : m.mapPoints()) {
+        ASSERT_TRUE(mp->referenceKeyFrame()) << id;
+        EXPECT_TRUE(mp->isObservedBy(*mp->referenceKeyFrame())) << id;
+        for (const auto& [kid, o] : mp->observations()) EXPECT_EQ(o.keyframe->mapPoint(o.index), mp);
+    }
 }
 
 TEST(MapFile, FailedWriteKeepsPreviousFile) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "slam/data/keyframe.h"
@@ -44,6 +45,13 @@ public:
     // what the map holds).
     void purgeBad();
     void clear();
+    void swap(Map& other) noexcept {
+        keyframes_.swap(other.keyframes_);
+        points_.swap(other.points_);
+        first_.swap(other.first_);
+        std::swap(nextKfId_, other.nextKfId_);
+        std::swap(nextMpId_, other.nextMpId_);
+    }
 
     // Keyframes ever created (for the keyframe trajectory of culled ones too).
     const KeyFramePtr& firstKeyFrame() const { return first_; }

@@ -35,7 +35,16 @@ kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera
 
 // Loads into an empty `map`. `camera` and `levels` must match the file's
 // (the keyframes borrow them); `expectedVocabularyId` 0 accepts any.
+// Besides the framing, the content is checked before anything reaches
+// `map` (which a refused file leaves empty): finite poses, positions and
+// keypoints, unique ids below the file's id counters, observations of
+// existing features that no other point claims, and a spanning tree
+// without cycles. The error names the keyframe, point or feature.
 kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const PinholeCamera& camera,
                                  const ScaleLevels& levels, uint64_t expectedVocabularyId);
+// The same from the file's bytes; `name` prefixes the errors.
+kpn::Result<MapFileInfo> parseMap(const std::string& bytes, const std::string& name, Map& map,
+                                  const PinholeCamera& camera, const ScaleLevels& levels,
+                                  uint64_t expectedVocabularyId);
 
 }  // namespace slam
