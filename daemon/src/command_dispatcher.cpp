@@ -1,6 +1,9 @@
 #include "command_dispatcher.h"
 
+#include <exception>
 #include <utility>
+
+#include "kpn/log.h"
 
 namespace slamd {
 
@@ -37,15 +40,21 @@ DispatchResult CommandDispatcher::dispatch(const std::string& line, const PeerCr
     json req;
     try {
         req = json::parse(line);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+        // parse_error, and out_of_range for a number beyond double's range
         return reply(error("bad_json", std::string("request is not valid JSON: ") + e.what()));
     }
     if (!req.is_object()) return reply(error("bad_request", "request must be a JSON object"));
+    const json id = req.contains("id") ? req["id"] : json();
     try {
         return run(req, peer);
     } catch (const json::exception& e) {
         // type_error and friends from a field of the wrong type
-        return reply(error("bad_request", std::string("bad argument: ") + e.what(), req.value("id", json())));
+        return reply(error("bad_request", std::string("bad argument: ") + e.what(), id));
+    } catch (const std::exception& e) {
+        // A bug, not the client's fault; the daemon and this connection go on.
+        KPN_LOG_ERROR("control") << "request " << line.substr(0, 200) << " failed: " << e.what();
+        return reply(error("internal_error", std::string("the request failed inside slamd: ") + e.what(), id));
     }
 }
 

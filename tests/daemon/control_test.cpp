@@ -233,6 +233,10 @@ TEST(ControlSocket, MalformedRequestsGetErrorRepliesAndTheConnectionSurvives) {
         {"{\"cmd\":\"watch\",\"rate_hz\":1000}", "bad_request"},
         {"{\"cmd\":\"map\",\"action\":\"load\",\"path\":\"x\"}", "bad_request"},
         {std::string("{\"cmd\":\"st\xff\xfe\"}"), "bad_json"},
+        // A number beyond double's range is a parse failure of its own kind
+        // in nlohmann::json (out_of_range, not parse_error): found by
+        // tests/fuzz/fuzz_control_request, it used to escape and end slamd.
+        {"{\"cmd\":\"status\",\"id\":4e3333}", "bad_json"},
     };
     for (const auto& k : cases) {
         ASSERT_TRUE(c.sendRaw(k.line + "\n"));
