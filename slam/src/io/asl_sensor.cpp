@@ -84,9 +84,11 @@ kpn::Result<AslCameraSensor> readAslCameraSensor(const std::string& path) {
     s.camera.cy = (*k)[3];
     auto res = numbers(root, path, "resolution", 2, 2);
     if (!res) return res.error();
-    if ((*res)[0] < 1 || (*res)[1] < 1 || (*res)[0] != std::floor((*res)[0]) ||
-        (*res)[1] != std::floor((*res)[1]))
-        return keyError(path, "resolution", "expected two positive integers [width, height]");
+    // The bound is readOrbSlamSettings()'s for Camera.width and height.
+    constexpr double kMaxSide = 100000;
+    if (!((*res)[0] >= 1 && (*res)[1] >= 1 && (*res)[0] <= kMaxSide && (*res)[1] <= kMaxSide) ||
+        (*res)[0] != std::floor((*res)[0]) || (*res)[1] != std::floor((*res)[1]))
+        return keyError(path, "resolution", "expected two integers [width, height] in [1, 100000]");
     s.camera.width = static_cast<int>((*res)[0]);
     s.camera.height = static_cast<int>((*res)[1]);
 
@@ -97,7 +99,8 @@ kpn::Result<AslCameraSensor> readAslCameraSensor(const std::string& path) {
     } catch (const YAML::Exception&) {
         return keyError(path, "rate_hz", "expected a number");
     }
-    if (!(s.camera.fps > 0)) return keyError(path, "rate_hz", "expected a rate > 0");
+    if (!(s.camera.fps > 0) || !std::isfinite(s.camera.fps))
+        return keyError(path, "rate_hz", "expected a finite rate > 0");
 
     if (root["distortion_coefficients"]) {
         const std::string m = scalar(root["distortion_model"]);

@@ -140,6 +140,9 @@ TEST(EurocReader, BadCalibrationNamesTheKey) {
         {"1.0, 0.0, 0.0, 0.1", "2.0, 0.0, 0.0, 0.1", "T_BS"},
         {"radial-tangential", "equidistant", "distortion_model"},
         {"rate_hz: 20", "rate_hz: fast", "rate_hz"},
+        // Beyond int (tests/fuzz/fuzz_dataset_files found the cast) and infinite.
+        {"resolution: [64, 48]", "resolution: [4e80, 48]", "resolution"},
+        {"rate_hz: 20", "rate_hz: .inf", "rate_hz"},
         {"intrinsics: [50.0, 51.0, 32.0, 24.0]", "intrinsics: [50.0, 51.0, 99.0, 24.0]", "cx"},
     };
     for (const Case& c : cases) {
