@@ -79,7 +79,15 @@ kpn::Status TextTable::expectFields(size_t row, size_t count, bool atLeast) cons
                           std::to_string(count) + " fields, found " + std::to_string(n));
 }
 
+kpn::Status TextTable::expectColumn(size_t row, size_t column) const {
+    const size_t n = rows_[row].fields.size();
+    if (column < n) return kpn::Status::success();
+    return error(row, "field " + std::to_string(column + 1) + ": missing (the row has " +
+                          std::to_string(n) + " fields)");
+}
+
 kpn::Result<double> TextTable::number(size_t row, size_t column) const {
+    if (auto st = expectColumn(row, column); !st) return st.error();
     const std::string& f = rows_[row].fields[column];
     double v = 0.0;
     const char* end = f.data() + f.size();
@@ -93,6 +101,7 @@ kpn::Result<double> TextTable::number(size_t row, size_t column) const {
 }
 
 kpn::Result<int64_t> TextTable::integer(size_t row, size_t column) const {
+    if (auto st = expectColumn(row, column); !st) return st.error();
     const std::string& f = rows_[row].fields[column];
     int64_t v = 0;
     const char* end = f.data() + f.size();

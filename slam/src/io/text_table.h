@@ -23,7 +23,11 @@ public:
     const std::string& path() const { return path_; }
     size_t rows() const { return rows_.size(); }
     size_t fieldCount(size_t row) const { return rows_[row].fields.size(); }
-    const std::string& field(size_t row, size_t column) const { return rows_[row].fields[column]; }
+    // The field as written; an empty string when the row has no such column.
+    const std::string& field(size_t row, size_t column) const {
+        static const std::string kNone;
+        return column < rows_[row].fields.size() ? rows_[row].fields[column] : kNone;
+    }
     int lineNumber(size_t row) const { return rows_[row].line; }
 
     // "path:line" of a row, the prefix of every error about it.
@@ -33,11 +37,14 @@ public:
     // Succeeds if the row has exactly `count` fields (or at least, if atLeast).
     kpn::Status expectFields(size_t row, size_t count, bool atLeast = false) const;
 
-    // A finite decimal number / an integer; the error names the column.
+    // A finite decimal number / an integer; the error names the column, also
+    // when the row has no such column.
     kpn::Result<double> number(size_t row, size_t column) const;
     kpn::Result<int64_t> integer(size_t row, size_t column) const;
 
 private:
+    kpn::Status expectColumn(size_t row, size_t column) const;
+
     struct Row {
         int line = 0;
         std::vector<std::string> fields;

@@ -203,6 +203,14 @@ TEST(KittiReader, BadCalibrationNamesFileAndLine) {
     EXPECT_TRUE(contains(seq.error().message, "calib.txt:1")) << seq.error().message;
 }
 
+TEST(KittiReader, ALineOfSeparatorsInTheCalibrationIsSkippedLikeAnyOtherLine) {
+    TempDir d;
+    makeKitti(d, std::string(" , \n") + kCalib);
+    auto seq = KittiSequence::open(d / "sequences/05");
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    EXPECT_DOUBLE_EQ((*seq)->camera().cy, 20.0);
+}
+
 TEST(KittiReader, MissingImageNamesThePath) {
     TempDir d;
     makeKitti(d, kCalib, 2);

@@ -71,6 +71,12 @@ TEST(ReferenceTrajectory, ReadsAslCsvAndUnsortedTum) {
     ASSERT_EQ(asl->size(), 2u);
     // Doubles near 1.4e9 s lie 0.24 us apart.
     EXPECT_NEAR((*asl)[1].timestamp - (*asl)[0].timestamp, 0.004999936, 3e-7);
+    // A line of separators only holds no field (fuzz_dataset_files found
+    // the first field read past the end of such a row).
+    writeFile(d / "sep.txt", ",\n1 0 0 0 0 0 0 1\n");
+    auto sep = readReferenceTrajectory(d / "sep.txt");
+    ASSERT_FALSE(sep.ok());
+    EXPECT_TRUE(contains(sep.error().message, "sep.txt:1: field 1: missing")) << sep.error().message;
     writeFile(d / "gt.txt", "2 0 0 2 0 0 0 1\n1 0 0 1 0 0 0 1\n");
     auto tum = readReferenceTrajectory(d / "gt.txt");
     ASSERT_TRUE(tum.ok());
