@@ -59,7 +59,6 @@ private:
     std::string mapping_;
     uint64_t submitted_ = 0;
     uint64_t processed_ = 0;
-    double latencySumS_ = 0.0;
     std::deque<double> recentLatency_;
     std::deque<std::chrono::steady_clock::time_point> recentDone_;
     std::vector<double> timestamps_;

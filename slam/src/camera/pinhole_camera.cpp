@@ -31,8 +31,8 @@ PinholeCamera::PinholeCamera(const CameraIntrinsics& in) : in_(in) {
     const float w = static_cast<float>(in.width), h = static_cast<float>(in.height);
     std::vector<cv::Point2f> corners = {{0, 0}, {w, 0}, {0, h}, {w, h}};
     auto u = undistortPoints(corners);
-    bounds_ = {std::min(u[0].x, u[2].x), std::max(u[1].x, u[3].x), std::min(u[0].y, u[1].y),
-               std::max(u[2].y, u[3].y)};
+    bounds_ = {static_cast<double>(std::min(u[0].x, u[2].x)), static_cast<double>(std::max(u[1].x, u[3].x)),
+               static_cast<double>(std::min(u[0].y, u[1].y)), static_cast<double>(std::max(u[2].y, u[3].y))};
 }
 
 bool PinholeCamera::distorted() const {

@@ -81,7 +81,7 @@ cv::Mat SyntheticRenderer::render(const SE3& Twc, float gain, float noiseSigma,
             SyntheticScene::Hit* out =
                 centre.data() + static_cast<size_t>(v) * static_cast<size_t>(w);
             for (int u = 0; u < w; ++u, ray += 2 * kRaysPerPixel) {
-                const auto hit = scene_.castRay(o, R * Eigen::Vector3d(ray[0], ray[1], 1.0), boxes);
+                const auto hit = scene_.castRay(o, R * Eigen::Vector3d(static_cast<double>(ray[0]), static_cast<double>(ray[1]), 1.0), boxes);
                 out[u] = hit ? *hit : SyntheticScene::Hit{};
                 ids[static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u)] =
                     static_cast<int16_t>(out[u].surface);
@@ -118,7 +118,7 @@ cv::Mat SyntheticRenderer::render(const SE3& Twc, float gain, float noiseSigma,
                 } else {
                     for (int s = 0; s < 4; ++s) {
                         const auto hit = scene_.castRay(
-                            o, R * Eigen::Vector3d(ray[2 * s], ray[2 * s + 1], 1.0), boxes);
+                            o, R * Eigen::Vector3d(static_cast<double>(ray[2 * s]), static_cast<double>(ray[2 * s + 1]), 1.0), boxes);
                         if (hit) value += 0.25f * shade(*hit, ray + 2 * s, 0.5f * pixel);
                     }
                 }
@@ -144,7 +144,7 @@ cv::Mat SyntheticRenderer::depth(const SE3& Twc) const {
                 rays_.data() + static_cast<size_t>(v) * static_cast<size_t>(w) * 2 * kRaysPerPixel;
             for (int u = 0; u < w; ++u, ray += 2 * kRaysPerPixel) {
                 // The centre ray has camera z = 1, so the hit parameter is the depth.
-                const auto hit = scene_.castRay(o, R * Eigen::Vector3d(ray[8], ray[9], 1.0));
+                const auto hit = scene_.castRay(o, R * Eigen::Vector3d(static_cast<double>(ray[8]), static_cast<double>(ray[9]), 1.0));
                 dst[u] = hit ? static_cast<float>(hit->distance) : 0.0f;
             }
         }

@@ -237,7 +237,7 @@ int searchForTriangulation(
     std::vector<double> lineLimit(levelSigma2.size());
     for (size_t i1 = 0; i1 < kps1.size(); ++i1) {
         if (!skip1.empty() && skip1[i1]) continue;
-        const Eigen::Vector3d x1(kps1[i1].pt.x, kps1[i1].pt.y, 1.0);
+        const Eigen::Vector3d x1(static_cast<double>(kps1[i1].pt.x), static_cast<double>(kps1[i1].pt.y), 1.0);
         const Eigen::Vector3d line = F12.transpose() * x1;  // a x2 + b y2 + c = 0
         const double den = line.head<2>().squaredNorm();
         if (!(den > 0.0)) continue;
