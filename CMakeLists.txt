@@ -13,6 +13,7 @@ option(KPNSLAM_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(KPNSLAM_BUILD_SLAM "Build the SLAM library and its tools" ON)
 option(KPNSLAM_BUILD_DAEMON "Build slamd, slamctl and slam-dse" ON)
 option(KPNSLAM_WERROR "Treat warnings as errors" OFF)
+option(KPNSLAM_FUZZ "Link tests/fuzz/ with libFuzzer (clang; the fuzz preset)" OFF)
 set(KPNSLAM_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared real sequences (tests skip when absent)")
 

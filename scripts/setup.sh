@@ -9,6 +9,7 @@ packages=(
     libyaml-cpp-dev nlohmann-json3-dev libboost-dev
     libsystemd-dev libv4l-dev libcamera-dev
     libgtest-dev libgmock-dev libbenchmark-dev
+    clang libclang-rt-dev
     mmdebstrap arch-test qemu-user-static binfmt-support qemu-system-arm e2fsprogs g++-arm-linux-gnueabihf g++-aarch64-linux-gnu ccache
 )
 

@@ -1,0 +1,90 @@
+// Fuzz target: slam::parseMap(), the loader of saved maps (slamd's map_file).
+// The input's last 8 bytes are replaced by its checksum, so that mutations
+// reach the content checks instead of stopping at the checksum. Oracle: the
+// loader either refuses with an error or yields a map whose links are
+// consistent (what tracking and mapping assume of a map).
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+#include "fuzz_check.h"
+#include "slam/camera/pinhole_camera.h"
+#include "slam/data/map.h"
+#include "slam/data/map_file.h"
+#include "slam/data/scale_levels.h"
+#include "slam/feature/orb_params.h"
+
+namespace {
+
+// The camera and pyramid of the seed maps (tests/fuzz/corpus/map_file/,
+// made by tests/slam/data/map_fixture.h's MapFixture).
+const slam::PinholeCamera& camera() {
+    static const slam::PinholeCamera c = *slam::PinholeCamera::create([] {
+        slam::CameraIntrinsics in;
+        in.fx = in.fy = 400;
+        in.cx = 320;
+        in.cy = 240;
+        in.width = 640;
+        in.height = 480;
+        return in;
+    }());
+    return c;
+}
+
+void checkConsistent(const slam::Map& map) {
+    for (const auto& [id, mp] : map.mapPoints()) {
+        FUZZ_CHECK(id < map.peekNextMapPointId(), "point id at or above the id counter");
+        FUZZ_CHECK(!mp->isBad() && mp->numObservations() > 0, "a loaded point without observations");
+        FUZZ_CHECK(mp->position().allFinite(), "a loaded point off the finite numbers");
+        FUZZ_CHECK(mp->referenceKeyFrame() && mp->isObservedBy(*mp->referenceKeyFrame()),
+                   "a point whose reference keyframe does not observe it");
+        for (const auto& [kid, o] : mp->observations()) {
+            FUZZ_CHECK(map.keyframes().count(kid) && map.keyframes().at(kid) == o.keyframe,
+                       "an observation by a keyframe outside the map");
+            FUZZ_CHECK(o.keyframe->mapPoint(o.index) == mp, "an observation the keyframe does not hold");
+        }
+    }
+    for (const auto& [id, kf] : map.keyframes()) {
+        FUZZ_CHECK(id < map.peekNextKeyFrameId(), "keyframe id at or above the id counter");
+        FUZZ_CHECK(kf->pose().translation().allFinite() && kf->pose().rotation().coeffs().allFinite(),
+                   "a keyframe pose off the finite numbers");
+        for (int i = 0; i < kf->numFeatures(); ++i) {
+            const auto& mp = kf->mapPoint(i);
+            if (!mp) continue;
+            FUZZ_CHECK(map.mapPoints().count(mp->id()) && map.mapPoints().at(mp->id()) == mp,
+                       "a keyframe holding a point outside the map");
+            FUZZ_CHECK(mp->indexIn(*kf) == i, "a keyframe holding a point that does not see it there");
+        }
+        size_t steps = 0;
+        for (const slam::KeyFrame* k = kf.get(); k->parent(); k = k->parent().get())
+            FUZZ_CHECK(++steps <= map.numKeyFrames(), "a loop in the spanning tree");
+    }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    std::string bytes(reinterpret_cast<const char*>(data), size);
+    if (bytes.size() >= 16) {
+        std::uint64_t h = 1469598103934665603ull;
+        for (std::size_t i = 0; i + 8 < bytes.size(); ++i) {
+            h ^= static_cast<unsigned char>(bytes[i]);
+            h *= 1099511628211ull;
+        }
+        std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+    }
+    static const slam::ScaleLevels levels = slam::ScaleLevels::fromParams(slam::OrbParams{});
+    slam::Map map;
+    auto info = slam::parseMap(bytes, "fuzz.map", map, camera(), levels, 0);
+    if (!info) {
+        FUZZ_CHECK(map.numKeyFrames() == 0 && map.numMapPoints() == 0, "a refused file left a partial map");
+        FUZZ_CHECK(info.error().message.rfind("fuzz.map: ", 0) == 0, "an error that does not name the file");
+        return 0;
+    }
+    FUZZ_CHECK(info->keyframes == map.numKeyFrames() && info->points == map.numMapPoints(),
+               "counts that disagree with the map");
+    checkConsistent(map);
+    return 0;
+}
