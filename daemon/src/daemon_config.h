@@ -37,7 +37,7 @@ struct DaemonSection {
     // similar ATE, but twice the error on slow close-range scenes.
     double refRatio = 0.9;
     std::string stateDir = "/var/lib/slam";
-    std::string mapFile = "map.json";
+    std::string mapFile = "map.kmap";
     std::string trajectoryFile = "trajectory.txt";
     int tickMs = 1000;
     std::string logLevel = "info";

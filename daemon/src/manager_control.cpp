@@ -153,7 +153,7 @@ kpn::Result<json> Manager::setFlightTime(double seconds, const std::string& who)
 kpn::Result<json> Manager::saveMap(const std::string& path, const std::string& who) {
     auto full = statePath(path);
     if (!full) return full.error();
-    // Sub-folders of the state directory are created on demand ("maps/m1.json").
+    // Sub-folders of the state directory are created on demand ("maps/m1.kmap").
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(*full).parent_path(), ec);
     if (auto st = backend_->saveMap(*full); !st) return st.error();

@@ -141,9 +141,9 @@ TEST(ControlSocket, EveryCommand) {
     r = ask(c, {{"cmd", "flight_time"}});
     EXPECT_EQ(r["result"]["required_flight_time_s"], 900.0);
 
-    r = ask(c, {{"cmd", "map"}, {"action", "save"}, {"path", "maps/m1.json"}});
-    EXPECT_EQ(r["result"]["path"], "/state/maps/m1.json");
-    EXPECT_EQ(h.api.savedMap, "maps/m1.json");
+    r = ask(c, {{"cmd", "map"}, {"action", "save"}, {"path", "maps/m1.kmap"}});
+    EXPECT_EQ(r["result"]["path"], "/state/maps/m1.kmap");
+    EXPECT_EQ(h.api.savedMap, "maps/m1.kmap");
 
     r = ask(c, {{"cmd", "watch"}, {"rate_hz", 20}});
     EXPECT_EQ(r["result"]["watching"], true);

@@ -188,7 +188,7 @@ TEST(SlamdEndToEnd, ReplayStatusProfileSwitchWatchdogAndSigterm) {
     EXPECT_GE(lines, 2 + 10);
     EXPECT_LE(lines, 2 + kFrames);
     EXPECT_NE(traj.find("1403636579.763555"), std::string::npos) << traj.substr(0, 200);  // first frame's stamp
-    EXPECT_TRUE(std::filesystem::exists(t / "state/map.json"));
+    EXPECT_TRUE(std::filesystem::exists(t / "state/map.kmap"));
     EXPECT_FALSE(std::filesystem::exists(sock));  // socket removed on exit
 }
 

@@ -370,7 +370,7 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_LT(ate->rmse, 0.03) << "ATE RMSE " << ate->rmse << " m over " << ate->matched << " poses";
     std::printf("[ measured ] %zu poses, ATE RMSE %.4f m (max %.4f m), %.1f s\n", ate->matched, ate->rmse, ate->max,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    EXPECT_TRUE(std::filesystem::exists(t / "state/map.json"));
+    EXPECT_TRUE(std::filesystem::exists(t / "state/map.kmap"));
 }
 
 TEST(SlamdKpnEndToEnd, RefusedCgroupCpusetAtStartKeepsRunningWithoutItAndSaysSo) {
