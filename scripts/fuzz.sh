@@ -5,7 +5,8 @@
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
 #
 # SECONDS per target (default 60); TARGETs among topology map_file
-# vocabulary dataset_files daemon_config control_request (default all). Each run starts
+# vocabulary dataset_files daemon_config control_request camera_input
+# (default all). Each run starts
 # from tests/fuzz/corpus/<target>/ and keeps what it discovers in
 # build/fuzz/corpus/<target>/; inputs that break a target are written to
 # build/fuzz/findings/. Exits 1 when there is a finding.
@@ -18,7 +19,7 @@ if [[ $# -gt 0 && $1 =~ ^[0-9]+$ ]]; then
     shift
 fi
 targets=("$@")
-[[ ${#targets[@]} -gt 0 ]] || targets=(topology map_file vocabulary dataset_files daemon_config control_request)
+[[ ${#targets[@]} -gt 0 ]] || targets=(topology map_file vocabulary dataset_files daemon_config control_request camera_input)
 
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz

@@ -1,8 +1,8 @@
-// Fuzz target: slam::parseMap(), the loader of saved maps (slamd's map_file).
-// The input's last 8 bytes are replaced by its checksum, so that mutations
-// reach the content checks instead of stopping at the checksum. Oracle: the
-// loader either refuses with an error or yields a map whose links are
-// consistent (what tracking and mapping assume of a map).
+// Fuzz target: slam::parseMap(), the loader of saved maps (SlamSystem::loadMap;
+// slamd writes them as map_file). The input's last 8 bytes are replaced by its
+// checksum, so that mutations reach the content checks instead of stopping at
+// the checksum. Oracle: the loader either refuses with an error or yields a map
+// whose links are consistent (what tracking and mapping assume of a map).
 
 #include <cmath>
 #include <cstdint>
@@ -10,27 +10,17 @@
 #include <string>
 
 #include "fuzz_check.h"
-#include "slam/camera/pinhole_camera.h"
+#include "map_fixture.h"
 #include "slam/data/map.h"
 #include "slam/data/map_file.h"
-#include "slam/data/scale_levels.h"
-#include "slam/feature/orb_params.h"
 
 namespace {
 
-// The camera and pyramid of the seed maps (tests/fuzz/corpus/map_file/,
-// made by tests/slam/data/map_fixture.h's MapFixture).
-const slam::PinholeCamera& camera() {
-    static const slam::PinholeCamera c = *slam::PinholeCamera::create([] {
-        slam::CameraIntrinsics in;
-        in.fx = in.fy = 400;
-        in.cx = 320;
-        in.cy = 240;
-        in.width = 640;
-        in.height = 480;
-        return in;
-    }());
-    return c;
+// The camera and pyramid of the seed maps (tests/fuzz/corpus/map_file/ was
+// written from MapFixture maps): one fixture, made once.
+const slam::test::MapFixture& fixture() {
+    static const slam::test::MapFixture f(1, 1);
+    return f;
 }
 
 void checkConsistent(const slam::Map& map) {
@@ -75,9 +65,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
     }
-    static const slam::ScaleLevels levels = slam::ScaleLevels::fromParams(slam::OrbParams{});
     slam::Map map;
-    auto info = slam::parseMap(bytes, "fuzz.map", map, camera(), levels, 0);
+    auto info = slam::parseMap(bytes, "fuzz.map", map, fixture().camera, fixture().levels, 0);
     if (!info) {
         FUZZ_CHECK(map.numKeyFrames() == 0 && map.numMapPoints() == 0, "a refused file left a partial map");
         FUZZ_CHECK(info.error().message.rfind("fuzz.map: ", 0) == 0, "an error that does not name the file");
