@@ -1,7 +1,7 @@
 // Fuzz target: the readers of a sequence's text files. The first byte picks
 // the reader, the rest is the file: 0 an ASL sensor.yaml
-// (readAslCameraSensor), 1 ORB-SLAM2 settings (readOrbSlamSettings, through
-// cv::FileStorage), 2 an ASL ground-truth CSV (readAslGroundTruth), 3 a TUM
+// (readAslCameraSensor), 1 ORB-SLAM2 settings (readOrbSlamSettings), 2 an
+// ASL ground-truth CSV (readAslGroundTruth), 3 a TUM
 // trajectory (readTumTrajectory, then readReferenceTrajectory). Oracle: an
 // error naming the file, or values that are usable: a calibration the camera
 // model accepts or refuses with an error, trajectories of finite poses with

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <set>
 
-#include <opencv2/core/persistence.hpp>
+#include <yaml-cpp/yaml.h>
 
 namespace slam {
 
@@ -11,7 +11,7 @@ namespace {
 
 class Reader {
 public:
-    Reader(const cv::FileStorage& fs, const std::string& path) : fs_(fs), path_(path) {}
+    Reader(const YAML::Node& root, const std::string& path) : root_(root), path_(path) {}
 
     kpn::Error error(const std::string& key, const std::string& what) const {
         return kpn::Error(path_ + ": key '" + key + "': " + what);
@@ -20,13 +20,18 @@ public:
     // A number in [lo, hi]; nullopt-with-ok for an absent optional key.
     kpn::Result<std::optional<double>> number(const std::string& key, double lo, double hi,
                                               bool required) const {
-        const cv::FileNode n = fs_[key];
-        if (n.empty() || n.isNone()) {
+        const YAML::Node n = root_[key];
+        if (!n || n.IsNull()) {
             if (required) return error(key, "missing");
             return std::optional<double>();
         }
-        if (!n.isReal() && !n.isInt()) return error(key, "expected a number");
-        const double v = static_cast<double>(n);
+        double v = 0;
+        try {
+            if (!n.IsScalar()) return error(key, "expected a number");
+            v = n.as<double>();
+        } catch (const YAML::Exception&) {
+            return error(key, "expected a number, found '" + n.Scalar() + "'");
+        }
         if (!std::isfinite(v) || v < lo || v > hi)
             return error(key,
                          "expected a value in [" + fmt(lo) + ", " + fmt(hi) + "], found " + fmt(v));
@@ -47,7 +52,7 @@ private:
         if (!s.empty() && s.back() == '.') s.pop_back();
         return s;
     }
-    const cv::FileStorage& fs_;
+    const YAML::Node& root_;
     const std::string& path_;
 };
 
@@ -63,23 +68,29 @@ const std::set<std::string> kOrbKeys = {"ORBextractor.nFeatures", "ORBextractor.
 
 kpn::Result<OrbSlamSettings> readOrbSlamSettings(
     const std::string& path, const std::optional<CameraIntrinsics>& sequenceCamera) {
-    cv::FileStorage fs;
+    // yaml-cpp, as every other YAML file here: OpenCV 4.6's FileStorage
+    // loops forever on some malformed files (tests/fuzz/fuzz_dataset_files
+    // found one of 88 bytes). yaml-cpp takes ORB-SLAM2's "%YAML:1.0" line as
+    // a directive and ignores it, so the files are read as they are.
+    YAML::Node root;
     try {
-        if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML))
-            return kpn::Error(path + ": cannot open for reading");
-    } catch (const cv::Exception& e) {
-        return kpn::Error(path + ": not a valid ORB-SLAM2 settings file (" + e.err + ")");
+        root = YAML::LoadFile(path);
+    } catch (const YAML::BadFile&) {
+        return kpn::Error(path + ": cannot open for reading");
+    } catch (const YAML::Exception& e) {
+        return kpn::Error(path + ": not a valid ORB-SLAM2 settings file (" + e.what() + ")");
     }
-    const cv::FileNode root = fs.root();
-    if (!root.isMap()) return kpn::Error(path + ": expected a map of settings");
-    for (const std::string& key : root.keys()) {
+    if (!root.IsMap()) return kpn::Error(path + ": expected a map of settings");
+    for (const auto& entry : root) {
+        if (!entry.first.IsScalar()) return kpn::Error(path + ": expected setting names as keys");
+        const std::string& key = entry.first.Scalar();
         if (key.rfind("Camera.", 0) == 0 && !kCameraKeys.count(key))
             return kpn::Error(path + ": key '" + key + "': unknown Camera setting");
         if (key.rfind("ORBextractor.", 0) == 0 && !kOrbKeys.count(key))
             return kpn::Error(path + ": key '" + key + "': unknown ORBextractor setting");
     }
 
-    const Reader r(fs, path);
+    const Reader r(root, path);
     OrbSlamSettings s;
     CameraIntrinsics& c = s.camera;
     struct Field {

@@ -125,5 +125,18 @@ TEST(OrbSlamSettings, UnreadableFilesAreErrors) {
     EXPECT_TRUE(contains(broken.error().message, "broken.yaml"));
 }
 
+// OpenCV 4.6's FileStorage never returned on these 87 bytes (found by
+// tests/fuzz/fuzz_dataset_files); the reader now parses with yaml-cpp.
+TEST(OrbSlamSettings, AFileThatHungOpenCvsParserIsAnError) {
+    TempDir d;
+    const std::string bytes(
+        "%YAML:1.0\n----------------- \000--------\252----------#\n \260---O\nRB Ex\321nFeat],er.Viewpoint pORX",
+        87);
+    writeFile(d / "hang.yaml", bytes);
+    auto r = readOrbSlamSettings(d / "hang.yaml");
+    ASSERT_FALSE(r.ok());
+    EXPECT_TRUE(contains(r.error().message, "hang.yaml")) << r.error().message;
+}
+
 }  // namespace
 }  // namespace slam

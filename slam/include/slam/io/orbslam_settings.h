@@ -1,6 +1,6 @@
 #pragma once
 // ORB-SLAM2 settings files, read as they are ("%YAML:1.0", flat keys such as
-// Camera.fx and ORBextractor.nFeatures; cv::FileStorage parses them).
+// Camera.fx and ORBextractor.nFeatures; yaml-cpp parses them).
 // Read: Camera.fx fy cx cy k1 k2 p1 p2 [k3] fps [width height RGB] and
 // ORBextractor.nFeatures scaleFactor nLevels iniThFAST minThFAST. Keys of
 // other sections (Viewer.*, ThDepth, ...) are left to their owners; an
