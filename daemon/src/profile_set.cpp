@@ -55,7 +55,8 @@ kpn::Result<Profile> parseProfile(const Ctx& c, std::size_t i, const YAML::Node&
     Profile p;
     if (!n.IsMap()) return c.err(key, n, "expected a map");
     for (const auto& kv : n) {
-        const auto k = kv.first.as<std::string>();
+        if (!kv.first.IsScalar()) return c.err(key, kv.first, "expected key names");
+        const std::string& k = kv.first.Scalar();
         if (k != "name" && k != "mapping" && k != "freq_khz" && k != "expected_fps" && k != "expected_power_w")
             return c.err(key + "." + k, kv.first, "unknown key");
     }
@@ -69,7 +70,8 @@ kpn::Result<Profile> parseProfile(const Ctx& c, std::size_t i, const YAML::Node&
     const YAML::Node f = n["freq_khz"];
     if (!f || !f.IsMap()) return c.err(key + ".freq_khz", n, "expected a map cluster -> kHz");
     for (const auto& kv : f) {
-        const auto cl = kv.first.as<std::string>();
+        if (!kv.first.IsScalar()) return c.err(key + ".freq_khz", kv.first, "expected cluster names as keys");
+        const std::string& cl = kv.first.Scalar();
         if (std::none_of(clusters.begin(), clusters.end(), [&](const Cluster& x) { return x.name == cl; }))
             return c.err(key + ".freq_khz." + cl, kv.first, "no such cluster in platform.clusters");
         long khz = 0;
@@ -116,16 +118,9 @@ std::vector<int> ProfileSet::allCpus() const {
     return {s.begin(), s.end()};
 }
 
-kpn::Result<ProfileSet> loadProfiles(const std::string& path) {
-    Ctx c{path};
-    YAML::Node root;
-    try {
-        root = YAML::LoadFile(path);
-    } catch (const YAML::BadFile&) {
-        return kpn::Error(path + ": cannot open profile file");
-    } catch (const YAML::Exception& e) {
-        return kpn::Error(path + ": " + e.what());
-    }
+namespace {
+kpn::Result<ProfileSet> parseProfileSet(const Ctx& c, const YAML::Node& root) {
+    const std::string& path = c.file;
     if (!root.IsMap()) return kpn::Error(path + ": expected a YAML map with 'version', 'platform', 'profiles'");
     int version = 0;
     if (!scalar(root["version"], version) || version != 1)
@@ -141,7 +136,8 @@ kpn::Result<ProfileSet> loadProfiles(const std::string& path) {
         return c.err("platform.clusters", plat, "expected a non-empty map of clusters");
     std::set<int> seenCpus;
     for (const auto& kv : clusters) {
-        auto cl = parseCluster(c, kv.first.as<std::string>(), kv.second);
+        if (!kv.first.IsScalar()) return c.err("platform.clusters", kv.first, "expected cluster names as keys");
+        auto cl = parseCluster(c, kv.first.Scalar(), kv.second);
         if (!cl) return cl.error();
         for (int cpu : cl->cpus)
             if (!seenCpus.insert(cpu).second)
@@ -159,6 +155,26 @@ kpn::Result<ProfileSet> loadProfiles(const std::string& path) {
         set.profiles.push_back(std::move(*p));
     }
     return set;
+}
+}  // namespace
+
+kpn::Result<ProfileSet> loadProfiles(const std::string& path) {
+    Ctx c{path};
+    YAML::Node root;
+    try {
+        root = YAML::LoadFile(path);
+    } catch (const YAML::BadFile&) {
+        return kpn::Error(path + ": cannot open profile file");
+    } catch (const YAML::Exception& e) {
+        return kpn::Error(path + ": " + e.what());
+    }
+    // The checks below name what they refuse; a conversion they missed
+    // is still an error naming the file, not an exception out of here.
+    try {
+        return parseProfileSet(c, root);
+    } catch (const YAML::Exception& e) {
+        return kpn::Error(path + ": " + e.what());
+    }
 }
 
 }  // namespace slamd

@@ -170,6 +170,12 @@ TEST(Profiles, ErrorsNameFileAndKey) {
         {"  - {name: A, mapping: m, freq_khz: {big: 100000}, expected_fps: 1, expected_power_w: 1}\n"
          "  - {name: A, mapping: m, freq_khz: {big: 100000}, expected_fps: 2, expected_power_w: 1}\n",
          "key 'profiles[1].name' (line 8): duplicate profile name 'A'"},
+        // Keys that are not names (tests/fuzz/fuzz_camera_input found the
+        // first: the conversion's exception escaped loadProfiles()).
+        {"  - {name: A, mapping: m, freq_khz: {[big]: 100000}, expected_fps: 1, expected_power_w: 1}\n",
+         "key 'profiles[0].freq_khz' (line 7): expected cluster names as keys"},
+        {"  - {[name]: A, mapping: m, freq_khz: {big: 100000}, expected_fps: 1, expected_power_w: 1}\n",
+         "key 'profiles[0]' (line 7): expected key names"},
     };
     for (const auto& c : cases) {
         const std::string path = t.write("p.yaml", head + c.body);
@@ -177,6 +183,13 @@ TEST(Profiles, ErrorsNameFileAndKey) {
         ASSERT_FALSE(p) << c.body;
         EXPECT_NE(p.error().message.find(path + ": " + c.expect), std::string::npos) << p.error().message;
     }
+    const std::string clusterKey = t.write(
+        "k.yaml", "version: 1\nplatform:\n  name: x\n  clusters:\n    [big]: {cpus: [1], cpufreq_policy: policy1}\n");
+    auto k = loadProfiles(clusterKey);
+    ASSERT_FALSE(k);
+    EXPECT_NE(k.error().message.find(clusterKey + ": key 'platform.clusters' (line 5): expected cluster names as keys"),
+              std::string::npos)
+        << k.error().message;
     const std::string v2 = t.write("v2.yaml", "version: 2\n");
     auto p = loadProfiles(v2);
     ASSERT_FALSE(p);
