@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "fuzz_check.h"
+#include "fnv1a.h"
 #include "slam/vocab/bow_vector.h"
 #include "slam/vocab/feature_vector.h"
 #include "slam/vocab/vocabulary.h"
@@ -21,13 +22,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<std::uint8_t> bytes(data, data + size);
     constexpr std::size_t kSumAt = 56;
     if (bytes.size() >= kSumAt + 8) {
-        std::uint64_t h = 1469598103934665603ull;
-        for (std::size_t i = 0; i < bytes.size(); ++i) {
-            if (i >= kSumAt && i < kSumAt + 8) continue;
-            h ^= bytes[i];
-            h *= 1099511628211ull;
-        }
-        std::memcpy(bytes.data() + kSumAt, &h, 8);  // little-endian, as the file
+        // As VocabularyFile computes it: every byte but the checksum's own.
+        slam::vocab_detail::Fnv1a64 h;
+        h.update(bytes.data(), kSumAt);
+        h.update(bytes.data() + kSumAt + 8, bytes.size() - kSumAt - 8);
+        const std::uint64_t sum = h.value();
+        std::memcpy(bytes.data() + kSumAt, &sum, 8);  // little-endian, as the file
     }
     auto parsed = slam::VocabularyFile::parse(bytes, "fuzz.kvoc");
     if (!parsed) {

@@ -293,7 +293,6 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
         }
         d.descriptors = cv::Mat(static_cast<int>(n), 32, CV_8U);
         if (n && !r.bytes(d.descriptors.data, static_cast<size_t>(n) * 32)) return truncated();
-        if (parent == static_cast<int64_t>(d.id)) return bad(kfName + ": is its own parent");
         parents[d.id] = parent;
         loaded.addKeyFrame(std::make_shared<KeyFrame>(d, camera, levels));
     }
