@@ -160,6 +160,10 @@ std::string formatStatus(const json& s) {
     } else {
         os << "pose:       none\n";
     }
+    const json& m = field(s, "map");
+    if (field(m, "loaded_from").is_string())
+        os << "map:        loaded from " << str(m, "loaded_from") << " at start (" << count(m, "loaded_keyframes")
+           << " keyframes, " << count(m, "loaded_points") << " points)\n";
     const json& p = field(s, "profile");
     os << "profile:    " << str(p, "active") << " (" << str(p, "mode") << ")";
     for (const auto& pr : items(field(p, "profiles")))

@@ -38,6 +38,13 @@ struct DaemonSection {
     double refRatio = 0.9;
     std::string stateDir = "/var/lib/slam";
     std::string mapFile = "map.kmap";
+    // A map saved by an earlier run (map_file at its stop, or slamctl map
+    // save) to start in, relative paths under stateDir; empty: an empty map.
+    // loadMapMissing says what an absent file means: "error" (refuse to
+    // start) or "empty" (start with an empty map: load_map = map.kmap then
+    // resumes the last run's map, and the first run has none).
+    std::string loadMap;
+    std::string loadMapMissing = "error";
     std::string trajectoryFile = "trajectory.txt";
     int tickMs = 1000;
     std::string logLevel = "info";

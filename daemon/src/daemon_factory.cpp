@@ -1,6 +1,10 @@
 #include "daemon_factory.h"
 
 #include <cmath>
+#include <filesystem>
+#include <system_error>
+
+#include "kpn/log.h"
 
 #include "slam/io/orbslam_settings.h"
 #include "slam/io/sequence.h"
@@ -45,9 +49,36 @@ kpn::Result<SlamSetup> slamSetup(const DaemonConfig& config) {
     return setup;
 }
 
+kpn::Result<std::string> mapToLoad(const DaemonConfig& config) {
+    namespace fs = std::filesystem;
+    const DaemonSection& d = config.daemon;
+    if (d.loadMap.empty()) return std::string{};
+    fs::path p(d.loadMap);
+    if (p.is_relative()) p = fs::path(d.stateDir) / p;
+    const std::string path = p.lexically_normal().string();
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (st.type() == fs::file_type::not_found) {
+        if (d.loadMapMissing == "empty") {
+            KPN_LOG_INFO("factory") << "daemon.load_map: " << path << " does not exist (yet): starting with an empty map";
+            return std::string{};
+        }
+        return kpn::Error("daemon.load_map: " + path +
+                          " does not exist (daemon.load_map_missing = empty starts with an empty map instead)");
+    }
+    if (ec) return kpn::Error("daemon.load_map: " + path + ": " + ec.message());
+    if (st.type() != fs::file_type::regular) return kpn::Error("daemon.load_map: " + path + " is not a regular file");
+    return path;
+}
+
 kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config) {
-    if (config.daemon.backend == "null")
+    if (config.daemon.backend == "null") {
+        if (!config.daemon.loadMap.empty())
+            KPN_LOG_WARN("factory") << "daemon.load_map is ignored: backend = null keeps no map";
         return std::unique_ptr<SlamBackend>(std::make_unique<PassthroughBackend>(config.daemon.passthroughWorkMs));
+    }
+    auto map = mapToLoad(config);
+    if (!map) return map.error();
     auto setup = slamSetup(config);
     if (!setup) return setup.error();
     auto camera = slam::PinholeCamera::create(setup->intrinsics);
@@ -60,8 +91,10 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
         if (!v) return kpn::Error("daemon.vocabulary: " + v.error().message);
         vocabulary = std::make_shared<const slam::Vocabulary>(std::move(*v));
     }
-    return std::unique_ptr<SlamBackend>(
-        std::make_unique<KpnSlamBackend>(*camera, setup->slam, std::string{}, vocabulary));
+    auto backend = std::make_unique<KpnSlamBackend>(*camera, setup->slam, vocabulary);
+    if (!map->empty())
+        if (auto st = backend->loadMap(*map); !st) return kpn::Error("daemon.load_map: " + st.error().message);
+    return std::unique_ptr<SlamBackend>(std::move(backend));
 }
 
 kpn::Result<std::unique_ptr<FrameSource>> makeSource(const DaemonConfig& config) {

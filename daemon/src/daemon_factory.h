@@ -22,6 +22,14 @@ struct SlamSetup {
 };
 kpn::Result<SlamSetup> slamSetup(const DaemonConfig& config);
 
+// The map file the kpn backend starts in (daemon.load_map, relative paths
+// under daemon.state_dir): empty for an empty map, which is also what an
+// absent file gives with daemon.load_map_missing = empty. An absent file is
+// an error otherwise. makeBackend() loads it (slam::loadMap checks
+// calibration, vocabulary and content), so a map that does not load stops
+// slamd at its requirement checks, with --check too.
+kpn::Result<std::string> mapToLoad(const DaemonConfig& config);
+
 kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config);
 kpn::Result<std::unique_ptr<FrameSource>> makeSource(const DaemonConfig& config);
 std::unique_ptr<BatterySource> makeBattery(const DaemonConfig& config);

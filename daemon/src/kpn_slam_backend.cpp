@@ -53,9 +53,9 @@ private:
     bool closed_ = true;
 };
 
-KpnSlamBackend::KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config, std::string mapFile,
+KpnSlamBackend::KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config,
                                std::shared_ptr<const slam::Vocabulary> vocabulary)
-    : camera_(camera), system_(camera_, config, std::move(vocabulary)), inbox_(std::make_unique<Inbox>()), mapFile_(std::move(mapFile)) {}
+    : camera_(camera), system_(camera_, config, std::move(vocabulary)), inbox_(std::make_unique<Inbox>()) {}
 
 KpnSlamBackend::~KpnSlamBackend() { (void)stopNetwork(); }
 
@@ -109,10 +109,21 @@ kpn::Status KpnSlamBackend::launch(const Mapping& mapping) {
     return {};
 }
 
+kpn::Status KpnSlamBackend::loadMap(const std::string& path) {
+    if (started_) return kpn::Error(path + ": a map can only be loaded before the SLAM backend starts");
+    if (auto s = system_.loadMap(path); !s) return s;
+    // No network runs yet: the map is ours to count.
+    std::lock_guard lock(mutex_);
+    loadedFrom_ = path;
+    loadedKeyFrames_ = system_.map().numKeyFrames();
+    loadedPoints_ = system_.map().numMapPoints();
+    KPN_LOG_INFO("backend") << "loaded " << path << ": " << loadedKeyFrames_ << " keyframes, " << loadedPoints_
+                            << " map points; tracking relocalises in it";
+    return {};
+}
+
 kpn::Status KpnSlamBackend::start(const Mapping& mapping) {
     if (started_) return kpn::Error("the SLAM backend is already started");
-    if (!mapFile_.empty())
-        if (auto s = system_.loadMap(mapFile_); !s) return s;
     if (auto s = launch(mapping); !s) return s;
     started_ = true;
     return {};
@@ -170,6 +181,9 @@ BackendStats KpnSlamBackend::stats() const {
         s.pose = pose_;
         s.lastFrameId = lastFrameId_;
         s.mapping = mapping_;
+        s.mapLoadedFrom = loadedFrom_;
+        s.mapLoadedKeyFrames = loadedKeyFrames_;
+        s.mapLoadedPoints = loadedPoints_;
         if (recentDone_.size() >= 2) {
             const double span = std::chrono::duration<double>(recentDone_.back() - recentDone_.front()).count();
             if (span > 0) s.fps = static_cast<double>(recentDone_.size() - 1) / span;

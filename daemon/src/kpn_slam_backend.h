@@ -24,13 +24,17 @@ namespace slamd {
 
 class KpnSlamBackend final : public SlamBackend {
 public:
-    // `mapFile`: a map to continue in (empty for a new map).
     // `vocabulary`: relocalisation and loop closing (null: without).
-    KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config, std::string mapFile = {},
+    KpnSlamBackend(const slam::PinholeCamera& camera, slam::SlamConfig config,
                    std::shared_ptr<const slam::Vocabulary> vocabulary = nullptr);
     ~KpnSlamBackend() override;
     KpnSlamBackend(const KpnSlamBackend&) = delete;
     KpnSlamBackend& operator=(const KpnSlamBackend&) = delete;
+
+    // Before start(): continue in the map saved in `path` instead of an
+    // empty one (slam::loadMap checks calibration, vocabulary and content);
+    // tracking then relocalises in it. Nothing is loaded on an error.
+    kpn::Status loadMap(const std::string& path);
 
     std::string name() const override { return "kpn-slam"; }
     kpn::Status start(const Mapping& mapping) override;
@@ -55,11 +59,12 @@ private:
     std::unique_ptr<Inbox> inbox_;
     std::unique_ptr<slam::SlamNetwork> network_;
     std::thread runner_;
-    std::string mapFile_;
 
     mutable std::mutex mutex_;
     kpn::Status lastError_;
     std::string mapping_;
+    std::string loadedFrom_;  // the map file start() loaded, and its size then
+    uint64_t loadedKeyFrames_ = 0, loadedPoints_ = 0;
     bool started_ = false;
     uint64_t submitted_ = 0, processed_ = 0, nextIndex_ = 0;
     std::string state_ = "not-initialized";

@@ -100,6 +100,9 @@ json Manager::status() {
                         {"cpufreq", applier_ ? json{{"error", applier_->cpufreqError()}} : json(nullptr)},
                         {"last_error", lastPolicyError_}}},
             {"mapping", s.mapping},
+            {"map", {{"loaded_from", s.mapLoadedFrom.empty() ? json(nullptr) : json(s.mapLoadedFrom)},
+                     {"loaded_keyframes", s.mapLoadedKeyFrames},
+                     {"loaded_points", s.mapLoadedPoints}}},
             {"channels", channels},
             {"processes", processes},
             {"bottleneck", bottleneck}};

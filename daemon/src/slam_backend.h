@@ -83,6 +83,10 @@ struct BackendStats {
     std::vector<ChannelStats> channels;
     std::vector<ProcessStats> processes;
     std::optional<Bottleneck> bottleneck;  // none without a running network
+    // The map file start() loaded and its size then (empty path: the run
+    // began with an empty map).
+    std::string mapLoadedFrom;
+    uint64_t mapLoadedKeyFrames = 0, mapLoadedPoints = 0;
 };
 
 class SlamBackend {

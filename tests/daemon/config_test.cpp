@@ -56,6 +56,8 @@ TEST(DaemonConfig, ShippedDefaultsAreTheCommentedValues) {
     EXPECT_EQ(c->daemon.backend, d.daemon.backend);
     EXPECT_EQ(c->daemon.tickMs, d.daemon.tickMs);
     EXPECT_DOUBLE_EQ(c->daemon.refRatio, d.daemon.refRatio);
+    EXPECT_EQ(c->daemon.loadMap, "");
+    EXPECT_EQ(c->daemon.loadMapMissing, d.daemon.loadMapMissing);
     EXPECT_EQ(c->v4l2.device, d.v4l2.device);
     EXPECT_EQ(c->v4l2.width, d.v4l2.width);
     EXPECT_EQ(c->libcamera.formats, d.libcamera.formats);
@@ -89,6 +91,8 @@ TEST(DaemonConfig, OutOfRangeAndBadValuesNameTheKey) {
         {"[capture]\nsource = replay\n", "key 'replay.path': required when capture.source = replay"},
         {"[battery]\nvoltage_v = 0\n", "key 'battery.voltage_v'"},
         {"[daemon]\nref_ratio = 1.5\n", "key 'daemon.ref_ratio': expected a number in [0.05, 1], got '1.5'"},
+        {"[daemon]\nload_map_missing = ignore\n",
+         "key 'daemon.load_map_missing': expected one of error, empty, got 'ignore'"},
     };
     for (const auto& c : cases) {
         auto ini = IniFile::parse(c.text, "slamd.conf");

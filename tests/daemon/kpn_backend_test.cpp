@@ -121,6 +121,51 @@ TEST(DaemonFactory, CalibrationRateAndRefRatioReachTheSlamSettings) {
     EXPECT_EQ(r->slam.tracking.maxFramesBetweenKeyFrames, 20);  // a second at Camera.fps 20
 }
 
+// daemon.load_map: an absent file is refused unless load_map_missing = empty,
+// a relative path lies under state_dir, and a file that is not a map is
+// refused by makeBackend() (so slamd stops at its requirement checks, before
+// its stop could overwrite the file) with the file and the reason named.
+TEST(DaemonFactory, LoadMapIsResolvedUnderTheStateDirAndRefusedWhenAbsentOrNotAMap) {
+    TempDir t;
+    DaemonConfig c;
+    c.source = "replay";
+    c.replayPath = "synthetic:room_short";
+    c.daemon.vocabulary = "none";
+    c.daemon.stateDir = t / "state";
+    c.daemon.loadMap = "maps/flight.kmap";
+    const std::string full = t / "state/maps/flight.kmap";
+
+    auto absent = makeBackend(c);
+    ASSERT_FALSE(absent);
+    EXPECT_NE(absent.error().message.find("daemon.load_map: " + full + " does not exist"), std::string::npos)
+        << absent.error().message;
+    EXPECT_NE(absent.error().message.find("load_map_missing = empty"), std::string::npos) << absent.error().message;
+
+    c.daemon.loadMapMissing = "empty";
+    auto fresh = mapToLoad(c);
+    ASSERT_TRUE(fresh) << fresh.error().message;
+    EXPECT_EQ(*fresh, "");
+    auto empty = makeBackend(c);
+    ASSERT_TRUE(empty) << empty.error().message;
+    EXPECT_EQ((*empty)->stats().mapLoadedFrom, "");
+
+    // Present but not a map: refused whatever load_map_missing says.
+    t.write("state/maps/flight.kmap", "not a map at all\n");
+    auto resolved = mapToLoad(c);
+    ASSERT_TRUE(resolved) << resolved.error().message;
+    EXPECT_EQ(*resolved, full);
+    auto garbage = makeBackend(c);
+    ASSERT_FALSE(garbage);
+    EXPECT_NE(garbage.error().message.find("daemon.load_map: " + full + ": not a kpnslam map file"), std::string::npos)
+        << garbage.error().message;
+
+    c.daemon.loadMap = t / "state/maps";  // absolute, and a directory
+    auto dir = makeBackend(c);
+    ASSERT_FALSE(dir);
+    EXPECT_NE(dir.error().message.find(t / "state/maps is not a regular file"), std::string::npos)
+        << dir.error().message;
+}
+
 TEST(KpnSlamBackend, StartRefusesAMappingOnCoresThisMachineDoesNotHave) {
     TempDir t;
     const std::string file = writeTopology(t, "one", 1);

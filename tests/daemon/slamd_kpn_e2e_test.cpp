@@ -14,6 +14,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -419,6 +422,73 @@ TEST(SlamdKpnEndToEnd, RefusedCgroupCpusetAtStartKeepsRunningWithoutItAndSaysSo)
     ::kill(pid, SIGTERM);
     EXPECT_EQ(waitExit(pid, 60000), 0) << TempDir::read(t / "slamd.log");
     EXPECT_NE(TempDir::read(t / "slamd.log").find("starting without the cgroup cpuset"), std::string::npos);
+}
+
+// daemon.load_map: a second flight over the room starts in the map the first
+// one saved at its stop. It tracks from its first frames (an empty map needs
+// about 20 to initialise), status names the map it loaded, and its poses are
+// in the first run's coordinates: the two trajectories agree without any
+// alignment. Its own stop saves the map again, with what it added.
+TEST(SlamdKpnEndToEnd, ASecondRunStartsInTheSavedMapAndContinuesItsCoordinates) {
+    TempDir t;
+    writeFakeTree(t);
+    const std::string conf = writeConfig(t);
+    const std::string sock = t / "slamd.sock";
+    // The first run: the whole replay as fast as possible, then its stop.
+    pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.exit_at_end=true"}, {}, t / "first.log");
+    ASSERT_GT(pid, 0);
+    ASSERT_EQ(waitExit(pid, 120000), 0) << TempDir::read(t / "first.log");
+    auto first = slam::readTumTrajectory(t / "state/trajectory.txt");
+    ASSERT_TRUE(first) << first.error().message;
+    ASSERT_TRUE(std::filesystem::exists(t / "state/map.kmap")) << TempDir::read(t / "first.log");
+    const auto savedSize = std::filesystem::file_size(t / "state/map.kmap");
+
+    // The second, paced at the camera's rate, so that status sees its first frames.
+    NotifySocket notify(t / "notify.sock");
+    pid = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set", "replay.rate=1", "--set",
+                      "daemon.exit_at_end=true"},
+                     {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "second.log");
+    const test::ReapOnExit reap{pid};
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(notify.waitFor("READY=1", 30000)) << TempDir::read(t / "second.log");
+    const json st = waitStatus(sock, 20.0, [](const json& s) { return s["frames"]["processed"].get<int>() >= 3; });
+    ASSERT_FALSE(st.empty()) << TempDir::read(t / "second.log");
+    EXPECT_LT(st["frames"]["processed"].get<int>(), 15) << st.dump(1);
+    EXPECT_EQ(st["tracking"], "tracking") << st.dump(1) << TempDir::read(t / "second.log");
+    EXPECT_EQ(st["map"]["loaded_from"], t / "state/map.kmap") << st["map"].dump();
+    EXPECT_GT(st["map"]["loaded_keyframes"].get<int>(), 10) << st["map"].dump();
+    EXPECT_GT(st["map"]["loaded_points"].get<int>(), 500) << st["map"].dump();
+    const CtlRun human = slamctl(sock, "status");
+    EXPECT_NE(human.out.find("map:        loaded from " + (t / "state/map.kmap") + " at start ("), std::string::npos)
+        << human.out;
+    ASSERT_EQ(waitExit(pid, 60000), 0) << TempDir::read(t / "second.log");
+    EXPECT_NE(TempDir::read(t / "second.log").find("tracking relocalises in it"), std::string::npos);
+
+    auto second = slam::readTumTrajectory(t / "state/trajectory.txt");
+    ASSERT_TRUE(second) << second.error().message;
+    std::map<long long, Eigen::Vector3d> before;
+    for (const auto& p : *first) before[std::llround(p.timestamp * 1e3)] = p.Twc.translation();
+    double worst = 0, span = 0;
+    size_t common = 0;
+    for (const auto& p : *second) {
+        span = std::max(span, (p.Twc.translation() - second->front().Twc.translation()).norm());
+        auto it = before.find(std::llround(p.timestamp * 1e3));
+        if (it == before.end()) continue;
+        worst = std::max(worst, (p.Twc.translation() - it->second).norm());
+        ++common;
+    }
+    EXPECT_GT(common, 100u) << first->size() << " and " << second->size() << " poses";
+    EXPECT_GT(span, 0.0);
+    EXPECT_LT(worst, 0.02 * span) << "largest difference " << worst << " over a path span of " << span;
+    auto seq = slam::openSequence(kSequence);
+    ASSERT_TRUE(seq);
+    auto ate = slam::computeAte(*second, *(*seq)->groundTruth(), slam::AteOptions{});
+    ASSERT_TRUE(ate) << ate.error().message;
+    EXPECT_LT(ate->rmse, 0.03);
+    std::printf("[ measured ] first run %zu poses, second %zu (%zu common, largest difference %.4f over a span of "
+                "%.3f, map units), second's ATE RMSE %.4f m; map %ju -> %ju bytes\n",
+                first->size(), second->size(), common, worst, span, ate->rmse, static_cast<uintmax_t>(savedSize),
+                static_cast<uintmax_t>(std::filesystem::file_size(t / "state/map.kmap")));
 }
 
 }  // namespace
