@@ -1,5 +1,6 @@
 #include "dse/dse_config.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 
@@ -102,6 +103,8 @@ kpn::Status readExplore(const YAML::Node& n, const YamlWhere& w, ExploreSpace* e
     for (const auto& m : *maps) {
         auto s = readString(m, w.child("mappings"));
         if (!s) return s.error();
+        if (std::find(e->mappings.begin(), e->mappings.end(), *s) != e->mappings.end())
+            return w.child("mappings").error("each mapping once ('" + *s + "' is listed twice)");
         e->mappings.push_back(*s);
     }
     auto freqs = requireChild(n, w, "freq_mhz");
@@ -112,11 +115,22 @@ kpn::Status readExplore(const YAML::Node& n, const YamlWhere& w, ExploreSpace* e
         const YamlWhere fw = w.child("freq_mhz").child(kv.first.Scalar());
         if (!kv.second.IsSequence() || kv.second.size() == 0)
             return fw.error("expected a non-empty list of MHz");
+        std::vector<int>& list = e->freqMhz[kv.first.Scalar()];
         for (const auto& f : kv.second) {
             auto v = readInt(f, fw, 1, 100000);
             if (!v) return v.error();
-            e->freqMhz[kv.first.Scalar()].push_back(static_cast<int>(*v));
+            if (std::find(list.begin(), list.end(), static_cast<int>(*v)) != list.end())
+                return fw.error("each frequency once (" + std::to_string(*v) + " MHz is listed twice)");
+            list.push_back(static_cast<int>(*v));
         }
+    }
+    long long count = static_cast<long long>(e->mappings.size());
+    for (const auto& [cluster, list] : e->freqMhz) {
+        count *= static_cast<long long>(list.size());
+        if (count > kMaxExploreConfigurations)
+            return w.error("at most " + std::to_string(kMaxExploreConfigurations) +
+                           " configurations (the mappings times each cluster's frequencies); this "
+                           "space exceeds that at cluster '" + cluster + "'");
     }
     return kpn::Status();
 }

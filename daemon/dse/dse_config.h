@@ -18,9 +18,15 @@
 
 namespace dse {
 
+// The most configurations an explored space may hold. The paper explored 84
+// and measuring one takes a minute or more; a space the loader lets through
+// must also fit in memory when configurations() lists it (a few lists of a
+// few hundred frequencies would otherwise ask for billions).
+inline constexpr long long kMaxExploreConfigurations = 100000;
+
 struct ExploreSpace {
-    std::vector<std::string> mappings;
-    std::map<std::string, std::vector<int>> freqMhz;  // cluster -> frequencies
+    std::vector<std::string> mappings;                // each once
+    std::map<std::string, std::vector<int>> freqMhz;  // cluster -> frequencies, each once
 
     // Cartesian product: mapping-major, then clusters in name order.
     std::vector<Configuration> configurations() const;

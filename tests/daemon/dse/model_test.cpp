@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 
 #include "dse/dse_config.h"
 #include "dse/model_loader.h"
@@ -124,6 +125,57 @@ TEST(ModelLoader, ShippedXu4ConfigExploresEightyFourConfigurations) {
     EXPECT_EQ(model->mappings().find("map3")->replicas("T"), 3);
     EXPECT_EQ(model->mappings().find("map2")->replicas("LM"), 2);
     EXPECT_EQ(model->mappings().find("map1")->replicas("T"), 1);
+}
+
+// The explored space is listed in full by configurations(): one beyond
+// kMaxExploreConfigurations (here 3 mappings x 300 x 300 x 2 frequencies) is
+// refused at load instead of asking for the memory, and a mapping or a
+// frequency listed twice (which would measure a configuration twice) too.
+TEST(ModelLoader, AnExploredSpaceTooLargeOrWithRepeatsIsAnError) {
+    const std::string src = std::string(KPNSLAM_SOURCE_DIR) + "/config/platforms/";
+    std::string text;
+    {
+        std::ifstream in(src + "odroid-xu4-dse.yaml");
+        text.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    for (const char* k : {"platform: ", "service_times: ", "mappings: "}) {
+        const auto at = text.find(std::string("\n") + k);
+        ASSERT_NE(at, std::string::npos) << k;
+        text.insert(at + 1 + std::string(k).size(), src);
+    }
+    const auto from = text.find("explore:\n"), to = text.find("\n\n", from);
+    ASSERT_NE(from, std::string::npos);
+    auto withExplore = [&](const std::string& explore) {
+        const std::string path = ::testing::TempDir() + "/dse_explore.yaml";
+        std::ofstream(path) << text.substr(0, from) << explore << text.substr(to);
+        return std::make_pair(path, loadDseConfig(path));
+    };
+    auto [okPath, ok] = withExplore("explore:\n  mappings: [map1, map3]\n  freq_mhz: {big: [800, 2000]}\n");
+    ASSERT_TRUE(ok.ok()) << ok.error().message;
+    EXPECT_EQ(ok->explore.configurations().size(), 4u);
+
+    std::string many = "[";
+    for (int f = 1; f <= 300; ++f) many += (f > 1 ? ", " : "") + std::to_string(f);
+    many += "]";
+    auto [bigPath, big] = withExplore("explore:\n  mappings: [map1, map2, map3]\n  freq_mhz:\n    a: " + many +
+                                      "\n    b: " + many + "\n    c: [800, 1000]\n");
+    ASSERT_FALSE(big.ok());
+    EXPECT_NE(big.error().message.find(bigPath + ": key 'explore': at most 100000 configurations"),
+              std::string::npos)
+        << big.error().message;
+    EXPECT_NE(big.error().message.find("exceeds that at cluster 'b'"), std::string::npos) << big.error().message;
+
+    auto [mapPath, twiceMap] = withExplore("explore:\n  mappings: [map1, map1]\n  freq_mhz: {big: [800]}\n");
+    ASSERT_FALSE(twiceMap.ok());
+    EXPECT_NE(twiceMap.error().message.find("key 'explore.mappings': each mapping once ('map1' is listed twice)"),
+              std::string::npos)
+        << twiceMap.error().message;
+    auto [freqPath, twiceFreq] =
+        withExplore("explore:\n  mappings: [map1]\n  freq_mhz: {big: [800, 1000, 800]}\n");
+    ASSERT_FALSE(twiceFreq.ok());
+    EXPECT_NE(twiceFreq.error().message.find("key 'explore.freq_mhz.big': each frequency once (800 MHz"),
+              std::string::npos)
+        << twiceFreq.error().message;
 }
 
 TEST(ModelLoader, MissingModelFileNamesTheConfigAndItsKey) {
