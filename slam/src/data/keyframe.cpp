@@ -103,7 +103,7 @@ void KeyFrame::updateConnections() {
         maxKf->addConnection(shared_from_this(), maxW);
     }
     updateOrder();
-    if (firstConnection_ && id_ != 0 && !ordered_.empty()) {
+    if (firstConnection_ && !origin_ && !ordered_.empty()) {
         changeParent(ordered_.front());
         firstConnection_ = false;
     }
@@ -126,7 +126,7 @@ void KeyFrame::changeParent(const KeyFramePtr& p) {
 }
 
 void KeyFrame::setBad() {
-    if (bad_ || id_ == 0) return;
+    if (bad_ || origin_) return;
     for (auto& [kid, c] : connections_) c.first->eraseConnection(*this);
     for (size_t i = 0; i < mapPoints_.size(); ++i)
         if (mapPoints_[i]) {

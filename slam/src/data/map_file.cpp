@@ -353,6 +353,11 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
         loaded.addMapPoint(mp);
     }
     if (r.pos() != payload.size()) return bad("unexpected data after the map points");
+    // The oldest keyframe is the map's origin and the root of its spanning
+    // tree: a parent saved for it is dropped (builds before the origin was
+    // marked gave the first keyframe of a map re-initialised after a
+    // rejected initial map a parent, its partner, and so a cycle of two).
+    if (!kfs.empty()) parents[kfs.begin()->first] = -1;
     // The spanning tree must be a forest: every chain of parents ends (a
     // parent culled before the save makes its child a root).
     std::map<uint64_t, int> state;  // 1: on the chain being walked, 2: known to end
@@ -375,6 +380,9 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
         mp->computeDistinctiveDescriptor();
         mp->updateNormalAndDepth(levels);
     }
+    // The oldest keyframe is the origin (never culled, so the one the map
+    // began with), before the covisibility graph would give it a parent.
+    if (!kfs.empty()) loaded.setFirstKeyFrame(kfs.begin()->second);
     for (const auto& [id, kf] : kfs) {
         kf->updateConnections();
         const int64_t p = parents[id];
@@ -385,7 +393,6 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
             if (lt != kfs.end() && l != id) kf->addLoopEdge(lt->second);
         }
     }
-    if (!kfs.empty()) loaded.setFirstKeyFrame(kfs.begin()->second);
     loaded.setNextIds(nextKf, nextMp);
     map.swap(loaded);
     info.keyframes = map.numKeyFrames();

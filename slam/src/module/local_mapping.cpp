@@ -327,7 +327,7 @@ BaJob LocalMapping::makeBaJob(const KeyFramePtr& kf) const {
         job.poses.push_back({k->pose(), fixedPose});
         job.poseIds.push_back(k->id());
     };
-    for (const auto& k : local) addPose(k, k->id() == 0);
+    for (const auto& k : local) addPose(k, k->isOrigin());
     for (const auto& k : fixed) addPose(k, true);
     for (const auto& mp : points) addBaPoint(job, *mp, poseIndex, levels_);
     return job;
@@ -337,7 +337,7 @@ int LocalMapping::cullKeyFrames(const KeyFramePtr& kf) {
     int culled = 0;
     for (const auto& k : kf->covisibles()) {
         // Keyframes closing a loop stay: the essential graph is anchored on them.
-        if (k->id() == 0 || k->isBad() || k == kf || !k->loopEdges().empty()) continue;
+        if (k->isOrigin() || k->isBad() || k == kf || !k->loopEdges().empty()) continue;
         int redundant = 0, total = 0;
         for (int i = 0; i < k->numFeatures(); ++i) {
             const auto& mp = k->mapPoint(i);

@@ -130,6 +130,27 @@ TEST_F(MapFileContent, IdCountersBelowTheIdsAreRefused) {
     EXPECT_NE(refusal().find("map point 10: id not below"), std::string::npos);
 }
 
+// The oldest keyframe of a file is the map's origin and the root of its
+// spanning tree. Files saved before the origin was marked could give it a
+// parent when the map had been re-initialised (ids 2, 3, ... after a
+// rejected initial map: 2's parent 3 and 3's parent 2); that parent is
+// dropped, so such a file loads instead of being refused as a cycle.
+TEST(MapFile, TheOldestKeyFrameLoadsAsTheRootOfTheTree) {
+    test::MapFixture f(4, 80, 1, 2);
+    const auto& kfs = f.map.keyframes();
+    ASSERT_EQ(kfs.at(3)->parent(), kfs.at(2));
+    kfs.at(2)->changeParent(kfs.at(3));  // what the old builds saved
+    const std::string path = tempPath("reinitialised.map");
+    ASSERT_TRUE(saveMap(path, f.map, f.camera, f.levels, 0).ok());
+    Map m;
+    auto info = loadMap(path, m, f.camera, f.levels, 0);
+    ASSERT_TRUE(info.ok()) << info.error().message;
+    ASSERT_EQ(m.firstKeyFrame(), m.keyframes().at(2));
+    EXPECT_TRUE(m.keyframes().at(2)->isOrigin());
+    EXPECT_EQ(m.keyframes().at(2)->parent(), nullptr);
+    EXPECT_EQ(m.keyframes().at(3)->parent(), m.keyframes().at(2));
+}
+
 TEST(MapFile, CulledKeyFramesAreNotSaved) {
     test::MapFixture f(4, 80);
     const KeyFramePtr culled = f.map.keyframes().at(2);

@@ -22,7 +22,10 @@ struct MapFixture {
     ScaleLevels levels = ScaleLevels::fromParams(OrbParams{});
     Map map;
 
-    explicit MapFixture(int keyframes = 5, int points = 300, unsigned seed = 1) {
+    // `firstId`: the first keyframe's id (a map re-initialised after a
+    // rejected initial map continues the ids).
+    explicit MapFixture(int keyframes = 5, int points = 300, unsigned seed = 1, uint64_t firstId = 0) {
+        map.setNextIds(firstId, 0);
         std::mt19937 rng(seed);
         std::uniform_real_distribution<double> ux(-2, 2), uz(4, 8);
         std::uniform_int_distribution<int> byte(0, 255);
@@ -52,7 +55,8 @@ struct MapFixture {
             for (auto& kf : kfs) {
                 // Every keyframe sees points in its half of the cloud, so
                 // covisibility weights differ.
-                if (kf->id() > 0 && (i % static_cast<int>(kf->id() + 1)) == 0) continue;
+                const auto k = static_cast<int>(kf->id() - firstId);
+                if (k > 0 && (i % (k + 1)) == 0) continue;
                 mp->addObservation(kf, i);
                 kf->setMapPoint(i, mp);
             }

@@ -27,6 +27,30 @@ TEST(Map, SpanningTreeParentIsStrongestEarlierConnection) {
     for (uint64_t id = 1; id < 4; ++id) ASSERT_NE(kfs.at(id)->parent(), nullptr) << id;
 }
 
+// The map's first keyframe is the root whatever its id. After a rejected
+// initial map the next initialisation's keyframes continue the ids (here 2,
+// 3, ...): the first one used to take its partner as its parent (only id 0
+// was taken for the root), making a cycle of two in the spanning tree, which
+// a saved map then refused to load ("its chain of parents loops"), and it
+// was neither fixed in local adjustments nor kept from culling.
+TEST(Map, TheFirstKeyFrameIsTheRootAndStaysWhateverItsId) {
+    test::MapFixture f(5, 300, 1, 2);
+    const auto& kfs = f.map.keyframes();
+    const KeyFramePtr origin = kfs.at(2);
+    ASSERT_EQ(f.map.firstKeyFrame(), origin);
+    EXPECT_TRUE(origin->isOrigin());
+    EXPECT_EQ(origin->parent(), nullptr);
+    for (uint64_t id = 3; id < 7; ++id) {
+        EXPECT_FALSE(kfs.at(id)->isOrigin()) << id;
+        // Every chain of parents ends at the origin.
+        const KeyFrame* at = kfs.at(id).get();
+        for (int steps = 0; at->parent() && steps < 10; ++steps) at = at->parent().get();
+        EXPECT_EQ(at, origin.get()) << "keyframe " << id;
+    }
+    origin->setBad();
+    EXPECT_FALSE(origin->isBad());
+}
+
 TEST(Map, BadKeyFrameDetachesPointsAndReparentsChildren) {
     test::MapFixture f(5, 300);
     auto kfs = f.map.keyframes();

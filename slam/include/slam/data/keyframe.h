@@ -81,6 +81,13 @@ public:
     void addLoopEdge(const KeyFramePtr& kf) { loopEdges_[kf->id()] = kf; }
     const std::map<uint64_t, KeyFramePtr>& loopEdges() const { return loopEdges_; }
 
+    // The map's first keyframe (Map::setFirstKeyFrame): the root of the
+    // spanning tree, fixed in local adjustments, never culled. Its id is 0
+    // only in a map that was never reset: after a rejected initial map the
+    // next initialisation's keyframes continue the ids.
+    bool isOrigin() const { return origin_; }
+    void markOrigin() { origin_ = true; }
+
     bool isBad() const { return bad_; }
     // Removes the keyframe from the graph: detaches its points, erases its
     // covisibility links and re-parents its children (ORB-SLAM's rule).
@@ -118,6 +125,7 @@ private:
     std::map<uint64_t, KeyFrame*> children_;
     std::map<uint64_t, KeyFramePtr> loopEdges_;
     bool firstConnection_ = true;
+    bool origin_ = false;
     bool bad_ = false;
 };
 

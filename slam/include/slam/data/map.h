@@ -55,7 +55,10 @@ public:
 
     // Keyframes ever created (for the keyframe trajectory of culled ones too).
     const KeyFramePtr& firstKeyFrame() const { return first_; }
-    void setFirstKeyFrame(const KeyFramePtr& kf) { first_ = kf; }
+    void setFirstKeyFrame(const KeyFramePtr& kf) {
+        first_ = kf;
+        if (kf) kf->markOrigin();
+    }
 
 private:
     std::map<uint64_t, KeyFramePtr> keyframes_;
