@@ -15,7 +15,12 @@ const char* runUsage() {
            "  --features N        ORB features per frame (overrides the settings)\n"
            "  --paced             feed frames at the camera rate (default: as fast as possible)\n"
            "  --out DIR           output folder (default out/<sequence>)\n"
+           "  --first-frame N     start at frame N of the sequence (default 0)\n"
            "  --max-frames N      stop after N frames\n"
+           "  --load-map FILE     start in a map saved by --save-map (or slamd) instead of an\n"
+           "                      empty one: tracking relocalises in it, and the trajectory\n"
+           "                      is in its coordinates\n"
+           "  --save-map FILE     write the final map (kpnslam's binary map format)\n"
            "  --keyframe-gap N    at least N frames between keyframes (default: mapping\n"
            "                      counts as busy for 0.1 s after one, 3 at 20 Hz, 2 at 10 Hz)\n"
            "  --ref-ratio R       a keyframe when tracking keeps fewer than R of the\n"
@@ -84,6 +89,14 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             auto n = number("--max-frames");
             if (!n) return n.error();
             o.maxFrames = static_cast<long>(*n);
+        } else if (a == "--first-frame") {
+            auto n = number("--first-frame");
+            if (!n) return n.error();
+            o.firstFrame = static_cast<long>(*n);
+        } else if (a == "--load-map" || a == "--save-map") {
+            auto v = value(a == "--load-map" ? "--load-map" : "--save-map");
+            if (!v) return v.error();
+            (a == "--load-map" ? o.loadMap : o.saveMap) = *v;
         } else if (a == "--bow-triangulation") {
             o.bowTriangulation = true;
         } else if (a == "--keyframe-gap") {

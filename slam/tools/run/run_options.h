@@ -17,7 +17,10 @@ struct RunOptions {
     bool plot = true;
     bool progress = true;
     bool verbose = false;            // debug log of every stage on stderr
-    long maxFrames = -1;
+    long firstFrame = 0;   // frames before it are not fed
+    long maxFrames = -1;   // counted from firstFrame
+    std::optional<std::string> loadMap;  // start in this saved map
+    std::optional<std::string> saveMap;  // write the final map here
     std::optional<int> keyframeGap;  // minimum frames between keyframes
     std::optional<float> refRatio;  // TrackingParams::refRatio
     std::optional<int> baLagFrames;  // SlamConfig::baLagFrames

@@ -104,17 +104,31 @@ int run(const slam::run::RunOptions& opt) {
         vocabulary = std::make_shared<const slam::Vocabulary>(std::move(*v));
     }
     slam::SlamSystem system(*camera, config, vocabulary);
-    const size_t total = opt.maxFrames >= 0 ? std::min(sequence.size(), static_cast<size_t>(opt.maxFrames))
-                                            : sequence.size();
+    if (opt.loadMap) {
+        if (auto s = system.loadMap(*opt.loadMap); !s) {
+            std::fprintf(stderr, "slam-run: %s\n", s.error().message.c_str());
+            return 2;
+        }
+        std::fprintf(stderr, "slam-run: starting in %s: %zu keyframes, %zu points\n", opt.loadMap->c_str(),
+                     system.map().numKeyFrames(), system.map().numMapPoints());
+    }
+    const size_t first = static_cast<size_t>(opt.firstFrame);
+    if (first >= sequence.size()) {
+        std::fprintf(stderr, "slam-run: --first-frame %zu: %s has %zu frames\n", first, sequence.name().c_str(),
+                     sequence.size());
+        return 2;
+    }
+    const size_t left = sequence.size() - first;
+    const size_t total = opt.maxFrames >= 0 ? std::min(left, static_cast<size_t>(opt.maxFrames)) : left;
     const bool tty = opt.progress && isatty(STDERR_FILENO);
     std::vector<double> frameMs;
     std::vector<double> frameTimes;
     size_t tracked = 0, resets = 0;
     int failures = 0;
     const auto start = Clock::now();
-    for (size_t i = 0; i < total; ++i) {
+    for (size_t i = first; i < first + total; ++i) {
         if (opt.paced) {
-            const double due = sequence.timestamp(i) - sequence.timestamp(0);
+            const double due = sequence.timestamp(i) - sequence.timestamp(first);
             std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
                                                       std::chrono::duration<double>(due)));
         }
@@ -138,9 +152,10 @@ int run(const slam::run::RunOptions& opt) {
                          tty ? "\n" : "", i, static_cast<unsigned long long>(l.currentKeyFrame),
                          static_cast<unsigned long long>(l.loopKeyFrame), l.matches, l.scale);
         }
-        if (tty && (i % 5 == 0 || i + 1 == total)) {
+        const size_t done = i + 1 - first;
+        if (tty && (done % 5 == 0 || done == total)) {
             const double el = std::chrono::duration<double>(Clock::now() - start).count();
-            drawProgress(i + 1, total, el > 0 ? static_cast<double>(i + 1) / el : 0.0, slam::toString(outcome.state),
+            drawProgress(done, total, el > 0 ? static_cast<double>(done) / el : 0.0, slam::toString(outcome.state),
                          system.map().numKeyFrames(), system.map().numMapPoints());
         }
     }
@@ -153,11 +168,22 @@ int run(const slam::run::RunOptions& opt) {
     const std::string trajPath = outDir + "/trajectory.txt", kfPath = outDir + "/keyframes.txt";
     if (auto s = slam::writeTumTrajectory(trajPath, traj); !s) std::fprintf(stderr, "slam-run: %s\n", s.error().message.c_str());
     if (auto s = slam::writeTumTrajectory(kfPath, kfTraj); !s) std::fprintf(stderr, "slam-run: %s\n", s.error().message.c_str());
+    bool mapSaved = false;
+    if (opt.saveMap) {
+        if (auto s = system.saveMap(*opt.saveMap); !s)
+            std::fprintf(stderr, "slam-run: %s\n", s.error().message.c_str());
+        else
+            mapSaved = true;
+    }
 
     std::vector<double> sorted = frameMs;
     std::sort(sorted.begin(), sorted.end());
     const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
-    std::printf("sequence      %s (%zu frames)\n", sequence.name().c_str(), total);
+    if (first > 0 || total < sequence.size())
+        std::printf("sequence      %s (frames %zu-%zu of %zu)\n", sequence.name().c_str(), first, first + total - 1,
+                    sequence.size());
+    else
+        std::printf("sequence      %s (%zu frames)\n", sequence.name().c_str(), total);
     std::printf("mode          %s\n", opt.paced ? "paced at camera rate" : "as fast as possible");
     std::printf("frames        %zu in trajectory (%.1f%%), %zu tracked, %zu map resets, %d unreadable\n",
                 traj.size(), total ? 100.0 * static_cast<double>(traj.size()) / static_cast<double>(total) : 0.0,
@@ -169,6 +195,8 @@ int run(const slam::run::RunOptions& opt) {
                 wall > 0 ? static_cast<double>(total) / wall : 0.0, median);
     std::printf("peak RSS      %.0f MB\n", peakRssMb());
     std::printf("trajectory    %s\n", trajPath.c_str());
+    if (opt.loadMap) std::printf("started in    %s\n", opt.loadMap->c_str());
+    if (mapSaved) std::printf("map file      %s\n", opt.saveMap->c_str());
 
     const auto& gt = sequence.groundTruth();
     if (gt && traj.size() >= 3) {
