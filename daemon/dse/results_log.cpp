@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "kpn/log.h"
@@ -33,17 +34,58 @@ nlohmann::json toJson(const MeasuredRecord& r) {
     return j;
 }
 
-MeasuredRecord fromJson(const nlohmann::json& j) {
+// An integer field in [lo, hi]. nlohmann::json's get<int>() of a number
+// beyond the type's range (a float in JSON once it has too many digits) is
+// a cast with undefined behaviour, so the type and range are checked first.
+kpn::Result<long long> integerIn(const nlohmann::json& v, const std::string& key, long long lo, long long hi) {
+    const bool fits = v.is_number_unsigned() ? v.get<unsigned long long>() <= static_cast<unsigned long long>(hi)
+                                             : v.is_number_integer();
+    if (fits) {
+        const long long n = v.get<long long>();
+        if (n >= lo && n <= hi) return n;
+    }
+    return kpn::Error("key '" + key + "': expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                      "], got " + v.dump());
+}
+
+kpn::Result<std::map<std::string, long long>> integerMap(const nlohmann::json& j, const std::string& key,
+                                                         long long lo, long long hi) {
+    const nlohmann::json& m = j.at(key);
+    if (!m.is_object()) return kpn::Error("key '" + key + "': expected an object, got " + m.dump());
+    std::map<std::string, long long> out;
+    for (const auto& [name, v] : m.items()) {
+        auto n = integerIn(v, key + "." + name, lo, hi);
+        if (!n) return n.error();
+        out[name] = *n;
+    }
+    return out;
+}
+
+// Structural errors (a missing key, a string where a number belongs) throw
+// nlohmann::json's exceptions, as before; an integer out of its type's
+// range is an error.
+kpn::Result<MeasuredRecord> fromJson(const nlohmann::json& j) {
+    constexpr long long kMin = std::numeric_limits<long long>::min(), kMax = std::numeric_limits<long long>::max();
     MeasuredRecord r;
     r.point.config.mapping = j.at("mapping").get<std::string>();
-    r.point.config.freqMhz = j.at("freq_mhz").get<std::map<std::string, int>>();
+    auto freq = integerMap(j, "freq_mhz", 1, 100000);
+    if (!freq) return freq.error();
+    for (const auto& [cluster, mhz] : *freq) r.point.config.freqMhz[cluster] = static_cast<int>(mhz);
     r.point.fps = j.at("fps").get<double>();
     r.point.powerW = j.at("power_w").get<double>();
     r.durationS = j.at("duration_s").get<double>();
-    r.frames = j.at("frames").get<long long>();
-    r.powerSamples = j.at("power_samples").get<int>();
-    r.targetKhz = j.at("target_khz").get<std::map<std::string, long long>>();
-    r.minCurKhz = j.at("min_cur_khz").get<std::map<std::string, long long>>();
+    auto frames = integerIn(j.at("frames"), "frames", kMin, kMax);
+    if (!frames) return frames.error();
+    r.frames = *frames;
+    auto samples = integerIn(j.at("power_samples"), "power_samples", std::numeric_limits<int>::min(),
+                             std::numeric_limits<int>::max());
+    if (!samples) return samples.error();
+    r.powerSamples = static_cast<int>(*samples);
+    auto target = integerMap(j, "target_khz", kMin, kMax), minCur = integerMap(j, "min_cur_khz", kMin, kMax);
+    if (!target) return target.error();
+    if (!minCur) return minCur.error();
+    r.targetKhz = std::move(*target);
+    r.minCurKhz = std::move(*minCur);
     r.maxTempC = j.at("max_temp_c").get<double>();
     r.throttled = j.at("throttled").get<bool>();
     return r;
@@ -106,7 +148,10 @@ kpn::Result<ResultsLog> ResultsLog::open(const std::string& path) {
         ++lineNo;
         if (line.empty()) continue;
         try {
-            MeasuredRecord r = fromJson(nlohmann::json::parse(line));
+            auto parsed = fromJson(nlohmann::json::parse(line));
+            if (!parsed)
+                return kpn::Error(path + ":" + std::to_string(lineNo) + ": " + parsed.error().message);
+            MeasuredRecord r = std::move(*parsed);
             const std::string key = r.point.config.key();
             if (!log.keys_.insert(key).second)
                 return kpn::Error(path + ":" + std::to_string(lineNo) + ": configuration " + key +

@@ -156,6 +156,49 @@ TEST(MeasureRunner, MeasuresEveryConfigurationOnTheFakeBoard) {
     EXPECT_EQ(*again, 0);
 }
 
+// A measurement log is read back by analyze and by a resumed measure. A
+// number in an integer field that does not fit its type (JSON gives a
+// float for one with too many digits) used to reach nlohmann::json's
+// get<int>(), a cast with undefined behaviour (found by the dse_files fuzz
+// target); now it is an error naming the line and the key.
+TEST(ResultsLog, AnIntegerFieldBeyondItsTypeIsAnErrorNamingLineAndKey) {
+    // A record at `mhz` on the big cluster, with one field's text replaced.
+    auto record = [](int mhz, const std::string& from = "", const std::string& to = "") {
+        std::string line = R"({"mapping":"map3","freq_mhz":{"big":)" + std::to_string(mhz) +
+                           R"(},"fps":17.2,"power_w":11.7,"duration_s":60,"frames":1034,"power_samples":120,)"
+                           R"("target_khz":{"big":1800000},"min_cur_khz":{"big":1800000},"max_temp_c":60,)"
+                           R"("throttled":false})";
+        if (!from.empty()) line.replace(line.find(from), from.size(), to);
+        return line;
+    };
+    const std::string path = ::testing::TempDir() + "/results_range.jsonl";
+    auto withSecond = [&](const std::string& second) {
+        std::ofstream(path) << record(1800) << "\n" << second << "\n";
+        return ResultsLog::open(path);
+    };
+    auto ok = withSecond(record(1600));
+    ASSERT_TRUE(ok.ok()) << ok.error().message;
+    EXPECT_EQ(ok->records().size(), 2u);
+    struct Case {
+        std::string from, to, expect;
+    } cases[] = {
+        {"\"power_samples\":120", "\"power_samples\":1666666666666666666666666",
+         ":2: key 'power_samples': expected an integer in [-2147483648, 2147483647], got 1.66"},
+        {"\"power_samples\":120", "\"power_samples\":3000000000", "key 'power_samples'"},
+        {"\"frames\":1034", "\"frames\":1e30", "key 'frames': expected an integer"},
+        {"\"frames\":1034", "\"frames\":18446744073709551615", "key 'frames'"},
+        {"\"min_cur_khz\":{\"big\":1800000}", "\"min_cur_khz\":{\"big\":1.5e300}", "key 'min_cur_khz.big'"},
+        {"\"min_cur_khz\":{\"big\":1800000}", "\"min_cur_khz\":[1]", "key 'min_cur_khz': expected an object"},
+        {"\"big\":1600}", "\"big\":3000000000}", "key 'freq_mhz.big': expected an integer in [1, 100000]"},
+    };
+    for (const auto& c : cases) {
+        auto r = withSecond(record(1600, c.from, c.to));
+        ASSERT_FALSE(r.ok()) << c.to;
+        EXPECT_NE(r.error().message.find(path), std::string::npos) << r.error().message;
+        EXPECT_NE(r.error().message.find(c.expect), std::string::npos) << r.error().message;
+    }
+}
+
 std::vector<std::string> lines(const std::string& path) {
     std::ifstream in(path);
     std::vector<std::string> out;
