@@ -7,10 +7,7 @@
 // that owns its pixels, or an error; a profiles file loads or is refused
 // with an error naming it.
 
-#include <unistd.h>
-
 #include <cstdint>
-#include <fstream>
 #include <string>
 
 #include "fuzz_check.h"
@@ -27,17 +24,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (size == 0) return 0;
     const int kind = data[0] % 4;
     if (kind == 3) {
-        const std::string path = "/dev/shm/kpnslam-fuzz-" + std::to_string(::getpid()) + ".yaml";
-        {
-            std::ofstream out(path, std::ios::binary | std::ios::trunc);
-            out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
-        }
-        auto profiles = slamd::loadProfiles(path);
-        if (!profiles)
-            FUZZ_CHECK(profiles.error().message.find(path) != std::string::npos, "an error that does not name the file");
-        else
+        const InputFile file(data + 1, size - 1, ".yaml");
+        auto profiles = slamd::loadProfiles(file.path());
+        if (!refusedNaming(profiles, file.path()))
             (void)profiles->bySpeed(), (void)profiles->mostFrugal(), (void)profiles->allCpus();
-        ::unlink(path.c_str());
         return 0;
     }
     if (size < 7) return 0;

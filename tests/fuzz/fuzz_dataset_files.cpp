@@ -7,11 +7,8 @@
 // model accepts or refuses with an error, trajectories of finite poses with
 // increasing stamps.
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <string>
 
 #include "fuzz_check.h"
@@ -21,13 +18,6 @@
 #include "slam/io/tum_trajectory.h"
 
 namespace {
-
-template <typename R>
-bool refusedNaming(const R& r, const std::string& path) {
-    if (r) return false;
-    FUZZ_CHECK(r.error().message.find(path) != std::string::npos, "an error that does not name the file");
-    return true;
-}
 
 void checkTrajectory(const slam::Trajectory& t) {
     for (size_t i = 0; i < t.size(); ++i) {
@@ -49,12 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (size == 0) return 0;
     static const char* const kExtension[] = {".yaml", ".yaml", ".csv", ".txt"};
     const int reader = data[0] % 4;
-    const std::string path =
-        "/dev/shm/kpnslam-fuzz-" + std::to_string(::getpid()) + kExtension[reader];
-    {
-        std::ofstream out(path, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
-    }
+    const InputFile file(data + 1, size - 1, kExtension[reader]);
+    const std::string& path = file.path();
     switch (reader) {
         case 0: {
             auto s = slam::readAslCameraSensor(path);
@@ -79,6 +65,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             break;
         }
     }
-    ::unlink(path.c_str());
     return 0;
 }

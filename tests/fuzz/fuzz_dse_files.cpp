@@ -8,11 +8,8 @@
 // power over their DVFS tables, finite non-negative service times, CPUs of
 // the platform, records with finite figures.
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <string>
 
 #include "dse/dse_config.h"
@@ -23,13 +20,6 @@
 #include "fuzz_check.h"
 
 namespace {
-
-template <typename R>
-bool refusedNaming(const R& r, const std::string& path) {
-    if (r) return false;
-    FUZZ_CHECK(r.error().message.find(path) != std::string::npos, "an error that does not name the file");
-    return true;
-}
 
 void checkConfig(const dse::DseConfig& c) {
     long long expected = static_cast<long long>(c.explore.mappings.size());
@@ -84,11 +74,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (size == 0) return 0;
     static const char* const kExtension[] = {".yaml", ".yaml", ".yaml", ".yaml", ".jsonl"};
     const int reader = data[0] % 5;
-    const std::string path = "/dev/shm/kpnslam-fuzz-dse-" + std::to_string(::getpid()) + kExtension[reader];
-    {
-        std::ofstream out(path, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
-    }
+    const InputFile file(data + 1, size - 1, kExtension[reader]);
+    const std::string& path = file.path();
     switch (reader) {
         case 0: {
             auto c = dse::loadDseConfig(path);
@@ -122,6 +109,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             break;
         }
     }
-    ::unlink(path.c_str());
     return 0;
 }
