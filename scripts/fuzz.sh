@@ -6,6 +6,7 @@
 #
 # SECONDS per target (default 60); TARGETs among topology map_file
 # vocabulary dataset_files daemon_config control_request camera_input dse_files
+# ctl_reply
 # (default all). Each run starts
 # from tests/fuzz/corpus/<target>/ and keeps what it discovers in
 # build/fuzz/corpus/<target>/; inputs that break a target are written to
@@ -19,7 +20,7 @@ if [[ $# -gt 0 && $1 =~ ^[0-9]+$ ]]; then
     shift
 fi
 targets=("$@")
-[[ ${#targets[@]} -gt 0 ]] || targets=(topology map_file vocabulary dataset_files daemon_config control_request camera_input dse_files)
+[[ ${#targets[@]} -gt 0 ]] || targets=(topology map_file vocabulary dataset_files daemon_config control_request camera_input dse_files ctl_reply)
 
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 namespace slamd {
@@ -37,10 +38,18 @@ bool flag(const json& j, const char* key) {
 
 double number(const json& v) { return v.is_number() ? v.get<double>() : 0.0; }
 
-long long count(const json& j, const char* key) {
-    const json& v = field(j, key);
-    return v.is_number() ? v.get<long long>() : 0;
+// A whole number: an integer as it is, a float truncated when it fits
+// (converting one that does not is undefined behaviour); none otherwise.
+std::optional<long long> whole(const json& v) {
+    if (v.is_number_integer()) return v.get<long long>();
+    if (v.is_number_float()) {
+        const double d = v.get<double>();
+        if (d > -9.2e18 && d < 9.2e18) return static_cast<long long>(d);
+    }
+    return std::nullopt;
 }
+
+long long count(const json& j, const char* key) { return whole(field(j, key)).value_or(0); }
 
 // Fixed-point with `decimals` digits, "-" for a missing value.
 std::string num(const json& v, int decimals) {
@@ -222,7 +231,7 @@ std::string formatProfile(const json& p) {
         const json& freq = field(pr, "freq_khz");
         if (freq.is_object())
             for (const auto& [cl, khz] : freq.items())
-                os << cl << "=" << (khz.is_number() ? std::to_string(khz.get<long long>() / 1000) : "?") << "MHz ";
+                os << cl << "=" << (whole(khz) ? std::to_string(*whole(khz) / 1000) : "?") << "MHz ";
         os << num(field(pr, "expected_fps"), 2) << " fps  " << num(field(pr, "expected_power_w"), 2) << " W\n";
     }
     return os.str();

@@ -94,6 +94,19 @@ TEST(CtlFormat, WatchLine) {
               "tracking  17.25 fps  61.0 ms  frames 208  dropped 2  profile A (auto)  battery 99.7 %");
 }
 
+// A count that is not a whole number of any integer type (a float beyond
+// long long, from a peer that is not slamd) prints as 0, not as whatever
+// the undefined conversion gave (INT64_MIN on x86-64); one that fits is
+// truncated. Seen reading the renderers for the ctl_reply fuzz target.
+TEST(CtlFormat, CountsBeyondEveryIntegerTypePrintAsZero) {
+    const json odd = json::parse(R"({"frames": {"captured": 1e300, "processed": 12.0, "dropped": -1e300},
+        "profile": {"active": "A", "profiles": [{"name": "A", "freq_khz": {"big": 1e40, "little": 800000.0}}]}})");
+    const std::string out = formatStatus(odd);
+    EXPECT_TRUE(has(out, "frames:     0 captured, 12 processed, 0 dropped\n")) << out;
+    const std::string profile = formatProfile(odd["profile"]);
+    EXPECT_TRUE(has(profile, "big=?MHz little=800MHz")) << profile;
+}
+
 // `slamctl poses` writes a TUM trajectory of the live poses, with comment
 // lines for frames without one and for map jumps.
 TEST(CtlFormat, PoseEventsAsTumLines) {
