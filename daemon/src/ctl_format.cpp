@@ -170,9 +170,13 @@ std::string formatStatus(const json& s) {
         os << "pose:       none\n";
     }
     const json& m = field(s, "map");
-    if (field(m, "loaded_from").is_string())
-        os << "map:        loaded from " << str(m, "loaded_from") << " at start (" << count(m, "loaded_keyframes")
-           << " keyframes, " << count(m, "loaded_points") << " points)\n";
+    if (field(m, "keyframes").is_number() || field(m, "loaded_from").is_string()) {
+        os << "map:        " << count(m, "keyframes") << " keyframes, " << count(m, "points") << " points";
+        if (field(m, "loaded_from").is_string())
+            os << " (started in " << str(m, "loaded_from") << ": " << count(m, "loaded_keyframes") << " keyframes, "
+               << count(m, "loaded_points") << " points)";
+        os << "\n";
+    }
     const json& p = field(s, "profile");
     os << "profile:    " << str(p, "active") << " (" << str(p, "mode") << ")";
     for (const auto& pr : items(field(p, "profiles")))

@@ -117,6 +117,8 @@ kpn::Status KpnSlamBackend::loadMap(const std::string& path) {
     loadedFrom_ = path;
     loadedKeyFrames_ = system_.map().numKeyFrames();
     loadedPoints_ = system_.map().numMapPoints();
+    mapKeyFrames_ = loadedKeyFrames_;
+    mapPoints_ = loadedPoints_;
     KPN_LOG_INFO("backend") << "loaded " << path << ": " << loadedKeyFrames_ << " keyframes, " << loadedPoints_
                             << " map points; tracking relocalises in it";
     return {};
@@ -149,6 +151,8 @@ void KpnSlamBackend::onFrame(const slam::FrameOutcome& o) {
     ++processed_;
     state_ = slam::toString(o.state);
     lastFrameId_ = o.frameId;
+    mapKeyFrames_ = o.mapKeyFrames;
+    mapPoints_ = o.mapPoints;
     // Before this frame's pose: a reset, loop or merge moved the map it is in.
     if (o.mapReset || !o.loops.empty() || o.globalBa) ++resetCounter_;
     double timestamp = 0.0;
@@ -181,6 +185,8 @@ BackendStats KpnSlamBackend::stats() const {
         s.pose = pose_;
         s.lastFrameId = lastFrameId_;
         s.mapping = mapping_;
+        s.mapKeyFrames = mapKeyFrames_;
+        s.mapPoints = mapPoints_;
         s.mapLoadedFrom = loadedFrom_;
         s.mapLoadedKeyFrames = loadedKeyFrames_;
         s.mapLoadedPoints = loadedPoints_;

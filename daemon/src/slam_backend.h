@@ -83,6 +83,8 @@ struct BackendStats {
     std::vector<ChannelStats> channels;
     std::vector<ProcessStats> processes;
     std::optional<Bottleneck> bottleneck;  // none without a running network
+    // The map's size after the last processed frame (none without SLAM).
+    std::optional<uint64_t> mapKeyFrames, mapPoints;
     // The map file start() loaded and its size then (empty path: the run
     // began with an empty map).
     std::string mapLoadedFrom;

@@ -46,7 +46,9 @@ json kpnStatus() {
                     "writer_blocked_s": 0.25, "reader_blocked_s": 3.5},
                    {"name": "LM#merge.out.out->LC.in", "fill": 0, "capacity": 8, "tokens": 207, "high_water": 2,
                     "writer_blocked_s": 0, "reader_blocked_s": 0}],
-      "bottleneck": {"name": "LM", "input_bound": false, "window_s": 5.0, "reason": "T waits for it"}
+      "bottleneck": {"name": "LM", "input_bound": false, "window_s": 5.0, "reason": "T waits for it"},
+      "map": {"keyframes": 61, "points": 4210, "loaded_from": "/var/lib/slam/map.kmap", "loaded_keyframes": 40,
+              "loaded_points": 3000}
     })");
 }
 
@@ -62,6 +64,15 @@ TEST(CtlFormat, StatusListsEveryProcessWithBusyShareWaitsAndSerialPlacement) {
     lost["pose"]["current"] = false;
     EXPECT_TRUE(has(formatStatus(lost), ", resets 1 (last tracked frame, not the latest)\n")) << formatStatus(lost);
     EXPECT_TRUE(has(out, "profile:    A (auto), mapping map3, expected 17.24 fps / 11.70 W\n")) << out;
+    EXPECT_TRUE(has(out, "map:        61 keyframes, 4210 points (started in /var/lib/slam/map.kmap: 40 keyframes, "
+                         "3000 points)\n"))
+        << out;
+    json fresh = kpnStatus();
+    fresh["map"]["loaded_from"] = nullptr;
+    EXPECT_TRUE(has(formatStatus(fresh), "map:        61 keyframes, 4210 points\n")) << formatStatus(fresh);
+    json passthrough = kpnStatus();
+    passthrough["map"] = {{"keyframes", nullptr}, {"points", nullptr}, {"loaded_from", nullptr}};
+    EXPECT_FALSE(has(formatStatus(passthrough), "map:")) << formatStatus(passthrough);
     EXPECT_TRUE(has(out, "cpufreq:    big=1800000 kHz little=?\n")) << out;
     EXPECT_FALSE(has(out, "policy err")) << out;
     EXPECT_FALSE(has(out, "not set")) << out;

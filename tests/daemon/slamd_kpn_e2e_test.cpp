@@ -230,6 +230,10 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_EQ(st["pose"]["current"], true);  // tracking: the latest frame's pose
     EXPECT_EQ(st["profile"]["active"], "A");
     EXPECT_EQ(st["mapping"], "map3");
+    // The map as of the last processed frame; this run started with none.
+    EXPECT_GE(st["map"]["keyframes"].get<int>(), 2) << st["map"].dump();
+    EXPECT_GT(st["map"]["points"].get<int>(), 100) << st["map"].dump();
+    EXPECT_TRUE(st["map"]["loaded_from"].is_null()) << st["map"].dump();
     ASSERT_TRUE(st["bottleneck"].is_object()) << st.dump(1);
     EXPECT_FALSE(st["bottleneck"]["reason"].get<std::string>().empty());
     EXPECT_GT(st["bottleneck"]["window_s"].get<double>(), 0.0);
@@ -265,6 +269,7 @@ TEST(SlamdKpnEndToEnd, SyntheticReplayTracksSwitchesProfileRepinsThreadsAndWrite
     EXPECT_EQ(human.rc, 0) << human.out;
     EXPECT_NE(human.out.find("(backend kpn-slam,"), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("tracking:   tracking"), std::string::npos) << human.out;
+    EXPECT_NE(human.out.find("\nmap:        "), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("pose Twc:   t = ("), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("profile:    A (manual), mapping map3"), std::string::npos) << human.out;
     EXPECT_NE(human.out.find("\nprocesses:\n  LI "), std::string::npos) << human.out;
@@ -458,9 +463,9 @@ TEST(SlamdKpnEndToEnd, ASecondRunStartsInTheSavedMapAndContinuesItsCoordinates) 
     EXPECT_EQ(st["map"]["loaded_from"], t / "state/map.kmap") << st["map"].dump();
     EXPECT_GT(st["map"]["loaded_keyframes"].get<int>(), 10) << st["map"].dump();
     EXPECT_GT(st["map"]["loaded_points"].get<int>(), 500) << st["map"].dump();
+    EXPECT_GE(st["map"]["keyframes"].get<int>(), st["map"]["loaded_keyframes"].get<int>()) << st["map"].dump();
     const CtlRun human = slamctl(sock, "status");
-    EXPECT_NE(human.out.find("map:        loaded from " + (t / "state/map.kmap") + " at start ("), std::string::npos)
-        << human.out;
+    EXPECT_NE(human.out.find(" points (started in " + (t / "state/map.kmap") + ": "), std::string::npos) << human.out;
     ASSERT_EQ(waitExit(pid, 60000), 0) << TempDir::read(t / "second.log");
     EXPECT_NE(TempDir::read(t / "second.log").find("tracking relocalises in it"), std::string::npos);
 

@@ -151,6 +151,8 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
     }
     if (config_.baLagFrames == 0)
         if (auto s = applyDue(frameId, results); !s) return s.error();
+    out.mapKeyFrames = map_.numKeyFrames();
+    out.mapPoints = map_.numMapPoints();
     return out;
 }
 

@@ -78,6 +78,9 @@ struct FrameOutcome {
     std::vector<std::shared_ptr<const BaJob>> baJobs;
     // A global adjustment merged into the map before this frame was tracked.
     std::optional<GlobalBaMerge> globalBa;
+    // The map's size once this frame's keyframes were mapped (keyframes
+    // culled but not yet purged included): for monitoring, without a lock.
+    size_t mapKeyFrames = 0, mapPoints = 0;
 };
 
 class SlamSystem {
