@@ -63,7 +63,7 @@ private:
     mutable std::mutex mutex_;
     kpn::Status lastError_;
     std::string mapping_;
-    std::string loadedFrom_;  // the map file start() loaded, and its size then
+    std::string loadedFrom_;  // the map file loadMap() loaded, and its size then
     uint64_t loadedKeyFrames_ = 0, loadedPoints_ = 0;
     uint64_t mapKeyFrames_ = 0, mapPoints_ = 0;  // after the last processed frame
     bool started_ = false;

@@ -85,8 +85,8 @@ struct BackendStats {
     std::optional<Bottleneck> bottleneck;  // none without a running network
     // The map's size after the last processed frame (none without SLAM).
     std::optional<uint64_t> mapKeyFrames, mapPoints;
-    // The map file start() loaded and its size then (empty path: the run
-    // began with an empty map).
+    // The map file the run started in and its size then (empty path: the
+    // run began with an empty map).
     std::string mapLoadedFrom;
     uint64_t mapLoadedKeyFrames = 0, mapLoadedPoints = 0;
 };
