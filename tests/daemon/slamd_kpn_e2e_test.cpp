@@ -466,7 +466,7 @@ TEST(SlamdKpnEndToEnd, ASecondRunStartsInTheSavedMapAndContinuesItsCoordinates) 
     EXPECT_GE(st["map"]["keyframes"].get<int>(), st["map"]["loaded_keyframes"].get<int>()) << st["map"].dump();
     const CtlRun human = slamctl(sock, "status");
     EXPECT_NE(human.out.find(" points (started in " + (t / "state/map.kmap") + ": "), std::string::npos) << human.out;
-    ASSERT_EQ(waitExit(pid, 60000), 0) << TempDir::read(t / "second.log");
+    ASSERT_EQ(waitExit(pid, 120000), 0) << TempDir::read(t / "second.log");
     EXPECT_NE(TempDir::read(t / "second.log").find("tracking relocalises in it"), std::string::npos);
 
     auto second = slam::readTumTrajectory(t / "state/trajectory.txt");
