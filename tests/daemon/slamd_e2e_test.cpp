@@ -284,15 +284,41 @@ TEST(SlamdEndToEnd, WatchdogOnlyWhileThePipelineMakesProgress) {
     writeFakeSysfs(t);
     const std::string conf = writeConfig(t);
     NotifySocket notify(t / "notify.sock");
-    // Each frame takes 1.5 s in the backend: between two results nothing
+    // Each frame takes 3 s in the backend: between two results nothing
     // progresses although a frame is outstanding, so WATCHDOG=1 is withheld.
-    const pid_t pid = spawnSlamd({"--config", conf, "--rate", "0", "--set", "daemon.passthrough_work_ms=1500"},
+    // The window starts right after the first result, with the next frame
+    // outstanding: before READY the start's timing is the machine's (under
+    // ThreadSanitizer the first frame was submitted seconds before it, and
+    // before the first submission nothing is outstanding, so pings are due).
+    const pid_t pid = spawnSlamd({"--config", conf, "--rate", "0", "--set", "daemon.passthrough_work_ms=3000"},
                                  {"NOTIFY_SOCKET=" + (t / "notify.sock"), "WATCHDOG_USEC=200000"}, t / "slamd.log");
     const test::ReapOnExit reap{pid};
     ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
+    const std::string sock = t / "slamd.sock";
+    json st;
+    for (int i = 0; i < 800; ++i) {
+        const CtlRun r = slamctl(sock, "--json status");
+        if (r.rc == 0) {
+            st = json::parse(r.out)["result"];
+            const int processed = st["frames"]["processed"].get<int>();
+            if (processed >= 1 && st["frames"]["submitted"].get<int>() > processed) break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_EQ(st["frames"]["processed"].get<int>(), 1) << st.dump();
+    ASSERT_GT(st["frames"]["submitted"].get<int>(), 1) << st.dump();
+    // The ping for that result may still be on its way.
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    const auto before = notify.count("WATCHDOG=1");
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-    EXPECT_EQ(notify.count("WATCHDOG=1"), 0);
-    EXPECT_TRUE(notify.waitFor("WATCHDOG=1", 4000));  // the first frame came out
+    EXPECT_EQ(notify.count("WATCHDOG=1"), before);
+    // Then the first frame comes out, and the pings resume.
+    bool resumed = false;
+    for (int waited = 0; waited < 6000 && !resumed; waited += 20) {
+        resumed = notify.count("WATCHDOG=1") > before;
+        if (!resumed) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_TRUE(resumed);
     ::kill(pid, SIGTERM);
     EXPECT_EQ(waitExit(pid, 20000), 0);
 }
