@@ -234,8 +234,10 @@ std::string formatProfile(const json& p) {
         os << (active ? "* " : "  ") << str(pr, "name") << "  " << str(pr, "mapping") << "  ";
         const json& freq = field(pr, "freq_khz");
         if (freq.is_object())
-            for (const auto& [cl, khz] : freq.items())
-                os << cl << "=" << (whole(khz) ? std::to_string(*whole(khz) / 1000) : "?") << "MHz ";
+            for (const auto& [cl, khz] : freq.items()) {
+                const auto n = whole(khz);
+                os << cl << "=" << (n ? std::to_string(*n / 1000) : "?") << "MHz ";
+            }
         os << num(field(pr, "expected_fps"), 2) << " fps  " << num(field(pr, "expected_power_w"), 2) << " W\n";
     }
     return os.str();

@@ -122,14 +122,10 @@ TEST(SlamdEndToEnd, ReplayStatusProfileSwitchWatchdogAndSigterm) {
     ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
 
     // Frames flow: wait until some are processed.
-    json st;
-    for (int i = 0; i < 100; ++i) {
-        const CtlRun r = slamctl(sock, "--json status");
-        ASSERT_EQ(r.rc, 0) << r.out;
-        st = json::parse(r.out)["result"];
-        if (st["frames"]["processed"].get<int>() >= 10 && st["fps"].get<double>() > 0) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
+    json st = test::waitStatus(sock, 5.0, [](const json& s) {
+        return s["frames"]["processed"].get<int>() >= 10 && s["fps"].get<double>() > 0;
+    }, 50);
+    ASSERT_FALSE(st.empty()) << TempDir::read(t / "slamd.log");
     EXPECT_GE(st["frames"]["processed"].get<int>(), 10);
     EXPECT_GT(st["fps"].get<double>(), 5.0);
     EXPECT_EQ(st["tracking"], "no-slam");
@@ -253,15 +249,7 @@ TEST(SlamdEndToEnd, CpufreqRefusedAtStartRunsWithoutItAndSaysSo) {
     const pid_t pid = spawnSlamd({"--config", conf}, {}, t / "slamd.log");
     const test::ReapOnExit reap{pid};
     const std::string sock = t / "slamd.sock";
-    json st;
-    for (int i = 0; i < 200; ++i) {
-        const CtlRun r = slamctl(sock, "--json status");
-        if (r.rc == 0) {
-            st = json::parse(r.out)["result"];
-            if (st["state"] == "running") break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
+    const json st = test::waitStatus(sock, 5.0, [](const json& s) { return s["state"] == "running"; }, 25);
     ASSERT_EQ(st["state"], "running") << st.dump();
     EXPECT_EQ(st["profile"]["active"], "A");
     const std::string why = st["policy"]["cpufreq"]["error"];
@@ -295,16 +283,10 @@ TEST(SlamdEndToEnd, WatchdogOnlyWhileThePipelineMakesProgress) {
     const test::ReapOnExit reap{pid};
     ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
     const std::string sock = t / "slamd.sock";
-    json st;
-    for (int i = 0; i < 800; ++i) {
-        const CtlRun r = slamctl(sock, "--json status");
-        if (r.rc == 0) {
-            st = json::parse(r.out)["result"];
-            const int processed = st["frames"]["processed"].get<int>();
-            if (processed >= 1 && st["frames"]["submitted"].get<int>() > processed) break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    const json st = test::waitStatus(sock, 8.0, [](const json& s) {
+        const int processed = s["frames"]["processed"].get<int>();
+        return processed >= 1 && s["frames"]["submitted"].get<int>() > processed;
+    }, 10);
     ASSERT_EQ(st["frames"]["processed"].get<int>(), 1) << st.dump();
     ASSERT_GT(st["frames"]["submitted"].get<int>(), 1) << st.dump();
     // The ping for that result may still be on its way.

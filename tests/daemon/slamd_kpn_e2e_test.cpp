@@ -43,6 +43,7 @@ using test::slamctl;
 using test::spawnSlamd;
 using test::taskCpus;
 using test::TempDir;
+using test::waitStatus;
 using test::waitExit;
 
 constexpr const char* kSequence = "synthetic:room_short";
@@ -123,19 +124,6 @@ json status(const std::string& sock) {
     const CtlRun r = slamctl(sock, "--json status");
     EXPECT_EQ(r.rc, 0) << r.out;
     return r.rc == 0 ? json::parse(r.out)["result"] : json::object();
-}
-
-// Polls status until `done` holds or `timeoutS` passed; the last status.
-template <typename Pred>
-json waitStatus(const std::string& sock, double timeoutS, Pred done) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeoutS);
-    json st;
-    do {
-        st = status(sock);
-        if (st.empty() || done(st)) return st;
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    } while (std::chrono::steady_clock::now() < until);
-    return st;
 }
 
 // The network's processes as status reports them, name -> CPUs.

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 extern char** environ;
 
@@ -145,6 +146,24 @@ inline CtlRun slamctl(const std::string& socket, const std::string& args) {
     while (std::fgets(buf, sizeof buf, p)) out += buf;
     const int st = ::pclose(p);
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+// `slamctl --json status` every `intervalMs` until `done` holds or
+// `timeoutS` passed: the last status that came back, {} when none did. A
+// call that fails (the socket not there yet) is tried again.
+template <typename Pred>
+nlohmann::json waitStatus(const std::string& sock, double timeoutS, Pred done, int intervalMs = 100) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeoutS);
+    nlohmann::json st = nlohmann::json::object();
+    do {
+        const CtlRun r = slamctl(sock, "--json status");
+        if (r.rc == 0) {
+            st = nlohmann::json::parse(r.out)["result"];
+            if (done(st)) return st;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(intervalMs));
+    } while (std::chrono::steady_clock::now() < until);
+    return st;
 }
 
 // Cpus_allowed_list of every thread of `pid`, by thread id.
