@@ -102,7 +102,7 @@ TrackingResult Tracking::track(std::unique_ptr<Frame> frame) {
         if (ok) ok = trackLocalMap();
 
         if (!ok) {
-            if (map_.numKeyFrames() <= static_cast<size_t>(params_.resetKeyFrames)) {
+            if (!localisationOnly_ && map_.numKeyFrames() <= static_cast<size_t>(params_.resetKeyFrames)) {
                 KPN_LOG_WARN(kLog) << "frame " << current_->id() << ": lost with " << map_.numKeyFrames()
                                    << " keyframes, resetting the map";
                 reset();
@@ -138,7 +138,7 @@ TrackingResult Tracking::track(std::unique_ptr<Frame> frame) {
             auto& mp = current_->mapPoints[i];
             if (mp && mp->numObservations() < 1) mp.reset();
         }
-        if (needNewKeyFrame()) out.newKeyFrames.push_back(createKeyFrame());
+        if (!localisationOnly_ && needNewKeyFrame()) out.newKeyFrames.push_back(createKeyFrame());
         for (size_t i = 0; i < current_->mapPoints.size(); ++i)
             if (current_->outlier[i]) current_->mapPoints[i].reset();
     }

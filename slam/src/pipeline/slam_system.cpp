@@ -181,6 +181,20 @@ kpn::Status SlamSystem::loadMap(const std::string& path) {
     return {};
 }
 
+kpn::Status SlamSystem::setLocalisationOnly(bool on) {
+    std::lock_guard lock(stateMutex_);
+    if (on && map_.numKeyFrames() == 0)
+        return kpn::Error("localisation only needs a map to localise in, and the map is empty "
+                          "(load one, or let mapping initialise first)");
+    tracking_.setLocalisationOnly(on);
+    return {};
+}
+
+bool SlamSystem::localisationOnly() const {
+    std::lock_guard lock(stateMutex_);
+    return tracking_.localisationOnly();
+}
+
 kpn::Status SlamSystem::finish() { return finish(inline_); }
 
 SlamSystem::StageSeconds SlamSystem::stageSeconds() const {

@@ -21,6 +21,8 @@ const char* runUsage() {
            "                      empty one: tracking relocalises in it, and the trajectory\n"
            "                      is in its coordinates\n"
            "  --save-map FILE     write the final map (kpnslam's binary map format)\n"
+           "  --localise-only     with --load-map: track and relocalise in that map without\n"
+           "                      mapping (no keyframes, the map stays as loaded)\n"
            "  --keyframe-gap N    at least N frames between keyframes (default: mapping\n"
            "                      counts as busy for 0.1 s after one, 3 at 20 Hz, 2 at 10 Hz)\n"
            "  --ref-ratio R       a keyframe when tracking keeps fewer than R of the\n"
@@ -97,6 +99,8 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             auto v = value(a == "--load-map" ? "--load-map" : "--save-map");
             if (!v) return v.error();
             (a == "--load-map" ? o.loadMap : o.saveMap) = *v;
+        } else if (a == "--localise-only") {
+            o.localiseOnly = true;
         } else if (a == "--bow-triangulation") {
             o.bowTriangulation = true;
         } else if (a == "--keyframe-gap") {
@@ -148,6 +152,7 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             return kpn::Error("unexpected argument '" + std::string(a) + "'");
         }
     }
+    if (o.localiseOnly && !o.loadMap) return kpn::Error("option --localise-only needs --load-map: a map to localise in");
     return o;
 }
 

@@ -21,6 +21,7 @@ struct RunOptions {
     long maxFrames = -1;   // counted from firstFrame
     std::optional<std::string> loadMap;  // start in this saved map
     std::optional<std::string> saveMap;  // write the final map here
+    bool localiseOnly = false;           // track in loadMap, never map
     std::optional<int> keyframeGap;  // minimum frames between keyframes
     std::optional<float> refRatio;  // TrackingParams::refRatio
     std::optional<int> baLagFrames;  // SlamConfig::baLagFrames

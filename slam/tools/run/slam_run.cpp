@@ -111,6 +111,12 @@ int run(const slam::run::RunOptions& opt) {
         }
         std::fprintf(stderr, "slam-run: starting in %s: %zu keyframes, %zu points\n", opt.loadMap->c_str(),
                      system.map().numKeyFrames(), system.map().numMapPoints());
+        if (opt.localiseOnly) {
+            if (auto s = system.setLocalisationOnly(true); !s) {
+                std::fprintf(stderr, "slam-run: --localise-only: %s\n", s.error().message.c_str());
+                return 2;
+            }
+        }
     }
     const size_t first = static_cast<size_t>(opt.firstFrame);
     if (first >= sequence.size()) {
@@ -195,7 +201,8 @@ int run(const slam::run::RunOptions& opt) {
                 wall > 0 ? static_cast<double>(total) / wall : 0.0, median);
     std::printf("peak RSS      %.0f MB\n", peakRssMb());
     std::printf("trajectory    %s\n", trajPath.c_str());
-    if (opt.loadMap) std::printf("started in    %s\n", opt.loadMap->c_str());
+    if (opt.loadMap)
+        std::printf("started in    %s%s\n", opt.loadMap->c_str(), opt.localiseOnly ? " (localisation only)" : "");
     if (mapSaved) std::printf("map file      %s\n", opt.saveMap->c_str());
 
     const auto& gt = sequence.groundTruth();

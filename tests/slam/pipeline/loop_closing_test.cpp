@@ -1,6 +1,7 @@
 // Place recognition end to end on the synthetic scenes (exact ground truth):
 // a loop flown around the room is detected and closed, blanked frames are
-// recovered by relocalisation, and a saved map is tracked in again.
+// recovered by relocalisation, and a saved map is tracked in again, with
+// mapping or localisation only.
 // Measured on room_loop: the loop closes at frame 440 (keyframe 206 with 0)
 // and its global adjustment is merged at frame 460; ATE 0.0063 m, against
 // 0.0081 m with the pose graph alone (slam-run --no-global-ba) and 0.0222 m
@@ -233,6 +234,96 @@ TEST(LoopClosingEndToEnd, SavedMapIsTrackedInAgainAfterARestart) {
                 kSplit, b.size(), worst, span, ateOf(b, **seq));
     EXPECT_LT(worst, 0.02 * span);
     EXPECT_LT(ateOf(b, **seq), 0.015);
+}
+
+TEST(LoopClosingEndToEnd, LocalisationOnlyTracksInASavedMapAndLeavesItAsItWas) {
+    auto seq = openSequence("synthetic:room_short");
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    Camera c(**seq);
+    const auto dir = std::filesystem::temp_directory_path() / ("kpnslam_loc_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / "room.map").string();
+
+    SlamSystem first(*c.cam, c.config, test::shippedVocabulary());
+    EXPECT_FALSE(first.setLocalisationOnly(true).ok()) << "nothing to localise in before a map exists";
+    for (size_t i = 0; i < (*seq)->size(); ++i) {
+        auto img = (*seq)->image(i);
+        first.processFrame(i, (*seq)->timestamp(i), first.features(*img));
+    }
+    ASSERT_TRUE(first.finish().ok());
+    ASSERT_TRUE(first.saveMap(path).ok());
+
+    SlamSystem second(*c.cam, c.config, test::shippedVocabulary());
+    ASSERT_TRUE(second.loadMap(path).ok());
+    ASSERT_TRUE(second.setLocalisationOnly(true).ok());
+    EXPECT_TRUE(second.localisationOnly());
+    const size_t keyFrames = second.map().numKeyFrames(), points = second.map().numMapPoints();
+    const Trajectory kfBefore = second.keyFrameTrajectory();
+    size_t tracked = 0;
+    for (size_t i = 0; i < (*seq)->size(); ++i) {
+        auto img = (*seq)->image(i);
+        const FrameOutcome out = second.processFrame(i, (*seq)->timestamp(i), second.features(*img));
+        EXPECT_EQ(out.newKeyFrames, 0) << "frame " << i;
+        EXPECT_TRUE(out.baJobs.empty()) << "frame " << i;
+        tracked += out.state == TrackingState::Ok;
+    }
+    ASSERT_TRUE(second.finish().ok());
+    std::filesystem::remove_all(dir);
+    EXPECT_EQ(second.map().numKeyFrames(), keyFrames);
+    EXPECT_EQ(second.map().numMapPoints(), points);
+    const Trajectory kfAfter = second.keyFrameTrajectory();
+    ASSERT_EQ(kfAfter.size(), kfBefore.size());
+    for (size_t k = 0; k < kfAfter.size(); ++k)
+        ASSERT_EQ(kfAfter[k].Twc.matrix(), kfBefore[k].Twc.matrix()) << "keyframe " << k << " moved";
+
+    // Localised, not re-mapped: the poses are the mapping run's, in its
+    // coordinates (no alignment). The frames before the first run's
+    // initial pair have poses here only.
+    const Trajectory a = restrictTo(first.trajectory(), second.trajectory());
+    const Trajectory b = restrictTo(second.trajectory(), a);
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(b.size(), 190u);
+    double worst = 0, span = 0;
+    for (size_t k = 0; k < a.size(); ++k) {
+        worst = std::max(worst, (a[k].Twc.translation() - b[k].Twc.translation()).norm());
+        span = std::max(span, (b[k].Twc.translation() - b.front().Twc.translation()).norm());
+    }
+    std::printf("localisation only: %zu of %zu frames tracked in a map of %zu keyframes, largest difference to the "
+                "mapping run %.4f (path span %.3f), ATE %.4f m\n",
+                tracked, (*seq)->size(), keyFrames, worst, span, ateOf(second.trajectory(), **seq));
+    EXPECT_GE(tracked, (*seq)->size() * 95 / 100);
+    EXPECT_LT(worst, 0.02 * span);
+    EXPECT_LT(ateOf(second.trajectory(), **seq), 0.015);
+}
+
+TEST(LoopClosingEndToEnd, LocalisationOnlySwitchedOnMidRunStopsTheMapGrowingUntilSwitchedOff) {
+    auto seq = openSequence("synthetic:room_short");
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    Camera c(**seq);
+    SlamSystem sys(*c.cam, c.config, test::shippedVocabulary());
+    // A short window: the camera flies on into ground the map does not
+    // cover yet, where tracking without mapping would soon be lost.
+    const size_t n = (*seq)->size(), on = n / 3, off = on + 10;
+    size_t keyFramesAtOn = 0, newBefore = 0, newWhileOn = 0, newAfter = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if (i == on) {
+            ASSERT_TRUE(sys.setLocalisationOnly(true).ok());
+            keyFramesAtOn = sys.map().numKeyFrames();
+        }
+        if (i == off) {
+            EXPECT_EQ(sys.map().numKeyFrames(), keyFramesAtOn);
+            ASSERT_TRUE(sys.setLocalisationOnly(false).ok());
+        }
+        auto img = (*seq)->image(i);
+        const FrameOutcome out = sys.processFrame(i, (*seq)->timestamp(i), sys.features(*img));
+        (i < on ? newBefore : i < off ? newWhileOn : newAfter) += static_cast<size_t>(out.newKeyFrames);
+    }
+    ASSERT_TRUE(sys.finish().ok());
+    EXPECT_GT(keyFramesAtOn, 5u);
+    EXPECT_EQ(newWhileOn, 0u);
+    std::printf("keyframes: %zu before localisation only, %zu during, %zu after it\n", newBefore, newWhileOn, newAfter);
+    EXPECT_GT(newAfter, 0u) << "mapping resumes once switched off";
+    EXPECT_LT(ateOf(sys.trajectory(), **seq), 0.015);
 }
 
 }  // namespace

@@ -120,6 +120,12 @@ public:
     TrackingState state() const { return state_; }
     // The map was loaded from a file: relocalise in it instead of initialising.
     void startInMap() { state_ = TrackingState::Lost; }
+    // Localisation only (ORB-SLAM2's localisation mode): track and
+    // relocalise in the map as it is, never creating a keyframe, so the map
+    // neither grows nor changes its points' positions, and never resetting
+    // it when lost. Takes effect from the next track().
+    void setLocalisationOnly(bool on) { localisationOnly_ = on; }
+    bool localisationOnly() const { return localisationOnly_; }
     // Relocalisation candidates from the vocabulary instead of the most
     // recent keyframes (borrowed; null: the bounded fallback search).
     void setPlaceRecognition(PlaceRecognition* places) { places_ = places; }
@@ -162,6 +168,7 @@ private:
     const ScaleLevels& levels_;
     TrackingParams params_;
     PlaceRecognition* places_ = nullptr;
+    bool localisationOnly_ = false;
 
     TrackingState state_ = TrackingState::NotInitialized;
     std::unique_ptr<Frame> current_, last_, initial_;

@@ -119,6 +119,13 @@ public:
     kpn::Status saveMap(const std::string& path) const;
     // Loads a map to track in (relocalising first). Only before the first frame.
     kpn::Status loadMap(const std::string& path);
+    // Localisation only (Tracking::setLocalisationOnly): from the next frame
+    // no keyframe is created, so mapping and loop closing idle and the map
+    // stays as it is; adjustments already in flight still land. An error
+    // while the map is empty (nothing to localise in). Off again: mapping
+    // resumes from the next keyframe decision.
+    kpn::Status setLocalisationOnly(bool on);
+    bool localisationOnly() const;
 
     const Map& map() const { return map_; }
     TrackingState state() const { return tracking_.state(); }
