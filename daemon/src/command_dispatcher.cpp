@@ -128,9 +128,10 @@ DispatchResult CommandDispatcher::run(const json& req, const PeerCredentials& pe
         return reply(error("bad_request", "flight_time action must be get or set, got '" + action + "'", id));
     }
     if (cmd == "map") {
-        if (action != "save")
-            return reply(error("bad_request", "map action must be save, got '" + action + "'", id));
+        if (action != "save" && action != "localise" && action != "build")
+            return reply(error("bad_request", "map action must be save, localise or build, got '" + action + "'", id));
         if (!control) return denied();
+        if (action != "save") return fromResult(api_.setMapMode(action, who(peer)));
         if (!req.contains("path") || !req["path"].is_string())
             return reply(error("bad_request", "'map save' needs a string field 'path'", id));
         return fromResult(api_.saveMap(req["path"], who(peer)));

@@ -21,6 +21,8 @@ public:
     virtual nlohmann::json flightTime() = 0;
     virtual kpn::Result<nlohmann::json> setFlightTime(double seconds, const std::string& who) = 0;
     virtual kpn::Result<nlohmann::json> saveMap(const std::string& path, const std::string& who) = 0;
+    // "localise" (track without extending the map) or "build".
+    virtual kpn::Result<nlohmann::json> setMapMode(const std::string& mode, const std::string& who) = 0;
 };
 
 }  // namespace slamd

@@ -175,6 +175,7 @@ std::string formatStatus(const json& s) {
         if (field(m, "loaded_from").is_string())
             os << " (started in " << str(m, "loaded_from") << ": " << count(m, "loaded_keyframes") << " keyframes, "
                << count(m, "loaded_points") << " points)";
+        if (field(m, "mode") == "localise") os << ", localisation only";
         os << "\n";
     }
     const json& p = field(s, "profile");

@@ -24,6 +24,7 @@ kpn::Status readDaemon(IniFile& ini, DaemonConfig& c) {
     TRY(ini.getString("daemon", "map_file", d.mapFile));
     TRY(ini.getString("daemon", "load_map", d.loadMap));
     TRY(ini.getChoice("daemon", "load_map_missing", d.loadMapMissing, {"error", "empty"}));
+    TRY(ini.getChoice("daemon", "map_mode", d.mapMode, {"build", "localise"}));
     TRY(ini.getString("daemon", "trajectory_file", d.trajectoryFile));
     TRY(ini.getInt("daemon", "tick_ms", d.tickMs, 10, 60000));
     TRY(ini.getChoice("daemon", "log_level", d.logLevel, {"debug", "info", "warning", "error"}));

@@ -45,6 +45,10 @@ struct DaemonSection {
     // resumes the last run's map, and the first run has none).
     std::string loadMap;
     std::string loadMapMissing = "error";
+    // "build": tracking extends the map; "localise": it only tracks and
+    // relocalises in the loaded map (needs load_map to load one). slamctl
+    // map localise | build switches at runtime.
+    std::string mapMode = "build";
     std::string trajectoryFile = "trajectory.txt";
     int tickMs = 1000;
     std::string logLevel = "info";

@@ -75,6 +75,8 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
     if (config.daemon.backend == "null") {
         if (!config.daemon.loadMap.empty())
             KPN_LOG_WARN("factory") << "daemon.load_map is ignored: backend = null keeps no map";
+        if (config.daemon.mapMode != "build")
+            KPN_LOG_WARN("factory") << "daemon.map_mode is ignored: backend = null keeps no map";
         return std::unique_ptr<SlamBackend>(std::make_unique<PassthroughBackend>(config.daemon.passthroughWorkMs));
     }
     auto map = mapToLoad(config);
@@ -94,6 +96,15 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
     auto backend = std::make_unique<KpnSlamBackend>(*camera, setup->slam, vocabulary);
     if (!map->empty())
         if (auto st = backend->loadMap(*map); !st) return kpn::Error("daemon.load_map: " + st.error().message);
+    if (config.daemon.mapMode == "localise") {
+        if (map->empty())
+            return kpn::Error("daemon.map_mode = localise needs a map to localise in, and " +
+                              (config.daemon.loadMap.empty()
+                                   ? std::string("daemon.load_map is empty")
+                                   : "daemon.load_map (" + config.daemon.loadMap + ") does not exist yet") +
+                              ": set daemon.load_map to a map an earlier run saved, or map_mode = build");
+        if (auto st = backend->setLocalisationOnly(true); !st) return kpn::Error("daemon.map_mode: " + st.error().message);
+    }
     return std::unique_ptr<SlamBackend>(std::move(backend));
 }
 

@@ -190,6 +190,7 @@ BackendStats KpnSlamBackend::stats() const {
         s.mapLoadedFrom = loadedFrom_;
         s.mapLoadedKeyFrames = loadedKeyFrames_;
         s.mapLoadedPoints = loadedPoints_;
+        s.localisationOnly = system_.localisationOnly();
         if (recentDone_.size() >= 2) {
             const double span = std::chrono::duration<double>(recentDone_.back() - recentDone_.front()).count();
             if (span > 0) s.fps = static_cast<double>(recentDone_.size() - 1) / span;

@@ -43,6 +43,7 @@ public:
     void setPoseFeed(PoseFeed* feed) override { feed_ = feed; }
     kpn::Status setAffinity(const Mapping& mapping) override;
     kpn::Status reconfigure(const Mapping& mapping) override;
+    kpn::Status setLocalisationOnly(bool on) override { return system_.setLocalisationOnly(on); }
     kpn::Status saveMap(const std::string& path) override;
     kpn::Status writeTrajectory(const std::string& path) override;
     kpn::Status drainAndStop() override;

@@ -67,6 +67,7 @@ public:
     nlohmann::json flightTime() override;
     kpn::Result<nlohmann::json> setFlightTime(double seconds, const std::string& who) override;
     kpn::Result<nlohmann::json> saveMap(const std::string& path, const std::string& who) override;
+    kpn::Result<nlohmann::json> setMapMode(const std::string& mode, const std::string& who) override;
 
 private:
     kpn::Status applyProfile(int index);

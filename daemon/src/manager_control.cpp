@@ -104,7 +104,8 @@ json Manager::status() {
                      {"points", s.mapPoints ? json(*s.mapPoints) : json(nullptr)},
                      {"loaded_from", s.mapLoadedFrom.empty() ? json(nullptr) : json(s.mapLoadedFrom)},
                      {"loaded_keyframes", s.mapLoadedKeyFrames},
-                     {"loaded_points", s.mapLoadedPoints}}},
+                     {"loaded_points", s.mapLoadedPoints},
+                     {"mode", s.localisationOnly ? json(*s.localisationOnly ? "localise" : "build") : json(nullptr)}}},
             {"channels", channels},
             {"processes", processes},
             {"bottleneck", bottleneck}};
@@ -153,6 +154,13 @@ kpn::Result<json> Manager::setFlightTime(double seconds, const std::string& who)
     KPN_LOG_INFO("control") << "required flight time set to " << seconds << " s by " << who;
     tick();
     return flightTime();
+}
+
+kpn::Result<json> Manager::setMapMode(const std::string& mode, const std::string& who) {
+    if (auto st = backend_->setLocalisationOnly(mode == "localise"); !st) return st.error();
+    KPN_LOG_INFO("control") << (mode == "localise" ? "localisation only (the map is not extended)" : "building the map")
+                            << " from the next frame, for " << who;
+    return json{{"mode", mode}};
 }
 
 kpn::Result<json> Manager::saveMap(const std::string& path, const std::string& who) {

@@ -89,6 +89,8 @@ struct BackendStats {
     // run began with an empty map).
     std::string mapLoadedFrom;
     uint64_t mapLoadedKeyFrames = 0, mapLoadedPoints = 0;
+    // Localisation only (true) or building the map (false); none without SLAM.
+    std::optional<bool> localisationOnly;
 };
 
 class SlamBackend {
@@ -120,6 +122,14 @@ public:
     // Switches to a mapping with different replication counts, keeping the
     // map and every frame already accepted.
     virtual kpn::Status reconfigure(const Mapping& mapping) = 0;
+
+    // Localisation only: track in the map without extending it (no
+    // keyframes, no mapping), from the next frame on; false builds it again.
+    // Refused while the map is empty, and by a backend without a map.
+    virtual kpn::Status setLocalisationOnly(bool on) {
+        (void)on;
+        return kpn::Error("the " + name() + " backend keeps no map");
+    }
 
     virtual kpn::Status saveMap(const std::string& path) = 0;
     virtual kpn::Status writeTrajectory(const std::string& path) = 0;

@@ -22,6 +22,8 @@ const char* kUsage =
     "  profile get | set NAME | auto\n"
     "  flight-time [SECONDS]      get or set the flight time still required\n"
     "  map save PATH              PATH relative to (or inside) slamd's state directory\n"
+    "  map localise | build       track in the map without extending it (no new\n"
+    "                             keyframes), or build it again; from the next frame\n"
     "socket: $SLAMD_SOCKET or /run/slam/slamd.sock\n";
 
 int fail(const std::string& msg) {
@@ -52,6 +54,10 @@ std::string formatFlightTime(const nlohmann::json& r) {
 }
 
 std::string formatMap(const nlohmann::json& r) { return "map saved to " + r.value("path", std::string("?")) + "\n"; }
+std::string formatMapMode(const nlohmann::json& r) {
+    return r.value("mode", std::string()) == "localise" ? "localisation only from the next frame: the map is not extended\n"
+                                                         : "building the map from the next frame\n";
+}
 
 }  // namespace
 
@@ -114,6 +120,9 @@ int main(int argc, char** argv) {
     } else if (cmd == "map" && args.size() == 3 && args[1] == "save") {
         req = {{"cmd", "map"}, {"action", "save"}, {"path", args[2]}};
         human = formatMap;
+    } else if (cmd == "map" && args.size() == 2 && (args[1] == "localise" || args[1] == "build")) {
+        req = {{"cmd", "map"}, {"action", args[1]}};
+        human = formatMapMode;
     } else {
         return fail("bad command line\n" + std::string(kUsage));
     }

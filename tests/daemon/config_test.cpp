@@ -58,6 +58,7 @@ TEST(DaemonConfig, ShippedDefaultsAreTheCommentedValues) {
     EXPECT_DOUBLE_EQ(c->daemon.refRatio, d.daemon.refRatio);
     EXPECT_EQ(c->daemon.loadMap, "");
     EXPECT_EQ(c->daemon.loadMapMissing, d.daemon.loadMapMissing);
+    EXPECT_EQ(c->daemon.mapMode, "build");
     EXPECT_EQ(c->v4l2.device, d.v4l2.device);
     EXPECT_EQ(c->v4l2.width, d.v4l2.width);
     EXPECT_EQ(c->libcamera.formats, d.libcamera.formats);
@@ -93,6 +94,7 @@ TEST(DaemonConfig, OutOfRangeAndBadValuesNameTheKey) {
         {"[daemon]\nref_ratio = 1.5\n", "key 'daemon.ref_ratio': expected a number in [0.05, 1], got '1.5'"},
         {"[daemon]\nload_map_missing = ignore\n",
          "key 'daemon.load_map_missing': expected one of error, empty, got 'ignore'"},
+        {"[daemon]\nmap_mode = frozen\n", "key 'daemon.map_mode': expected one of build, localise, got 'frozen'"},
     };
     for (const auto& c : cases) {
         auto ini = IniFile::parse(c.text, "slamd.conf");

@@ -48,12 +48,16 @@ public:
         savedMap = path;
         return json{{"path", "/state/" + path}};
     }
+    kpn::Result<json> setMapMode(const std::string& m, const std::string&) override {
+        mapMode = m;
+        return json{{"mode", m}};
+    }
 
     std::atomic<int> statusCalls{0};
     std::string active = "A";
     bool manual = false;
     double flight = 1140;
-    std::string savedMap, lastWho;
+    std::string savedMap, lastWho, mapMode = "build";
 };
 
 // Runs an EventLoop with a ControlServer on its own thread.
@@ -144,6 +148,11 @@ TEST(ControlSocket, EveryCommand) {
     r = ask(c, {{"cmd", "map"}, {"action", "save"}, {"path", "maps/m1.kmap"}});
     EXPECT_EQ(r["result"]["path"], "/state/maps/m1.kmap");
     EXPECT_EQ(h.api.savedMap, "maps/m1.kmap");
+    r = ask(c, {{"cmd", "map"}, {"action", "localise"}});
+    EXPECT_EQ(r["result"]["mode"], "localise");
+    EXPECT_EQ(h.api.mapMode, "localise");
+    r = ask(c, {{"cmd", "map"}, {"action", "build"}});
+    EXPECT_EQ(h.api.mapMode, "build");
 
     r = ask(c, {{"cmd", "watch"}, {"rate_hz", 20}});
     EXPECT_EQ(r["result"]["watching"], true);
@@ -276,7 +285,8 @@ TEST(ControlSocket, ControlCommandsNeedAPermittedPeer) {
     for (const json& req : {json{{"cmd", "profile"}, {"action", "set"}, {"name", "C"}},
                             json{{"cmd", "profile"}, {"action", "auto"}},
                             json{{"cmd", "flight_time"}, {"action", "set"}, {"seconds", 10}},
-                            json{{"cmd", "map"}, {"action", "save"}, {"path", "m"}}}) {
+                            json{{"cmd", "map"}, {"action", "save"}, {"path", "m"}},
+                            json{{"cmd", "map"}, {"action", "localise"}}}) {
         json r = ask(c, req);
         EXPECT_EQ(r["ok"], false) << req.dump();
         EXPECT_EQ(r["error"]["code"], "permission_denied") << req.dump();
@@ -285,6 +295,7 @@ TEST(ControlSocket, ControlCommandsNeedAPermittedPeer) {
     EXPECT_EQ(h.api.active, "A");
     EXPECT_DOUBLE_EQ(h.api.flight, 1140);
     EXPECT_TRUE(h.api.savedMap.empty());
+    EXPECT_EQ(h.api.mapMode, "build");
     // Reading is open to everyone who can connect.
     EXPECT_EQ(ask(c, {{"cmd", "status"}})["ok"], true);
     EXPECT_EQ(ask(c, {{"cmd", "profile"}, {"action", "get"}})["ok"], true);

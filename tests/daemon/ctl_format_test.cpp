@@ -67,6 +67,9 @@ TEST(CtlFormat, StatusListsEveryProcessWithBusyShareWaitsAndSerialPlacement) {
     EXPECT_TRUE(has(out, "map:        61 keyframes, 4210 points (started in /var/lib/slam/map.kmap: 40 keyframes, "
                          "3000 points)\n"))
         << out;
+    json localise = kpnStatus();
+    localise["map"]["mode"] = "localise";
+    EXPECT_TRUE(has(formatStatus(localise), " 3000 points), localisation only\n")) << formatStatus(localise);
     json fresh = kpnStatus();
     fresh["map"]["loaded_from"] = nullptr;
     EXPECT_TRUE(has(formatStatus(fresh), "map:        61 keyframes, 4210 points\n")) << formatStatus(fresh);

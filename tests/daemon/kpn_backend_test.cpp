@@ -166,6 +166,34 @@ TEST(DaemonFactory, LoadMapIsResolvedUnderTheStateDirAndRefusedWhenAbsentOrNotAM
         << dir.error().message;
 }
 
+// daemon.map_mode = localise needs a map to localise in: without load_map,
+// or with load_map_missing = empty and no file yet, slamd refuses to start.
+TEST(DaemonFactory, LocaliseModeWithoutAMapToLoadIsRefused) {
+    TempDir t;
+    DaemonConfig c;
+    c.source = "replay";
+    c.replayPath = "synthetic:room_short";
+    c.daemon.vocabulary = "none";
+    c.daemon.stateDir = t / "state";
+    c.daemon.mapMode = "localise";
+    auto none = makeBackend(c);
+    ASSERT_FALSE(none);
+    EXPECT_EQ(none.error().message,
+              "daemon.map_mode = localise needs a map to localise in, and daemon.load_map is empty: set "
+              "daemon.load_map to a map an earlier run saved, or map_mode = build");
+    c.daemon.loadMap = "map.kmap";
+    c.daemon.loadMapMissing = "empty";
+    auto absent = makeBackend(c);
+    ASSERT_FALSE(absent);
+    EXPECT_NE(absent.error().message.find("daemon.load_map (map.kmap) does not exist yet"), std::string::npos)
+        << absent.error().message;
+    c.daemon.mapMode = "build";
+    auto building = makeBackend(c);
+    ASSERT_TRUE(building) << building.error().message;
+    EXPECT_EQ((*building)->stats().localisationOnly, std::optional<bool>(false));
+    EXPECT_FALSE((*building)->setLocalisationOnly(true)) << "an empty map has nothing to localise in";
+}
+
 TEST(KpnSlamBackend, StartRefusesAMappingOnCoresThisMachineDoesNotHave) {
     TempDir t;
     const std::string file = writeTopology(t, "one", 1);

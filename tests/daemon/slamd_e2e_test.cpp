@@ -171,6 +171,9 @@ TEST(SlamdEndToEnd, ReplayStatusProfileSwitchWatchdogAndSigterm) {
     const CtlRun escape = slamctl(sock, "map save ../../etc/x");
     EXPECT_EQ(escape.rc, 1);
     EXPECT_NE(escape.out.find("'..' is not allowed"), std::string::npos) << escape.out;
+    const CtlRun localise = slamctl(sock, "map localise");
+    EXPECT_EQ(localise.rc, 1);
+    EXPECT_NE(localise.out.find("the passthrough backend keeps no map"), std::string::npos) << localise.out;
 
     EXPECT_TRUE(notify.waitFor("WATCHDOG=1", 3000));
     EXPECT_GE(notify.count("STATUS="), 1);

@@ -484,5 +484,49 @@ TEST(SlamdKpnEndToEnd, ASecondRunStartsInTheSavedMapAndContinuesItsCoordinates) 
                 static_cast<uintmax_t>(std::filesystem::file_size(t / "state/map.kmap")));
 }
 
+// daemon.map_mode = localise: a flight over a mapped site tracks in the map
+// without extending it, status says so, and slamctl map build switches
+// mapping back on while frames arrive.
+TEST(SlamdKpnEndToEnd, LocaliseModeTracksInTheLoadedMapWithoutExtendingItUntilSwitchedToBuild) {
+    TempDir t;
+    writeFakeTree(t);
+    const std::string conf = writeConfig(t);
+    const std::string sock = t / "slamd.sock";
+    pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.exit_at_end=true"}, {}, t / "first.log");
+    ASSERT_GT(pid, 0);
+    ASSERT_EQ(waitExit(pid, 120000), 0) << TempDir::read(t / "first.log");
+    ASSERT_TRUE(std::filesystem::exists(t / "state/map.kmap")) << TempDir::read(t / "first.log");
+
+    NotifySocket notify(t / "notify.sock");
+    pid = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set", "daemon.map_mode=localise",
+                      "--set", "replay.rate=1", "--set", "daemon.exit_at_end=true"},
+                     {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "second.log");
+    const test::ReapOnExit reap{pid};
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(notify.waitFor("READY=1", 30000)) << TempDir::read(t / "second.log");
+    // 3 s of the replay's 10 at the camera's rate.
+    json st = waitStatus(sock, 20.0, [](const json& s) { return s["frames"]["processed"].get<int>() >= 60; });
+    ASSERT_FALSE(st.empty()) << TempDir::read(t / "second.log");
+    EXPECT_EQ(st["tracking"], "tracking") << st.dump(1);
+    EXPECT_EQ(st["map"]["mode"], "localise") << st["map"].dump();
+    EXPECT_EQ(st["map"]["keyframes"], st["map"]["loaded_keyframes"]) << st["map"].dump();
+    EXPECT_EQ(st["map"]["points"], st["map"]["loaded_points"]) << st["map"].dump();
+    EXPECT_NE(slamctl(sock, "status").out.find(" points), localisation only"), std::string::npos);
+
+    const CtlRun build = slamctl(sock, "map build");
+    EXPECT_EQ(build.rc, 0) << build.out;
+    EXPECT_EQ(build.out, "building the map from the next frame\n");
+    st = waitStatus(sock, 5.0, [](const json& s) { return s["map"]["mode"] == "build"; });
+    ASSERT_FALSE(st.empty()) << TempDir::read(t / "second.log");
+    EXPECT_LT(st["frames"]["processed"].get<int>(), 190) << "switched while frames still arrive";
+    ASSERT_EQ(waitExit(pid, 60000), 0) << TempDir::read(t / "second.log");
+    const std::string log = TempDir::read(t / "second.log");
+    EXPECT_NE(log.find("building the map from the next frame, for "), std::string::npos) << log;
+
+    auto traj = slam::readTumTrajectory(t / "state/trajectory.txt");
+    ASSERT_TRUE(traj) << traj.error().message;
+    EXPECT_GT(traj->size(), 190u) << "tracked from the first frames, in the loaded map";
+}
+
 }  // namespace
 }  // namespace slamd

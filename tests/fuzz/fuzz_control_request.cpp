@@ -35,6 +35,10 @@ public:
         if (path.find("..") != std::string::npos) return kpn::Error("path leaves the state folder");
         return json{{"path", "/state/" + path}};
     }
+    kpn::Result<json> setMapMode(const std::string& mode, const std::string&) override {
+        FUZZ_CHECK(mode == "localise" || mode == "build", "a map mode the dispatcher should have refused");
+        return json{{"mode", mode}};
+    }
 
 private:
     std::string active_ = "A";

@@ -5,6 +5,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "kpn/log.h"
 #include "slam/data/map_file.h"
 
 namespace slam {
@@ -94,6 +95,13 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
     std::lock_guard lock(stateMutex_);
     std::optional<GlobalBaMerge> merged;
     if (auto s = applyDue(frameId, results, &merged); !s) return s.error();
+    bool localise = localisationOnly_.load();
+    if (localise && map_.numKeyFrames() == 0) {
+        localisationOnly_.store(false);
+        localise = false;
+        KPN_LOG_WARN("slam") << "frame " << frameId << ": localisation only cancelled: the map was reset";
+    }
+    tracking_.setLocalisationOnly(localise);
     if (tracking_.state() == TrackingState::NotInitialized && config_.initFeatureFactor > 1 && !features.image.empty())
         features = extract(features.image, initExtractor_);
     auto frame = std::make_unique<Frame>(frameId, timestamp, camera_, levels_, std::move(features));
@@ -153,6 +161,7 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
         if (auto s = applyDue(frameId, results); !s) return s.error();
     out.mapKeyFrames = map_.numKeyFrames();
     out.mapPoints = map_.numMapPoints();
+    keyFramesAfterFrame_.store(out.mapKeyFrames);
     return out;
 }
 
@@ -178,21 +187,16 @@ kpn::Status SlamSystem::loadMap(const std::string& path) {
     if (!info) return info.error();
     if (places_) places_->addAll();
     tracking_.startInMap();
+    keyFramesAfterFrame_.store(map_.numKeyFrames());
     return {};
 }
 
 kpn::Status SlamSystem::setLocalisationOnly(bool on) {
-    std::lock_guard lock(stateMutex_);
-    if (on && map_.numKeyFrames() == 0)
+    if (on && keyFramesAfterFrame_.load() == 0)
         return kpn::Error("localisation only needs a map to localise in, and the map is empty "
                           "(load one, or let mapping initialise first)");
-    tracking_.setLocalisationOnly(on);
+    localisationOnly_.store(on);
     return {};
-}
-
-bool SlamSystem::localisationOnly() const {
-    std::lock_guard lock(stateMutex_);
-    return tracking_.localisationOnly();
 }
 
 kpn::Status SlamSystem::finish() { return finish(inline_); }

@@ -7,6 +7,7 @@
 // exactly these two parts on its processes, which is why its output equals a
 // sequential run bit for bit.
 
+#include <atomic>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -119,13 +120,15 @@ public:
     kpn::Status saveMap(const std::string& path) const;
     // Loads a map to track in (relocalising first). Only before the first frame.
     kpn::Status loadMap(const std::string& path);
-    // Localisation only (Tracking::setLocalisationOnly): from the next frame
-    // no keyframe is created, so mapping and loop closing idle and the map
-    // stays as it is; adjustments already in flight still land. An error
-    // while the map is empty (nothing to localise in). Off again: mapping
-    // resumes from the next keyframe decision.
+    // Localisation only (Tracking::setLocalisationOnly): no keyframe is
+    // created, so mapping and loop closing idle and the map stays as it is;
+    // adjustments already in flight still land. Any thread, without waiting
+    // for the frame in progress: applies from the next frame processed. An
+    // error while the map is empty (nothing to localise in); a map reset
+    // before the next frame cancels the request (logged). Off again: mapping
+    // resumes at the next keyframe decision.
     kpn::Status setLocalisationOnly(bool on);
-    bool localisationOnly() const;
+    bool localisationOnly() const { return localisationOnly_.load(); }
 
     const Map& map() const { return map_; }
     TrackingState state() const { return tracking_.state(); }
@@ -177,6 +180,8 @@ private:
     // Held by the sequential part for each frame, and by readers from other
     // threads; frame order itself comes from the network's ring.
     mutable std::mutex stateMutex_;
+    std::atomic<bool> localisationOnly_{false};
+    std::atomic<size_t> keyFramesAfterFrame_{0};  // the map's, after the last frame (or load)
 };
 
 }  // namespace slam
