@@ -11,8 +11,10 @@ const char* benchUsage() {
            "                  [--paced] [--strict] [--max-frames N] [--vocabulary FILE]\n"
            "                  [--no-loop-closing] [--service-times FILE --reference-capacity C]\n"
            "                  [--sequential-only] [--ba-lag N] [--keyframe-gap N] [--ref-ratio R]\n"
-           "                  [--keep-cores-awake]\n"
+           "                  [--keep-cores-awake] [--localise-in MAP]\n"
            "  runs the sequential baseline, map1, map2, map3 (from DIR/kpn) and each --config FILE\n"
+           "  --localise-in MAP   every mode starts in MAP (saved by slam-run --save-map or slamd)\n"
+           "                      and only localises in it: tracking without mapping\n"
            "  --keep-cores-awake  every mode beside one idle-priority (SCHED_IDLE) spinner per\n"
            "                      allowed core, whose CPU is not counted: shows what cores going\n"
            "                      idle between hand-offs cost the network here\n";
@@ -70,6 +72,10 @@ kpn::Result<BenchOptions> parseBenchOptions(int argc, char** argv, std::string c
             if (!v || end == v || *end != '\0' || !slam::validRefRatio(r))
                 return kpn::Error("--ref-ratio needs a number in [0.05, 1]");
             opt.refRatio = static_cast<float>(r);
+        } else if (a == "--localise-in") {
+            const char* v = val();
+            if (!v) return kpn::Error("--localise-in needs a map file");
+            opt.localiseIn = v;
         } else if (a == "--sequential-only") {
             opt.sequentialOnly = true;
         } else if (a == "--no-loop-closing") {

@@ -27,6 +27,7 @@ struct BenchOptions {
     std::optional<int> baLagFrames;  // SlamConfig::baLagFrames
     std::optional<int> keyframeGap;  // TrackingParams::minFramesBetweenKeyFrames
     std::optional<float> refRatio;   // TrackingParams::refRatio
+    std::string localiseIn;          // every mode localises in this saved map, without mapping
     bool help = false;
 };
 

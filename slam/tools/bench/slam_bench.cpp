@@ -91,6 +91,14 @@ struct ModeResult {
 
 slam::Trajectory baselineTraj, baselineKfs;
 
+// --localise-in: the mode starts in the saved map and only localises.
+std::string startIn(slam::SlamSystem& sys, const Options& opt) {
+    if (opt.localiseIn.empty()) return {};
+    if (auto s = sys.loadMap(opt.localiseIn); !s) return s.error().message;
+    if (auto s = sys.setLocalisationOnly(true); !s) return opt.localiseIn + ": " + s.error().message;
+    return {};
+}
+
 bool sameTrajectory(const slam::Trajectory& a, const slam::Trajectory& b) {
     if (a.size() != b.size()) return false;
     for (size_t i = 0; i < a.size(); ++i)
@@ -226,6 +234,10 @@ ModeResult runSequential(const slam::Sequence& seq, const slam::PinholeCamera& c
             break;
         }
     slam::SlamSystem sys(cam, cfg, opt.vocabulary);
+    if (r.error = startIn(sys, opt); !r.error.empty()) {
+        pthread_setaffinity_np(pthread_self(), sizeof(old), &old);
+        return r;
+    }
     TimedInlineSolver solver;
     auto source = slam::makeSequenceSource(seq, opt.paced, opt.maxFrames);
     double featSec = 0, seqSec = 0, loadSec = 0;
@@ -282,6 +294,7 @@ ModeResult runNetwork(const std::string& path, const slam::Sequence& seq, const 
     }
     if (opt.fold) topo->policy = kpn::CorePolicy::Fold;
     slam::SlamSystem sys(cam, cfg, opt.vocabulary);
+    if (r.error = startIn(sys, opt); !r.error.empty()) return r;
     slam::SlamNetwork net(sys, *topo);
     auto source = slam::makeSequenceSource(seq, opt.paced, opt.maxFrames);
     size_t frames = 0;
@@ -411,6 +424,8 @@ int main(int argc, char** argv) {
                 opt.maxFrames ? std::min(opt.maxFrames, (*seq)->size()) : (*seq)->size(),
                 opt.paced ? "paced at camera rate" : "unpaced", cfg.orb.nFeatures, cpus ? cpus->allowed.size() : 0,
                 opt.fold ? " (8-core mappings folded: core c -> allowed[c mod n])" : "");
+    if (!opt.localiseIn.empty())
+        std::printf("slam-bench: every mode localises in %s without mapping\n", opt.localiseIn.c_str());
     if (opt.keepCoresAwake) {
         if (cpus) opt.allowedCores = cpus->allowed;
         std::printf("slam-bench: every mode beside %zu SCHED_IDLE spinners (one per allowed core); their CPU "

@@ -35,6 +35,7 @@ TEST(BenchOptions, DefaultsRunEveryModeOnTheBuiltInScene) {
     EXPECT_FALSE(o->keepCoresAwake);
     EXPECT_TRUE(o->loopClosing);
     EXPECT_FALSE(o->refRatio);
+    EXPECT_TRUE(o->localiseIn.empty());
 }
 
 TEST(BenchOptions, EveryOptionReachesItsField) {
@@ -42,7 +43,7 @@ TEST(BenchOptions, EveryOptionReachesItsField) {
                     "2000", "--paced", "--strict", "--max-frames", "300", "--vocabulary", "v.kvoc",
                     "--no-loop-closing", "--service-times", "st.yaml", "--reference-capacity", "1024",
                     "--sequential-only", "--ba-lag", "3", "--keyframe-gap", "0", "--ref-ratio", "0.75",
-                    "--keep-cores-awake"});
+                    "--keep-cores-awake", "--localise-in", "site.kmap"});
     ASSERT_TRUE(o) << o.error().message;
     EXPECT_EQ(o->sequence, "/data/kitti");
     EXPECT_EQ(o->configs, (std::vector<std::string>{"a.yaml", "b.yaml"}));
@@ -60,6 +61,7 @@ TEST(BenchOptions, EveryOptionReachesItsField) {
     EXPECT_EQ(o->keyframeGap.value_or(-1), 0);
     EXPECT_FLOAT_EQ(o->refRatio.value_or(0), 0.75f);
     EXPECT_TRUE(o->keepCoresAwake);
+    EXPECT_EQ(o->localiseIn, "site.kmap");
 }
 
 TEST(BenchOptions, BadValuesAreRefusedNamingTheOption) {
@@ -72,6 +74,7 @@ TEST(BenchOptions, BadValuesAreRefusedNamingTheOption) {
         EXPECT_EQ(errorOf({"--ref-ratio", bad}), "--ref-ratio needs a number in [0.05, 1]") << bad;
     EXPECT_EQ(errorOf({"--service-times", "st.yaml"}),
               "--service-times needs --reference-capacity: this core's capacity on the platform's scale");
+    EXPECT_EQ(errorOf({"--localise-in"}), "--localise-in needs a map file");
     EXPECT_EQ(errorOf({"--bogus"}), "unknown option --bogus");
     auto h = parse({"--help"});
     ASSERT_TRUE(h);
@@ -79,7 +82,8 @@ TEST(BenchOptions, BadValuesAreRefusedNamingTheOption) {
     const std::string usage = benchUsage();
     for (const char* opt : {"--config", "--config-dir", "--features", "--paced", "--strict", "--max-frames",
                             "--vocabulary", "--no-loop-closing", "--service-times", "--reference-capacity",
-                            "--sequential-only", "--ba-lag", "--keyframe-gap", "--ref-ratio", "--keep-cores-awake"})
+                            "--sequential-only", "--ba-lag", "--keyframe-gap", "--ref-ratio", "--keep-cores-awake",
+                            "--localise-in"})
         EXPECT_NE(usage.find(opt), std::string::npos) << opt;
 }
 
