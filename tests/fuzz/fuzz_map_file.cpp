@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <string_view>
 
 #include "fuzz_check.h"
 #include "map_fixture.h"
@@ -58,11 +59,10 @@ void checkConsistent(const slam::Map& map) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     std::string bytes(reinterpret_cast<const char*>(data), size);
     if (bytes.size() >= 16) {
-        std::uint64_t h = 1469598103934665603ull;
-        for (std::size_t i = 0; i + 8 < bytes.size(); ++i) {
-            h ^= static_cast<unsigned char>(bytes[i]);
-            h *= 1099511628211ull;
-        }
+        // As the loader sums it: by the version after the 8-byte magic.
+        std::uint32_t version = 0;
+        std::memcpy(&version, bytes.data() + 8, sizeof(version));
+        const std::uint64_t h = slam::mapFileChecksum(std::string_view(bytes).substr(0, bytes.size() - 8), version);
         std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
     }
     slam::Map map;

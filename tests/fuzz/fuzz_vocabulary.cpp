@@ -12,7 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "fuzz_check.h"
-#include "fnv1a.h"
+#include "data/fnv1a.h"
 #include "slam/vocab/bow_vector.h"
 #include "slam/vocab/feature_vector.h"
 #include "slam/vocab/vocabulary.h"
@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     constexpr std::size_t kSumAt = 56;
     if (bytes.size() >= kSumAt + 8) {
         // As VocabularyFile computes it: every byte but the checksum's own.
-        slam::vocab_detail::Fnv1a64 h;
+        slam::detail::Fnv1a64 h;
         h.update(bytes.data(), kSumAt);
         h.update(bytes.data() + kSumAt + 8, bytes.size() - kSumAt - 8);
         const std::uint64_t sum = h.value();

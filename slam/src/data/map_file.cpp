@@ -10,6 +10,8 @@
 #include <fstream>
 #include <vector>
 
+#include "fnv1a.h"
+
 namespace slam {
 namespace {
 
@@ -18,14 +20,7 @@ constexpr char kMagic[8] = {'K', 'P', 'N', 'S', 'M', 'A', 'P', '\0'};
 // (int32) and its 32-byte descriptor.
 constexpr size_t kFeatureRecordBytes = 5 * sizeof(float) + sizeof(int32_t) + 32;
 
-uint64_t fnv1a(const std::string& bytes) {
-    uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : bytes) {
-        h ^= c;
-        h *= 1099511628211ull;
-    }
-    return h;
-}
+constexpr uint64_t kVersion1Basis = 1469598103934665603ull;
 
 class Writer {
 public:
@@ -128,6 +123,12 @@ kpn::Status writeDurably(const std::string& path, const std::string& data) {
 
 }  // namespace
 
+uint64_t mapFileChecksum(std::string_view payload, uint32_t version) {
+    detail::Fnv1a64 h(version == 1 ? kVersion1Basis : detail::Fnv1a64::kBasis);
+    h.update(reinterpret_cast<const uint8_t*>(payload.data()), payload.size());
+    return h.value();
+}
+
 kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,
                     const ScaleLevels& levels, uint64_t vocabularyId) {
     Writer w;
@@ -188,7 +189,7 @@ kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera
             w.put(static_cast<int32_t>(o.index));
         }
     }
-    const uint64_t sum = fnv1a(w.buffer());
+    const uint64_t sum = mapFileChecksum(w.buffer(), kMapFileVersion);
     w.put(sum);
     return writeDurably(path, w.buffer());
 }
@@ -208,10 +209,16 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
     auto bad = [&](const std::string& what) { return kpn::Error(name + ": " + what); };
     if (buf.size() < sizeof(kMagic) + 4 + 8) return bad("not a kpnslam map file (too short)");
     if (std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0) return bad("not a kpnslam map file (bad magic)");
+    // The version first: a newer format's checksum may be another.
+    uint32_t version = 0;
+    std::memcpy(&version, buf.data() + sizeof(kMagic), sizeof(version));
+    if (version != 1 && version != kMapFileVersion)
+        return bad("unsupported map file version " + std::to_string(version) + " (this build reads 1 to " +
+                   std::to_string(kMapFileVersion) + ")");
     uint64_t stored = 0;
     std::memcpy(&stored, buf.data() + buf.size() - 8, 8);
     const std::string payload = buf.substr(0, buf.size() - 8);
-    if (fnv1a(payload) != stored) return bad("checksum mismatch (file truncated or corrupt)");
+    if (mapFileChecksum(payload, version) != stored) return bad("checksum mismatch (file truncated or corrupt)");
     if (!map.keyframes().empty() || !map.mapPoints().empty()) return bad("refusing to load into a non-empty map");
 
     Reader r(payload);
@@ -219,10 +226,7 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
     r.bytes(magic, 8);
     MapFileInfo info;
     const auto truncated = [&] { return bad("truncated at byte " + std::to_string(r.pos())); };
-    if (!r.get(info.version)) return truncated();
-    if (info.version != kMapFileVersion)
-        return bad("unsupported map file version " + std::to_string(info.version) + " (this build reads " +
-                   std::to_string(kMapFileVersion) + ")");
+    if (!r.get(info.version)) return truncated();  // checked above
     if (!r.get(info.vocabularyId)) return truncated();
     if (expectedVocabularyId != 0 && info.vocabularyId != expectedVocabularyId)
         return bad("built with another vocabulary (id " + std::to_string(info.vocabularyId) + ", loaded vocabulary " +

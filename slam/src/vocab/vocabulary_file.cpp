@@ -8,7 +8,7 @@
 #include <fstream>
 #include <memory>
 
-#include "fnv1a.h"
+#include "data/fnv1a.h"
 
 namespace slam {
 namespace {
@@ -34,7 +34,7 @@ std::uint64_t getU64(const std::uint8_t* p) {
 }
 
 std::uint64_t checksumOf(const std::uint8_t* bytes, std::size_t size) {
-    vocab_detail::Fnv1a64 h;
+    detail::Fnv1a64 h;
     h.update(bytes, kChecksumOffset);
     h.update(bytes + VocabularyFile::kHeaderSize, size - VocabularyFile::kHeaderSize);
     return h.value();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -76,6 +77,51 @@ TEST(MapFile, CorruptTruncatedAndForeignFilesAreErrors) {
     auto e = loadMap(tempPath("missing.map"), m2, f.camera, f.levels, 0);
     ASSERT_FALSE(e.ok());
     EXPECT_NE(e.error().message.find("missing.map"), std::string::npos);
+}
+
+// Version 2 sums with the standard FNV-1a 64 (published test vectors);
+// version 1 files, summed from a mistyped basis, still load; a version this
+// build does not know is named as such, not as corruption.
+TEST(MapFile, VersionOneFilesStillLoadAndTheChecksumIsStandardFnv1aFromVersionTwo) {
+    EXPECT_EQ(mapFileChecksum("", 2), 0xcbf29ce484222325ull);
+    EXPECT_EQ(mapFileChecksum("a", 2), 0xaf63dc4c8601ec8cull);
+    EXPECT_EQ(mapFileChecksum("foobar", 2), 0x85944171f73967e8ull);
+    EXPECT_NE(mapFileChecksum("foobar", 1), mapFileChecksum("foobar", 2));
+
+    test::MapFixture f(3, 60);
+    const std::string path = tempPath("v2.map");
+    ASSERT_TRUE(saveMap(path, f.map, f.camera, f.levels, 0).ok());
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    uint32_t version = 0;
+    std::memcpy(&version, bytes.data() + 8, 4);
+    EXPECT_EQ(version, 2u);
+    auto rewrite = [&](uint32_t v, uint32_t sumAs) {
+        std::string b = bytes;
+        std::memcpy(b.data() + 8, &v, 4);
+        const uint64_t h = mapFileChecksum(std::string_view(b).substr(0, b.size() - 8), sumAs);
+        std::memcpy(b.data() + b.size() - 8, &h, 8);
+        const std::string p = tempPath("v" + std::to_string(v) + "-" + std::to_string(sumAs) + ".map");
+        std::ofstream(p, std::ios::binary) << b;
+        return p;
+    };
+    Map v1;
+    auto one = loadMap(rewrite(1, 1), v1, f.camera, f.levels, 0);
+    ASSERT_TRUE(one.ok()) << one.error().message;
+    EXPECT_EQ(one->version, 1u);
+    EXPECT_EQ(v1.numKeyFrames(), f.map.numKeyFrames());
+    Map wrongSum;
+    auto mixed = loadMap(rewrite(1, 2), wrongSum, f.camera, f.levels, 0);
+    ASSERT_FALSE(mixed.ok());
+    EXPECT_NE(mixed.error().message.find("checksum mismatch"), std::string::npos) << mixed.error().message;
+    Map future;
+    const std::string p3 = rewrite(3, 2);
+    auto three = loadMap(p3, future, f.camera, f.levels, 0);
+    ASSERT_FALSE(three.ok());
+    EXPECT_EQ(three.error().message, p3 + ": unsupported map file version 3 (this build reads 1 to 2)");
 }
 
 // A file another build (or a bug) wrote with a sound frame but inconsistent

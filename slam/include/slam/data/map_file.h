@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "kpn/result.h"
 #include "slam/camera/pinhole_camera.h"
@@ -28,7 +29,14 @@ struct MapFileInfo {
     size_t keyframes = 0, points = 0;
 };
 
-constexpr uint32_t kMapFileVersion = 1;
+// Written: 2. Read: 1 and 2, which differ only in the checksum (below).
+constexpr uint32_t kMapFileVersion = 2;
+
+// The file's last 8 bytes: FNV-1a 64 of every byte before them. Version 1
+// files were summed from a mistyped offset basis (the standard one with its
+// last decimal digit dropped), version 2 from the standard one. For tools
+// that write or patch map files (the fuzz target).
+uint64_t mapFileChecksum(std::string_view payload, uint32_t version);
 
 kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,
                     const ScaleLevels& levels, uint64_t vocabularyId);
