@@ -121,17 +121,24 @@ TEST(DaemonFactory, CalibrationRateAndRefRatioReachTheSlamSettings) {
     EXPECT_EQ(r->slam.tracking.maxFramesBetweenKeyFrames, 20);  // a second at Camera.fps 20
 }
 
+// The kpn backend on the short synthetic replay, without a vocabulary, its
+// state under t/state.
+DaemonConfig replayInto(const TempDir& t) {
+    DaemonConfig c;
+    c.source = "replay";
+    c.replayPath = "synthetic:room_short";
+    c.daemon.vocabulary = "none";
+    c.daemon.stateDir = t / "state";
+    return c;
+}
+
 // daemon.load_map: an absent file is refused unless load_map_missing = empty,
 // a relative path lies under state_dir, and a file that is not a map is
 // refused by makeBackend() (so slamd stops at its requirement checks, before
 // its stop could overwrite the file) with the file and the reason named.
 TEST(DaemonFactory, LoadMapIsResolvedUnderTheStateDirAndRefusedWhenAbsentOrNotAMap) {
     TempDir t;
-    DaemonConfig c;
-    c.source = "replay";
-    c.replayPath = "synthetic:room_short";
-    c.daemon.vocabulary = "none";
-    c.daemon.stateDir = t / "state";
+    DaemonConfig c = replayInto(t);
     c.daemon.loadMap = "maps/flight.kmap";
     const std::string full = t / "state/maps/flight.kmap";
 
@@ -170,11 +177,7 @@ TEST(DaemonFactory, LoadMapIsResolvedUnderTheStateDirAndRefusedWhenAbsentOrNotAM
 // or with load_map_missing = empty and no file yet, slamd refuses to start.
 TEST(DaemonFactory, LocaliseModeWithoutAMapToLoadIsRefused) {
     TempDir t;
-    DaemonConfig c;
-    c.source = "replay";
-    c.replayPath = "synthetic:room_short";
-    c.daemon.vocabulary = "none";
-    c.daemon.stateDir = t / "state";
+    DaemonConfig c = replayInto(t);
     c.daemon.mapMode = "localise";
     auto none = makeBackend(c);
     ASSERT_FALSE(none);

@@ -417,6 +417,15 @@ TEST(SlamdKpnEndToEnd, RefusedCgroupCpusetAtStartKeepsRunningWithoutItAndSaysSo)
     EXPECT_NE(TempDir::read(t / "slamd.log").find("starting without the cgroup cpuset"), std::string::npos);
 }
 
+// A first flight: the whole replay as fast as possible, then its stop, which
+// leaves the map in t/state/map.kmap.
+void mapTheRoom(const TempDir& t, const std::string& conf) {
+    const pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.exit_at_end=true"}, {}, t / "first.log");
+    ASSERT_GT(pid, 0);
+    ASSERT_EQ(waitExit(pid, 120000), 0) << TempDir::read(t / "first.log");
+    ASSERT_TRUE(std::filesystem::exists(t / "state/map.kmap")) << TempDir::read(t / "first.log");
+}
+
 // daemon.load_map: a second flight over the room starts in the map the first
 // one saved at its stop. It tracks from its first frames (an empty map needs
 // about 20 to initialise), status names the map it loaded, and its poses are
@@ -427,18 +436,14 @@ TEST(SlamdKpnEndToEnd, ASecondRunStartsInTheSavedMapAndContinuesItsCoordinates) 
     writeFakeTree(t);
     const std::string conf = writeConfig(t);
     const std::string sock = t / "slamd.sock";
-    // The first run: the whole replay as fast as possible, then its stop.
-    pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.exit_at_end=true"}, {}, t / "first.log");
-    ASSERT_GT(pid, 0);
-    ASSERT_EQ(waitExit(pid, 120000), 0) << TempDir::read(t / "first.log");
+    ASSERT_NO_FATAL_FAILURE(mapTheRoom(t, conf));
     auto first = slam::readTumTrajectory(t / "state/trajectory.txt");
     ASSERT_TRUE(first) << first.error().message;
-    ASSERT_TRUE(std::filesystem::exists(t / "state/map.kmap")) << TempDir::read(t / "first.log");
     const auto savedSize = std::filesystem::file_size(t / "state/map.kmap");
 
     // The second, paced at the camera's rate, so that status sees its first frames.
     NotifySocket notify(t / "notify.sock");
-    pid = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set", "replay.rate=1", "--set",
+    const pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set", "replay.rate=1", "--set",
                       "daemon.exit_at_end=true"},
                      {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "second.log");
     const test::ReapOnExit reap{pid};
@@ -492,13 +497,10 @@ TEST(SlamdKpnEndToEnd, LocaliseModeTracksInTheLoadedMapWithoutExtendingItUntilSw
     writeFakeTree(t);
     const std::string conf = writeConfig(t);
     const std::string sock = t / "slamd.sock";
-    pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.exit_at_end=true"}, {}, t / "first.log");
-    ASSERT_GT(pid, 0);
-    ASSERT_EQ(waitExit(pid, 120000), 0) << TempDir::read(t / "first.log");
-    ASSERT_TRUE(std::filesystem::exists(t / "state/map.kmap")) << TempDir::read(t / "first.log");
+    ASSERT_NO_FATAL_FAILURE(mapTheRoom(t, conf));
 
     NotifySocket notify(t / "notify.sock");
-    pid = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set", "daemon.map_mode=localise",
+    const pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set", "daemon.map_mode=localise",
                       "--set", "replay.rate=1", "--set", "daemon.exit_at_end=true"},
                      {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "second.log");
     const test::ReapOnExit reap{pid};

@@ -34,6 +34,18 @@ Trajectory restrictTo(const Trajectory& t, const Trajectory& subset) {
     return out;
 }
 
+// Two trajectories of the same frames, in the same coordinates: the largest
+// distance between their camera centres, and the span of b's path (its
+// centres' largest distance from its first).
+std::pair<double, double> largestDifference(const Trajectory& a, const Trajectory& b) {
+    double worst = 0, span = 0;
+    for (size_t k = 0; k < a.size() && k < b.size(); ++k) {
+        worst = std::max(worst, (a[k].Twc.translation() - b[k].Twc.translation()).norm());
+        span = std::max(span, (b[k].Twc.translation() - b.front().Twc.translation()).norm());
+    }
+    return {worst, span};
+}
+
 struct Camera {
     std::optional<PinholeCamera> cam;
     SlamConfig config;
@@ -224,11 +236,7 @@ TEST(LoopClosingEndToEnd, SavedMapIsTrackedInAgainAfterARestart) {
     const Trajectory b = second.trajectory();
     ASSERT_EQ(a.size(), b.size());
     ASSERT_GT(b.size(), 90u);
-    double worst = 0, span = 0;
-    for (size_t k = 0; k < a.size(); ++k) {
-        worst = std::max(worst, (a[k].Twc.translation() - b[k].Twc.translation()).norm());
-        span = std::max(span, (b[k].Twc.translation() - b.front().Twc.translation()).norm());
-    }
+    const auto [worst, span] = largestDifference(a, b);
     std::printf("restart at frame %zu: %zu poses, largest difference to the uninterrupted run %.4f (path span %.3f, "
                 "map units), ATE %.4f m\n",
                 kSplit, b.size(), worst, span, ateOf(b, **seq));
@@ -283,11 +291,7 @@ TEST(LoopClosingEndToEnd, LocalisationOnlyTracksInASavedMapAndLeavesItAsItWas) {
     const Trajectory b = restrictTo(second.trajectory(), a);
     ASSERT_EQ(a.size(), b.size());
     ASSERT_GT(b.size(), 190u);
-    double worst = 0, span = 0;
-    for (size_t k = 0; k < a.size(); ++k) {
-        worst = std::max(worst, (a[k].Twc.translation() - b[k].Twc.translation()).norm());
-        span = std::max(span, (b[k].Twc.translation() - b.front().Twc.translation()).norm());
-    }
+    const auto [worst, span] = largestDifference(a, b);
     std::printf("localisation only: %zu of %zu frames tracked in a map of %zu keyframes, largest difference to the "
                 "mapping run %.4f (path span %.3f), ATE %.4f m\n",
                 tracked, (*seq)->size(), keyFrames, worst, span, ateOf(second.trajectory(), **seq));
