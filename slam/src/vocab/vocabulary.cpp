@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <utility>
 
 #include "binary_descriptor.h"
@@ -59,9 +60,14 @@ kpn::Result<Vocabulary> Vocabulary::build(VocabularyData data, const std::string
     v.nodeDescriptors_.resize(n);
     v.wordOfNode_.assign(n, kNoWord);
     for (std::size_t i = 0; i < n; ++i) {
-        if (!std::isfinite(data.weights[i]) || data.weights[i] < 0.0)
-            return bad("node " + std::to_string(i) + " has weight " +
-                       std::to_string(data.weights[i]) + ", expected a finite value >= 0");
+        // IDF weights are ln(N / n_i) <= ln N; the bound keeps a BoW
+        // vector's L1 sum finite for any feature count (2^31 x 1e6).
+        if (!(data.weights[i] >= 0.0 && data.weights[i] <= kMaxWordWeight)) {
+            std::ostringstream w;
+            w << "node " << i << " has weight " << data.weights[i] << ", expected a finite value in [0, "
+              << kMaxWordWeight << "]";
+            return bad(w.str());
+        }
         v.nodeDescriptors_[i] =
             loadDescriptor(&data.descriptors[i * VocabularyData::kDescriptorBytes]);
         if (v.childCount_[i] == 0) {

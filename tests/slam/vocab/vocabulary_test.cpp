@@ -142,5 +142,24 @@ TEST(Vocabulary, RejectsMalformedTrees) {
     expectError(v, "node count");
 }
 
+// Found by tests/fuzz/fuzz_vocabulary (corpus: found-weight-overflowing-its-sum):
+// finite weights near DBL_MAX overflowed a BoW vector's L1 sum to infinity,
+// and a word counted twice normalised to inf / inf, a NaN similarity that
+// place recognition's comparisons would have passed over silently.
+TEST(Vocabulary, WeightsBeyondAnyIdfAreRefusedSoThatBowSumsStayFinite) {
+    VocabularyData v = twoLevelTree();
+    v.weights[5] = 1e300;
+    auto voc = Vocabulary::create(v, "huge.kvoc");
+    ASSERT_FALSE(voc.ok()) << "accepted a weight of 1e300";
+    EXPECT_EQ(voc.error().message, "huge.kvoc: node 5 has weight 1e+300, expected a finite value in [0, 1e+06]");
+    v.weights[5] = 1e6;  // the bound itself: a sum over 2^31 features stays finite
+    auto ok = Vocabulary::create(v, "bound.kvoc");
+    ASSERT_TRUE(ok.ok()) << ok.error().message;
+    const cv::Mat d = rows({bits(0, 256), bits(0, 256), bits(0, 0)});
+    const double s = ok->score(ok->transform(d), ok->transform(rows({bits(0, 256)})));
+    EXPECT_GE(s, 0.0);
+    EXPECT_LE(s, 1.0);
+}
+
 }  // namespace
 }  // namespace slam

@@ -21,10 +21,15 @@
 
 namespace slam {
 
+// The largest word weight a vocabulary may carry: IDF weights are
+// ln(N / n_i) <= ln N, and with this bound a BoW vector's L1 sum stays
+// finite for any feature count.
+inline constexpr double kMaxWordWeight = 1e6;
+
 class Vocabulary {
 public:
     // Validates the tree (breadth-first order, at most k children per node,
-    // depth <= L, finite non-negative weights) and indexes it. `name` is used
+    // depth <= L, weights in [0, kMaxWordWeight]) and indexes it. `name` is used
     // in error messages (usually the file path).
     static kpn::Result<Vocabulary> create(VocabularyData data, const std::string& name);
 
