@@ -176,6 +176,7 @@ std::string formatStatus(const json& s) {
             os << " (started in " << str(m, "loaded_from") << ": " << count(m, "loaded_keyframes") << " keyframes, "
                << count(m, "loaded_points") << " points)";
         if (field(m, "mode") == "localise") os << ", localisation only";
+        if (flag(m, "full")) os << ", full at its bound of " << count(m, "max_keyframes") << " keyframes";
         os << "\n";
     }
     const json& p = field(s, "profile");

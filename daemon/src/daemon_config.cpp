@@ -25,6 +25,10 @@ kpn::Status readDaemon(IniFile& ini, DaemonConfig& c) {
     TRY(ini.getString("daemon", "load_map", d.loadMap));
     TRY(ini.getChoice("daemon", "load_map_missing", d.loadMapMissing, {"error", "empty"}));
     TRY(ini.getChoice("daemon", "map_mode", d.mapMode, {"build", "localise"}));
+    TRY(ini.getInt("daemon", "max_keyframes", d.maxKeyFrames, 0, 1000000));
+    if (d.maxKeyFrames > 0 && d.maxKeyFrames < slam::kMinMapKeyFrames)
+        return kpn::Error(ini.name() + ": key 'daemon.max_keyframes': expected 0 (no bound) or at least " +
+                          std::to_string(slam::kMinMapKeyFrames) + ", got " + std::to_string(d.maxKeyFrames));
     TRY(ini.getString("daemon", "trajectory_file", d.trajectoryFile));
     TRY(ini.getInt("daemon", "tick_ms", d.tickMs, 10, 60000));
     TRY(ini.getChoice("daemon", "log_level", d.logLevel, {"debug", "info", "warning", "error"}));

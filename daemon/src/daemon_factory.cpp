@@ -46,6 +46,7 @@ kpn::Result<SlamSetup> slamSetup(const DaemonConfig& config) {
     setup.intrinsics = *intrinsics;
     slam::setCameraRate(setup.slam.tracking, intrinsics->fps);
     setup.slam.tracking.refRatio = static_cast<float>(config.daemon.refRatio);
+    setup.slam.maxKeyFrames = static_cast<size_t>(config.daemon.maxKeyFrames);
     return setup;
 }
 

@@ -153,6 +153,7 @@ void KpnSlamBackend::onFrame(const slam::FrameOutcome& o) {
     lastFrameId_ = o.frameId;
     mapKeyFrames_ = o.mapKeyFrames;
     mapPoints_ = o.mapPoints;
+    mapFull_ = o.mapFull;
     // Before this frame's pose: a reset, loop or merge moved the map it is in.
     if (o.mapReset || !o.loops.empty() || o.globalBa) ++resetCounter_;
     double timestamp = 0.0;
@@ -191,6 +192,8 @@ BackendStats KpnSlamBackend::stats() const {
         s.mapLoadedKeyFrames = loadedKeyFrames_;
         s.mapLoadedPoints = loadedPoints_;
         s.localisationOnly = system_.localisationOnly();
+        s.mapFull = mapFull_;
+        s.mapMaxKeyFrames = system_.config().maxKeyFrames;
         if (recentDone_.size() >= 2) {
             const double span = std::chrono::duration<double>(recentDone_.back() - recentDone_.front()).count();
             if (span > 0) s.fps = static_cast<double>(recentDone_.size() - 1) / span;

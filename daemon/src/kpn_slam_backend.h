@@ -67,6 +67,7 @@ private:
     std::string loadedFrom_;  // the map file loadMap() loaded, and its size then
     uint64_t loadedKeyFrames_ = 0, loadedPoints_ = 0;
     uint64_t mapKeyFrames_ = 0, mapPoints_ = 0;  // after the last processed frame
+    bool mapFull_ = false;
     bool started_ = false;
     uint64_t submitted_ = 0, processed_ = 0, nextIndex_ = 0;
     std::string state_ = "not-initialized";

@@ -105,7 +105,9 @@ json Manager::status() {
                      {"loaded_from", s.mapLoadedFrom.empty() ? json(nullptr) : json(s.mapLoadedFrom)},
                      {"loaded_keyframes", s.mapLoadedKeyFrames},
                      {"loaded_points", s.mapLoadedPoints},
-                     {"mode", s.localisationOnly ? json(*s.localisationOnly ? "localise" : "build") : json(nullptr)}}},
+                     {"mode", s.localisationOnly ? json(*s.localisationOnly ? "localise" : "build") : json(nullptr)},
+                     {"max_keyframes", s.mapMaxKeyFrames},
+                     {"full", s.mapFull}}},
             {"channels", channels},
             {"processes", processes},
             {"bottleneck", bottleneck}};

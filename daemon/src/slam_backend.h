@@ -91,6 +91,10 @@ struct BackendStats {
     uint64_t mapLoadedKeyFrames = 0, mapLoadedPoints = 0;
     // Localisation only (true) or building the map (false); none without SLAM.
     std::optional<bool> localisationOnly;
+    // At its bound (mapMaxKeyFrames, 0: none) for the last processed frame:
+    // not extended until culling makes room.
+    bool mapFull = false;
+    uint64_t mapMaxKeyFrames = 0;
 };
 
 class SlamBackend {

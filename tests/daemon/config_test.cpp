@@ -59,6 +59,7 @@ TEST(DaemonConfig, ShippedDefaultsAreTheCommentedValues) {
     EXPECT_EQ(c->daemon.loadMap, "");
     EXPECT_EQ(c->daemon.loadMapMissing, d.daemon.loadMapMissing);
     EXPECT_EQ(c->daemon.mapMode, "build");
+    EXPECT_EQ(c->daemon.maxKeyFrames, d.daemon.maxKeyFrames);
     EXPECT_EQ(c->v4l2.device, d.v4l2.device);
     EXPECT_EQ(c->v4l2.width, d.v4l2.width);
     EXPECT_EQ(c->libcamera.formats, d.libcamera.formats);
@@ -95,6 +96,9 @@ TEST(DaemonConfig, OutOfRangeAndBadValuesNameTheKey) {
         {"[daemon]\nload_map_missing = ignore\n",
          "key 'daemon.load_map_missing': expected one of error, empty, got 'ignore'"},
         {"[daemon]\nmap_mode = frozen\n", "key 'daemon.map_mode': expected one of build, localise, got 'frozen'"},
+        {"[daemon]\nmax_keyframes = 5\n",
+         "slamd.conf: key 'daemon.max_keyframes': expected 0 (no bound) or at least 10, got 5"},
+        {"[daemon]\nmax_keyframes = -1\n", "key 'daemon.max_keyframes': expected an integer in [0, 1000000]"},
     };
     for (const auto& c : cases) {
         auto ini = IniFile::parse(c.text, "slamd.conf");

@@ -70,6 +70,10 @@ TEST(CtlFormat, StatusListsEveryProcessWithBusyShareWaitsAndSerialPlacement) {
     json localise = kpnStatus();
     localise["map"]["mode"] = "localise";
     EXPECT_TRUE(has(formatStatus(localise), " 3000 points), localisation only\n")) << formatStatus(localise);
+    json full = kpnStatus();
+    full["map"]["full"] = true;
+    full["map"]["max_keyframes"] = 61;
+    EXPECT_TRUE(has(formatStatus(full), " 3000 points), full at its bound of 61 keyframes\n")) << formatStatus(full);
     json fresh = kpnStatus();
     fresh["map"]["loaded_from"] = nullptr;
     EXPECT_TRUE(has(formatStatus(fresh), "map:        61 keyframes, 4210 points\n")) << formatStatus(fresh);

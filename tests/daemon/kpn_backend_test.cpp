@@ -119,6 +119,9 @@ TEST(DaemonFactory, CalibrationRateAndRefRatioReachTheSlamSettings) {
     ASSERT_TRUE(r) << r.error().message;
     EXPECT_FLOAT_EQ(r->slam.tracking.refRatio, 0.75f);
     EXPECT_EQ(r->slam.tracking.maxFramesBetweenKeyFrames, 20);  // a second at Camera.fps 20
+    EXPECT_EQ(r->slam.maxKeyFrames, 4000u);  // daemon.max_keyframes's default
+    c.daemon.maxKeyFrames = 0;
+    EXPECT_EQ(slamSetup(c)->slam.maxKeyFrames, 0u);
 }
 
 // The kpn backend on the short synthetic replay, without a vocabulary, its

@@ -513,6 +513,8 @@ TEST(SlamdKpnEndToEnd, LocaliseModeTracksInTheLoadedMapWithoutExtendingItUntilSw
     EXPECT_EQ(st["map"]["mode"], "localise") << st["map"].dump();
     EXPECT_EQ(st["map"]["keyframes"], st["map"]["loaded_keyframes"]) << st["map"].dump();
     EXPECT_EQ(st["map"]["points"], st["map"]["loaded_points"]) << st["map"].dump();
+    EXPECT_EQ(st["map"]["max_keyframes"], 4000) << st["map"].dump();
+    EXPECT_EQ(st["map"]["full"], false) << st["map"].dump();
     EXPECT_NE(slamctl(sock, "status").out.find(" points), localisation only"), std::string::npos);
 
     const CtlRun build = slamctl(sock, "map build");

@@ -101,7 +101,17 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
         localise = false;
         KPN_LOG_WARN("slam") << "frame " << frameId << ": localisation only cancelled: the map was reset";
     }
-    tracking_.setLocalisationOnly(localise);
+    const bool full = config_.maxKeyFrames > 0 && map_.numKeyFrames() >= config_.maxKeyFrames;
+    if (full != mapFull_) {
+        if (full)
+            KPN_LOG_WARN("slam") << "frame " << frameId << ": the map holds " << map_.numKeyFrames()
+                                 << " keyframes, its bound: tracking without extending it until culling makes room";
+        else
+            KPN_LOG_INFO("slam") << "frame " << frameId << ": the map is below its bound of " << config_.maxKeyFrames
+                                 << " keyframes again: mapping resumes";
+        mapFull_ = full;
+    }
+    tracking_.setLocalisationOnly(localise || full);
     if (tracking_.state() == TrackingState::NotInitialized && config_.initFeatureFactor > 1 && !features.image.empty())
         features = extract(features.image, initExtractor_);
     auto frame = std::make_unique<Frame>(frameId, timestamp, camera_, levels_, std::move(features));
@@ -113,6 +123,7 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
     stages_.keyFrames += r.newKeyFrames.size();
     FrameOutcome out;
     out.frameId = frameId;
+    out.mapFull = full;
     out.globalBa = merged;
     out.state = r.state;
     out.Tcw = r.Tcw;

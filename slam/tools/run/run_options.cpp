@@ -23,6 +23,8 @@ const char* runUsage() {
            "  --save-map FILE     write the final map (kpnslam's binary map format)\n"
            "  --localise-only     with --load-map: track and relocalise in that map without\n"
            "                      mapping (no keyframes, the map stays as loaded)\n"
+           "  --max-keyframes N   bound the map: at N keyframes it is not extended until\n"
+           "                      culling makes room (default 0: no bound)\n"
            "  --keyframe-gap N    at least N frames between keyframes (default: mapping\n"
            "                      counts as busy for 0.1 s after one, 3 at 20 Hz, 2 at 10 Hz)\n"
            "  --ref-ratio R       a keyframe when tracking keeps fewer than R of the\n"
@@ -101,6 +103,13 @@ kpn::Result<RunOptions> parseRunOptions(int argc, char** argv) {
             (a == "--load-map" ? o.loadMap : o.saveMap) = *v;
         } else if (a == "--localise-only") {
             o.localiseOnly = true;
+        } else if (a == "--max-keyframes") {
+            auto n = number("--max-keyframes");
+            if (!n) return n.error();
+            if (*n != 0 && *n < slam::kMinMapKeyFrames)
+                return kpn::Error("option --max-keyframes: expected 0 (no bound) or at least " +
+                                  std::to_string(slam::kMinMapKeyFrames));
+            o.maxKeyFrames = static_cast<long>(*n);
         } else if (a == "--bow-triangulation") {
             o.bowTriangulation = true;
         } else if (a == "--keyframe-gap") {

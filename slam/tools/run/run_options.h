@@ -22,6 +22,7 @@ struct RunOptions {
     std::optional<std::string> loadMap;  // start in this saved map
     std::optional<std::string> saveMap;  // write the final map here
     bool localiseOnly = false;           // track in loadMap, never map
+    long maxKeyFrames = 0;               // SlamConfig::maxKeyFrames (0: no bound)
     std::optional<int> keyframeGap;  // minimum frames between keyframes
     std::optional<float> refRatio;  // TrackingParams::refRatio
     std::optional<int> baLagFrames;  // SlamConfig::baLagFrames

@@ -74,6 +74,7 @@ int run(const slam::run::RunOptions& opt) {
     config.tracking.seed = opt.seed;
     if (opt.keyframeGap) config.tracking.minFramesBetweenKeyFrames = *opt.keyframeGap;
     if (opt.refRatio) config.tracking.refRatio = *opt.refRatio;
+    config.maxKeyFrames = static_cast<size_t>(opt.maxKeyFrames);
     if (opt.baLagFrames) config.baLagFrames = *opt.baLagFrames;
     config.mapping.bowTriangulation = opt.bowTriangulation;
     config.globalBa.enabled = opt.globalBa;
@@ -194,9 +195,10 @@ int run(const slam::run::RunOptions& opt) {
     std::printf("frames        %zu in trajectory (%.1f%%), %zu tracked, %zu map resets, %d unreadable\n",
                 traj.size(), total ? 100.0 * static_cast<double>(traj.size()) / static_cast<double>(total) : 0.0,
                 tracked, resets, failures);
-    std::printf("map           %zu keyframes, %zu points, %d loops closed, %d global adjustments%s\n",
+    std::printf("map           %zu keyframes, %zu points, %d loops closed, %d global adjustments%s%s\n",
                 system.map().numKeyFrames(), system.map().numMapPoints(), system.loopsClosed(),
-                system.globalAdjustments(), system.hasVocabulary() ? "" : " (loop closing off)");
+                system.globalAdjustments(), system.hasVocabulary() ? "" : " (loop closing off)",
+                opt.maxKeyFrames ? (", bound " + std::to_string(opt.maxKeyFrames) + " keyframes").c_str() : "");
     std::printf("time          %.2f s wall, %.1f fps, per-frame median %.1f ms\n", wall,
                 wall > 0 ? static_cast<double>(total) / wall : 0.0, median);
     std::printf("peak RSS      %.0f MB\n", peakRssMb());

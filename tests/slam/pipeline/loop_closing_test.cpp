@@ -330,5 +330,37 @@ TEST(LoopClosingEndToEnd, LocalisationOnlySwitchedOnMidRunStopsTheMapGrowingUnti
     EXPECT_LT(ateOf(sys.trajectory(), **seq), 0.015);
 }
 
+// SlamConfig::maxKeyFrames: the map never holds more keyframes than its
+// bound; a frame that finds it full creates none (and says so), and tracking
+// goes on in the map it has.
+TEST(LoopClosingEndToEnd, ABoundedMapStopsGrowingAtItsBound) {
+    auto seq = openSequence("synthetic:room_short");
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    Camera c(**seq);
+    c.config.maxKeyFrames = 20;
+    SlamSystem sys(*c.cam, c.config, test::shippedVocabulary());
+    size_t largest = 0, fullFrames = 0, trackedWhileFull = 0, keyFramesBefore = 0;
+    for (size_t i = 0; i < (*seq)->size(); ++i) {
+        auto img = (*seq)->image(i);
+        const FrameOutcome out = sys.processFrame(i, (*seq)->timestamp(i), sys.features(*img));
+        largest = std::max(largest, out.mapKeyFrames);
+        if (out.mapFull) {
+            EXPECT_GE(keyFramesBefore, 20u) << "frame " << i << " called the map full";
+            EXPECT_EQ(out.newKeyFrames, 0) << "frame " << i;
+            ++fullFrames;
+            trackedWhileFull += out.state == TrackingState::Ok;
+        } else {
+            EXPECT_LT(keyFramesBefore, 20u) << "frame " << i << " found the map full without saying so";
+        }
+        keyFramesBefore = out.mapKeyFrames;
+    }
+    ASSERT_TRUE(sys.finish().ok());
+    std::printf("bound of 20 keyframes: largest map %zu, %zu frames found it full, %zu of them tracked\n", largest,
+                fullFrames, trackedWhileFull);
+    EXPECT_EQ(largest, 20u);
+    EXPECT_GT(fullFrames, 0u);
+    EXPECT_GT(trackedWhileFull, 0u);
+}
+
 }  // namespace
 }  // namespace slam

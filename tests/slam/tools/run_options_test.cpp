@@ -39,6 +39,7 @@ TEST(RunOptions, DefaultsRunTheBuiltInSceneUnpaced) {
     EXPECT_FALSE(o->loadMap);
     EXPECT_FALSE(o->saveMap);
     EXPECT_FALSE(o->localiseOnly);
+    EXPECT_EQ(o->maxKeyFrames, 0);
 }
 
 TEST(RunOptions, EveryOptionReachesItsField) {
@@ -46,7 +47,7 @@ TEST(RunOptions, EveryOptionReachesItsField) {
                     "--max-frames", "50", "--keyframe-gap", "3", "--ref-ratio", "0.75", "--ba-lag", "4",
                     "--ba-every", "2", "--bow-triangulation", "--seed", "7", "--vocabulary", "v.kvoc",
                     "--no-global-ba", "--no-plot", "--quiet", "--verbose", "--first-frame", "300",
-                    "--load-map", "a.kmap", "--save-map", "b.kmap", "--localise-only"});
+                    "--load-map", "a.kmap", "--save-map", "b.kmap", "--localise-only", "--max-keyframes", "500"});
     ASSERT_TRUE(o) << o.error().message;
     EXPECT_EQ(o->sequence, "/data/MH05");
     EXPECT_EQ(o->settings.value_or(""), "euroc.yaml");
@@ -58,6 +59,7 @@ TEST(RunOptions, EveryOptionReachesItsField) {
     EXPECT_EQ(o->loadMap.value_or(""), "a.kmap");
     EXPECT_EQ(o->saveMap.value_or(""), "b.kmap");
     EXPECT_TRUE(o->localiseOnly);
+    EXPECT_EQ(o->maxKeyFrames, 500);
     EXPECT_EQ(o->keyframeGap.value_or(-1), 3);
     EXPECT_FLOAT_EQ(o->refRatio.value_or(0), 0.75f);
     EXPECT_EQ(o->baLagFrames.value_or(-1), 4);
@@ -83,6 +85,8 @@ TEST(RunOptions, BadValuesAreRefusedNamingTheOption) {
     EXPECT_EQ(errorOf({"--ba-lag", "5000"}), "option --ba-lag: expected at most 1000 frames");
     EXPECT_EQ(errorOf({"--ba-every", "0"}), "--ba-every needs a count of at least 1");
     EXPECT_EQ(errorOf({"--load-map"}), "option --load-map needs a value");
+    EXPECT_EQ(errorOf({"--max-keyframes", "5"}), "option --max-keyframes: expected 0 (no bound) or at least 10");
+    EXPECT_EQ(errorOf({"--max-keyframes", "0"}), "(accepted)");
     EXPECT_EQ(errorOf({"--localise-only"}), "option --localise-only needs --load-map: a map to localise in");
     EXPECT_EQ(errorOf({"--first-frame", "-3"}), "option --first-frame: expected a non-negative integer, got '-3'");
     for (const char* bad : {"0", "0.01", "1.5", "abc", "0.8x", ""})
@@ -103,7 +107,7 @@ TEST(RunOptions, HelpIsAskedForAndTheUsageNamesEveryOption) {
     for (const char* opt : {"--settings", "--features", "--paced", "--out", "--max-frames", "--keyframe-gap",
                             "--ref-ratio", "--ba-lag", "--ba-every", "--bow-triangulation", "--seed", "--vocabulary",
                             "--no-loop-closing", "--no-global-ba", "--no-plot", "--quiet", "--verbose", "--first-frame",
-                            "--load-map", "--save-map", "--localise-only"})
+                            "--load-map", "--save-map", "--localise-only", "--max-keyframes"})
         EXPECT_NE(usage.find(opt), std::string::npos) << opt;
 }
 

@@ -32,6 +32,11 @@ inline constexpr double kMinRefRatio = 0.05;
 inline constexpr double kMaxRefRatio = 1.0;
 inline bool validRefRatio(double r) { return r >= kMinRefRatio && r <= kMaxRefRatio; }
 
+// The smallest bound on the map (SlamConfig::maxKeyFrames) the front ends
+// accept besides 0 (none): above the map reset's resetKeyFrames, and a map
+// of fewer keyframes carries tracking hardly past its start.
+inline constexpr int kMinMapKeyFrames = 10;
+
 struct TrackingParams {
     int minInitFeatures = 100;    // features a frame needs to start initialisation
     int minInitMatches = 100;     // matches between the two initial frames

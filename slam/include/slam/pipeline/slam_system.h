@@ -48,6 +48,11 @@ struct SlamConfig {
     // LoopClosing process). Part of the result's definition like baLagFrames.
     GlobalBaParams globalBa;
     int globalBaLagFrames = 20;
+    // A bound on the map (0: none): a frame that finds this many keyframes
+    // in the map creates none, as in localisation only, until culling makes
+    // room. Deterministic (it depends on the map alone), and what keeps a
+    // long flight over new ground within a board's memory (docs/daemon.md).
+    size_t maxKeyFrames = 0;
 };
 
 // Where the results of local bundle adjustments come from: solved inline by
@@ -82,6 +87,8 @@ struct FrameOutcome {
     // The map's size once this frame's keyframes were mapped (keyframes
     // culled but not yet purged included): for monitoring, without a lock.
     size_t mapKeyFrames = 0, mapPoints = 0;
+    // The map was at SlamConfig::maxKeyFrames for this frame: not extended.
+    bool mapFull = false;
 };
 
 class SlamSystem {
@@ -181,6 +188,7 @@ private:
     // threads; frame order itself comes from the network's ring.
     mutable std::mutex stateMutex_;
     std::atomic<bool> localisationOnly_{false};
+    bool mapFull_ = false;  // at maxKeyFrames for the last frame
     std::atomic<size_t> keyFramesAfterFrame_{0};  // the map's, after the last frame (or load)
 };
 
