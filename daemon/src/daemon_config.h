@@ -49,8 +49,8 @@ struct DaemonSection {
     // relocalises in the loaded map (needs load_map to load one). slamctl
     // map localise | build switches at runtime.
     std::string mapMode = "build";
-    // The map's bound in keyframes (0: none): at it, tracking goes on
-    // without extending the map until culling makes room (status map.full).
+    // The map's bound in keyframes (0: none): at it, tracking goes on in
+    // the map without extending it any more (status map.full).
     // About 0.25 MB a keyframe at 1000 features, 0.45 MB at 2000 (x86-64):
     // 4000 keeps an XU4's 2 GB clear of the map.
     int maxKeyFrames = 4000;

@@ -92,7 +92,7 @@ struct BackendStats {
     // Localisation only (true) or building the map (false); none without SLAM.
     std::optional<bool> localisationOnly;
     // At its bound (mapMaxKeyFrames, 0: none) for the last processed frame:
-    // not extended until culling makes room.
+    // not extended any more.
     bool mapFull = false;
     uint64_t mapMaxKeyFrames = 0;
 };

@@ -102,15 +102,10 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
         KPN_LOG_WARN("slam") << "frame " << frameId << ": localisation only cancelled: the map was reset";
     }
     const bool full = config_.maxKeyFrames > 0 && map_.numKeyFrames() >= config_.maxKeyFrames;
-    if (full != mapFull_) {
-        if (full)
-            KPN_LOG_WARN("slam") << "frame " << frameId << ": the map holds " << map_.numKeyFrames()
-                                 << " keyframes, its bound: tracking without extending it until culling makes room";
-        else
-            KPN_LOG_INFO("slam") << "frame " << frameId << ": the map is below its bound of " << config_.maxKeyFrames
-                                 << " keyframes again: mapping resumes";
-        mapFull_ = full;
-    }
+    if (full && !mapFull_)
+        KPN_LOG_WARN("slam") << "frame " << frameId << ": the map holds " << map_.numKeyFrames()
+                             << " keyframes, its bound: it is not extended any more, tracking goes on in it";
+    mapFull_ = full;
     tracking_.setLocalisationOnly(localise || full);
     if (tracking_.state() == TrackingState::NotInitialized && config_.initFeatureFactor > 1 && !features.image.empty())
         features = extract(features.image, initExtractor_);

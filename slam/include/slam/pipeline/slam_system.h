@@ -49,9 +49,11 @@ struct SlamConfig {
     GlobalBaParams globalBa;
     int globalBaLagFrames = 20;
     // A bound on the map (0: none): a frame that finds this many keyframes
-    // in the map creates none, as in localisation only, until culling makes
-    // room. Deterministic (it depends on the map alone), and what keeps a
-    // long flight over new ground within a board's memory (docs/daemon.md).
+    // in the map creates none, as in localisation only. Keyframes are culled
+    // only when a new one is mapped, so a map at its bound stays there: from
+    // then on tracking goes on in it without extending it. Deterministic (it
+    // depends on the map alone), and what keeps a long flight over new
+    // ground within a board's memory (docs/daemon.md).
     size_t maxKeyFrames = 0;
 };
 
