@@ -350,5 +350,39 @@ TEST(KpnSlamBackend, PoseCarriesFrameAndTimeAndAMapResetMovesItsCounter) {
     EXPECT_GE(last.pose->frameId, static_cast<uint64_t>(kBlankTo));
 }
 
+// daemon.max_keyframes reaches the SLAM system: the map stops at the bound,
+// stats say it is full, and the bound is reported.
+TEST(KpnSlamBackend, TheMapStopsAtDaemonMaxKeyframesAndStatsSayItIsFull) {
+    constexpr int kFrames = 80;
+    const std::string spec = "synthetic:room_short?frames=" + std::to_string(kFrames);
+    auto seq = slam::openSequence(spec);
+    ASSERT_TRUE(seq) << seq.error().message;
+    TempDir t;
+    DaemonConfig c = replayInto(t);
+    c.replayPath = spec;
+    c.daemon.maxKeyFrames = 10;
+    auto made = makeBackend(c);
+    ASSERT_TRUE(made) << made.error().message;
+    auto& backend = *made;
+    ASSERT_TRUE(backend->start(mappingOn("one", writeTopology(t, "one", 1), 1, firstAllowedCpu())));
+    bool sawNotFull = false;
+    for (int i = 0; i < kFrames; ++i) {
+        auto img = (*seq)->image(static_cast<size_t>(i));
+        ASSERT_TRUE(img) << img.error().message;
+        const Frame f{(*seq)->timestamp(static_cast<size_t>(i)), static_cast<uint64_t>(i), *img};
+        ASSERT_TRUE(waitUntil(30, [&] { return backend->trySubmit(f); }));
+        ASSERT_TRUE(waitUntil(30, [&] { return backend->stats().framesProcessed == static_cast<uint64_t>(i + 1); }));
+        const BackendStats s = backend->stats();
+        EXPECT_LE(s.mapKeyFrames.value_or(0), 10u) << "frame " << i;
+        sawNotFull = sawNotFull || !s.mapFull;
+    }
+    const BackendStats last = backend->stats();
+    ASSERT_TRUE(backend->drainAndStop());
+    EXPECT_TRUE(sawNotFull);
+    EXPECT_TRUE(last.mapFull) << last.mapKeyFrames.value_or(0) << " keyframes after " << kFrames << " frames";
+    EXPECT_EQ(last.mapMaxKeyFrames, 10u);
+    EXPECT_EQ(last.mapKeyFrames.value_or(0), 10u);
+}
+
 }  // namespace
 }  // namespace slamd
