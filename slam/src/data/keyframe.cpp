@@ -171,6 +171,13 @@ void KeyFrame::setBad() {
     }
     children_.clear();
     bad_ = true;
+    // What stays is what a culled keyframe is still asked for: its id,
+    // times and pose through the spanning tree (frames referenced to it).
+    // Its features would otherwise stay alive with every frame record.
+    keysUn_ = {};
+    descriptors_ = cv::Mat();
+    grid_ = FeatureGrid();
+    mapPoints_ = {};
 }
 
 void KeyFrame::clearLinks() {

@@ -72,6 +72,29 @@ TEST(Map, BadKeyFrameDetachesPointsAndReparentsChildren) {
     EXPECT_EQ(f.map.keyframes().count(2), 0u);
 }
 
+// A culled keyframe stays alive as long as frames are referenced to it (the
+// trajectory follows it through the spanning tree), so it keeps only what
+// that needs: its features go (about 120 kB at 1000 features), its pose
+// through its parent stays.
+TEST(Map, ACulledKeyFrameKeepsItsPoseThroughTheTreeButNotItsFeatures) {
+    test::MapFixture f(5, 300);
+    KeyFramePtr victim = f.map.keyframes().at(2);
+    ASSERT_GT(victim->numFeatures(), 0);
+    const SE3 before = victim->pose();
+    victim->setBad();
+    f.map.purgeBad();
+    EXPECT_EQ(victim->numFeatures(), 0);
+    EXPECT_TRUE(victim->mapPoints().empty());
+    EXPECT_TRUE(victim->descriptors().empty());
+    EXPECT_EQ(victim->grid().size(), 0u);
+    ASSERT_NE(victim->parent(), nullptr);
+    EXPECT_TRUE(keyFramePose(*victim).matrix().isApprox(before.matrix(), 1e-12));
+    // The parent moves (an adjustment): the culled keyframe follows it.
+    const SE3 shift(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.5, 0, 0));
+    victim->parent()->setPose(victim->parent()->pose() * shift);
+    EXPECT_TRUE(keyFramePose(*victim).matrix().isApprox((before * shift).matrix(), 1e-12));
+}
+
 TEST(Map, PointWithTooFewViewsBecomesBad) {
     test::MapFixture f(3, 50);
     auto mp = f.map.mapPoints().at(1);  // point 1 is seen by all three keyframes
