@@ -18,6 +18,11 @@ std::string tempPath(const std::string& name) {
     return (dir / name).string();
 }
 
+std::string readBytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
 TEST(MapFile, RoundTripKeepsEverything) {
     test::MapFixture f(4, 120);
     const std::string path = tempPath("round.map");
@@ -48,11 +53,7 @@ TEST(MapFile, CorruptTruncatedAndForeignFilesAreErrors) {
     test::MapFixture f(3, 60);
     const std::string path = tempPath("corrupt.map");
     ASSERT_TRUE(saveMap(path, f.map, f.camera, f.levels, 7).ok());
-    std::string bytes;
-    {
-        std::ifstream in(path, std::ios::binary);
-        bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    const std::string bytes = readBytes(path);
     auto tryLoad = [&](const std::string& content) {
         const std::string p = tempPath("variant.map");
         std::ofstream(p, std::ios::binary) << content;
@@ -91,11 +92,7 @@ TEST(MapFile, VersionOneFilesStillLoadAndTheChecksumIsStandardFnv1aFromVersionTw
     test::MapFixture f(3, 60);
     const std::string path = tempPath("v2.map");
     ASSERT_TRUE(saveMap(path, f.map, f.camera, f.levels, 0).ok());
-    std::string bytes;
-    {
-        std::ifstream in(path, std::ios::binary);
-        bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
+    const std::string bytes = readBytes(path);
     uint32_t version = 0;
     std::memcpy(&version, bytes.data() + 8, 4);
     EXPECT_EQ(version, 2u);
@@ -104,7 +101,11 @@ TEST(MapFile, VersionOneFilesStillLoadAndTheChecksumIsStandardFnv1aFromVersionTw
         std::memcpy(b.data() + 8, &v, 4);
         const uint64_t h = mapFileChecksum(std::string_view(b).substr(0, b.size() - 8), sumAs);
         std::memcpy(b.data() + b.size() - 8, &h, 8);
-        const std::string p = tempPath("v" + std::to_string(v) + "-" + std::to_string(sumAs) + ".map");
+        std::string name = std::to_string(v);  // appended to, not concatenated: GCC 12's -Wrestrict misfires
+        name += '-';
+        name += std::to_string(sumAs);
+        name += ".map";
+        const std::string p = tempPath(name);
         std::ofstream(p, std::ios::binary) << b;
         return p;
     };
