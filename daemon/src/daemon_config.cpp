@@ -58,6 +58,7 @@ kpn::Status readCapture(IniFile& ini, DaemonConfig& c) {
         if (f != "R8" && f != "YUV420" && f != "NV12")
             return kpn::Error(ini.name() + ": key 'libcamera.formats': '" + f + "' is not one of R8, YUV420, NV12");
     TRY(ini.getInt("libcamera", "buffers", l.buffers, 2, 32));
+    TRY(ini.getInt("libcamera", "reopen_ms", l.reopenIntervalMs, 10, 60000));
     TRY(ini.getString("replay", "path", c.replayPath));
     TRY(ini.getDouble("replay", "rate", c.replay.rate, 0.0, 100.0));
     if (c.source == "replay" && c.replayPath.empty())

@@ -14,6 +14,7 @@
 #include "device_layer.h"
 #include "kpn_slam_backend.h"
 #include "libcamera_source.h"
+#include "reacquiring_source.h"
 #include "passthrough_backend.h"
 #include "replay_source.h"
 #include "sequence_adapter.h"
@@ -110,11 +111,14 @@ kpn::Result<std::unique_ptr<SlamBackend>> makeBackend(const DaemonConfig& config
 }
 
 kpn::Result<std::unique_ptr<FrameSource>> makeSource(const DaemonConfig& config) {
+    // A camera that vanishes (or is not there yet) is waited for, not fatal.
     if (config.source == "v4l2")
-        return std::unique_ptr<FrameSource>(
-            std::make_unique<V4l2Source>(config.v4l2, std::make_unique<SystemDeviceLayer>()));
+        return std::unique_ptr<FrameSource>(std::make_unique<ReacquiringSource>(
+            std::make_unique<V4l2Source>(config.v4l2, std::make_unique<SystemDeviceLayer>()),
+            config.v4l2.reopenIntervalMs));
     if (config.source == "libcamera")
-        return std::unique_ptr<FrameSource>(std::make_unique<LibcameraSource>(config.libcamera));
+        return std::unique_ptr<FrameSource>(std::make_unique<ReacquiringSource>(
+            std::make_unique<LibcameraSource>(config.libcamera), config.libcamera.reopenIntervalMs));
     auto seq = openReplaySequence(config.replayPath);
     if (!seq) return seq.error();
     return std::unique_ptr<FrameSource>(std::make_unique<ReplaySource>(std::move(*seq), config.replay));

@@ -87,13 +87,11 @@ void FramePump::run() {
                 if (r.detail == "reconnected") setState("streaming", false);
                 break;
             case ReadStatus::Disconnected: {
-                bool first = false;
                 {
                     std::lock_guard<std::mutex> lock(mutex_);
-                    first = stats_.state.rfind("disconnected", 0) != 0;
-                    if (first) ++stats_.disconnects;
+                    if (stats_.state.rfind("disconnected", 0) != 0) ++stats_.disconnects;
                 }
-                if (first) setState("disconnected: " + r.detail, false);
+                setState("disconnected: " + r.detail, false);  // the latest why; unchanged ones are not signalled
                 break;
             }
             case ReadStatus::EndOfStream:

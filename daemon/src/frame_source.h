@@ -14,7 +14,7 @@ namespace slamd {
 enum class ReadStatus {
     Frame,         // `frame` holds a new image
     Timeout,       // nothing within the timeout; call again
-    Disconnected,  // device gone; the source keeps retrying on later reads
+    Disconnected,  // device gone (ReacquiringSource then restarts it until it is back)
     EndOfStream,   // a finite source has delivered everything
 };
 
@@ -34,6 +34,10 @@ public:
     virtual kpn::Status start() = 0;
     virtual ReadResult read(int timeoutMs) = 0;
     virtual void stop() = 0;
+    // After a failed start(): whether it failed only because the camera is
+    // not there (yet), which waiting can fix, rather than for a reason that
+    // will not go away by itself (not a camera, no usable format, in use).
+    virtual bool absent() const { return false; }
 };
 
 }  // namespace slamd

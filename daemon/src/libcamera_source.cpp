@@ -37,6 +37,12 @@ uint64_t LibcameraSource::droppedInMailbox() const {
 }
 
 kpn::Status LibcameraSource::start() {
+    teardown();  // a restart after the camera was removed begins with a fresh CameraManager
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        removed_ = hasFrame_ = false;
+    }
+    absent_ = false;
     for (const auto& f : config_.formats)
         if (!pixelFormat(f).isValid())
             return kpn::Error("libcamera: format '" + f + "' not supported (expected R8, YUV420 or NV12)");
@@ -48,6 +54,7 @@ kpn::Status LibcameraSource::start() {
     const auto cams = manager_->cameras();
     if (cams.empty()) {
         teardown();
+        absent_ = true;
         return kpn::Error("libcamera: no camera found");
     }
     camera_ = config_.cameraId.empty() ? cams.front() : manager_->get(config_.cameraId);
@@ -55,7 +62,9 @@ kpn::Status LibcameraSource::start() {
         std::string ids;
         for (const auto& c : cams) ids += (ids.empty() ? "" : ", ") + c->id();
         teardown();
-        return kpn::Error("libcamera: camera '" + config_.cameraId + "' not found (available: " + ids + ")");
+        absent_ = true;
+        return kpn::Error("libcamera: camera '" + config_.cameraId + "' not found (available: " +
+                          (ids.empty() ? std::string("none") : ids) + ")");
     }
     if (camera_->acquire() < 0) {
         const std::string id = camera_->id();
@@ -161,7 +170,7 @@ ReadResult LibcameraSource::read(int timeoutMs) {
     std::unique_lock<std::mutex> lock(mutex_);
     if (!running_) return {ReadStatus::EndOfStream, {}, "not started"};
     cv_.wait_for(lock, std::chrono::milliseconds(timeoutMs), [&] { return hasFrame_ || removed_; });
-    if (removed_) return {ReadStatus::Disconnected, {}, "camera removed; restart slamd's capture to reacquire"};
+    if (removed_) return {ReadStatus::Disconnected, {}, "camera removed"};
     if (!hasFrame_) return {ReadStatus::Timeout, {}, {}};
     hasFrame_ = false;
     ReadResult out;

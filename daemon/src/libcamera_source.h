@@ -6,6 +6,10 @@
 // request's Y plane is copied out and the request is queued again at once.
 // libcamera completes requests on its own thread; the newest frame waits in
 // a one-slot mailbox for read(), older ones are counted as dropped there.
+// A removed camera makes read() return Disconnected; no camera (or not the
+// configured one) at start() is absent(). start() after stop() begins again
+// with a fresh CameraManager, which enumerates the cameras anew: that is how
+// ReacquiringSource, which slamd wraps around this, gets a camera back.
 // start/read/stop from one thread; the completion handler is internal.
 
 #include <condition_variable>
@@ -34,6 +38,7 @@ struct LibcameraConfig {
     int height = 480;
     std::vector<std::string> formats{"R8", "YUV420", "NV12"};
     int buffers = 4;
+    int reopenIntervalMs = 500;  // for the ReacquiringSource around it
 };
 
 class LibcameraSource : public FrameSource {
@@ -48,6 +53,7 @@ public:
     kpn::Status start() override;
     ReadResult read(int timeoutMs) override;
     void stop() override;
+    bool absent() const override { return absent_; }
 
     uint64_t droppedInMailbox() const;
 
@@ -72,6 +78,7 @@ private:
     int width_ = 0, height_ = 0, stride_ = 0;
     std::string format_;
     bool running_ = false;
+    bool absent_ = false;
 
     mutable std::mutex mutex_;
     std::condition_variable cv_;

@@ -22,6 +22,7 @@ add_library(daemon_core STATIC
     ${CMAKE_CURRENT_LIST_DIR}/system_device_layer.cpp
     ${CMAKE_CURRENT_LIST_DIR}/v4l2_source.cpp
     ${CMAKE_CURRENT_LIST_DIR}/libcamera_source.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/reacquiring_source.cpp
     ${CMAKE_CURRENT_LIST_DIR}/replay_source.cpp
     ${CMAKE_CURRENT_LIST_DIR}/sequence_adapter.cpp
     ${CMAKE_CURRENT_LIST_DIR}/frame_pump.cpp

@@ -6,7 +6,6 @@
 
 #include <cerrno>
 #include <cstring>
-#include <thread>
 
 #include "kpn/log.h"
 #include "pixel_convert.h"
@@ -46,25 +45,16 @@ kpn::Status V4l2Source::start() {
     for (const auto& f : config_.formats)
         if (f != "GREY" && f != "YUYV" && f != "MJPG")
             return kpn::Error("v4l2: format '" + f + "' not supported (expected GREY, YUYV or MJPG)");
-    started_ = true;
     auto st = openDevice();
-    if (st) return st;
-    // Absent now is like unplugged later: keep retrying. Anything else (not a
-    // camera, no usable format) will not fix itself.
-    if (lastProblem_ == "absent") {
-        KPN_LOG_WARN("v4l2") << st.error().message << "; waiting for the device";
-        nextRetry_ = std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.reopenIntervalMs);
-        return {};
-    }
-    started_ = false;
+    started_ = st.ok();
     return st;
 }
 
 kpn::Status V4l2Source::openDevice() {
-    lastProblem_.clear();
+    absent_ = false;
     const int fd = dev_.open(config_.device.c_str(), O_RDWR | O_NONBLOCK);
     if (fd < 0) {
-        if (fd == -ENOENT || fd == -ENODEV || fd == -ENXIO) lastProblem_ = "absent";
+        absent_ = fd == -ENOENT || fd == -ENODEV || fd == -ENXIO;
         return kpn::Error(config_.device + ": cannot open: " + err(fd));
     }
     fd_ = fd;
@@ -165,29 +155,12 @@ void V4l2Source::closeDevice() {
 
 ReadResult V4l2Source::disconnected(const std::string& why) {
     closeDevice();
-    ++disconnects_;
-    KPN_LOG_WARN("v4l2") << config_.device << ": " << why << "; will reopen every " << config_.reopenIntervalMs << " ms";
-    nextRetry_ = std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.reopenIntervalMs);
     return {ReadStatus::Disconnected, {}, why};
-}
-
-ReadResult V4l2Source::retryOpen(int timeoutMs) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now < nextRetry_) {
-        std::this_thread::sleep_until(std::min(now + std::chrono::milliseconds(timeoutMs), nextRetry_));
-        if (std::chrono::steady_clock::now() < nextRetry_) return {ReadStatus::Disconnected, {}, "waiting for device"};
-    }
-    if (auto st = openDevice(); !st) {
-        nextRetry_ = std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.reopenIntervalMs);
-        return {ReadStatus::Disconnected, {}, st.error().message};
-    }
-    KPN_LOG_INFO("v4l2") << config_.device << ": device is back";
-    return {ReadStatus::Timeout, {}, "reconnected"};
 }
 
 ReadResult V4l2Source::read(int timeoutMs) {
     if (!started_) return {ReadStatus::EndOfStream, {}, "not started"};
-    if (fd_ < 0) return retryOpen(timeoutMs);
+    if (fd_ < 0) return {ReadStatus::Disconnected, {}, "device closed after it disappeared"};
     pollfd pfd{fd_, POLLIN, 0};
     const int n = dev_.poll(&pfd, 1, timeoutMs);
     if (n < 0 && n != -EINTR) return disconnected("poll failed: " + err(n));

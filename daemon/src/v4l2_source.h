@@ -1,13 +1,13 @@
 #pragma once
 // A V4L2 camera: memory-mapped streaming, poll-driven, driver timestamps,
 // GREY / YUYV / MJPEG converted to 8-bit gray. When the device disappears
-// (ENODEV, or absent at start) the source tears its buffers down, reports
-// Disconnected and tries to reopen every `reopenIntervalMs` until the device
-// returns; the SLAM map lives in the backend and is not touched.
+// (ENODEV) the source tears its buffers down and reports Disconnected; a
+// device not there at start() is absent(). Getting it back is
+// ReacquiringSource's job (every `reopenIntervalMs`), which slamd wraps
+// around it; the SLAM map lives in the backend and is not touched.
 // All system calls go through a DeviceLayer (borrowed, must outlive this).
 // Bound to the capture thread.
 
-#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,7 +24,7 @@ struct V4l2Config {
     double fps = 20.0;
     std::vector<std::string> formats{"GREY", "YUYV", "MJPG"};  // preference order
     int buffers = 4;
-    int reopenIntervalMs = 500;
+    int reopenIntervalMs = 500;  // for the ReacquiringSource around it
 };
 
 class V4l2Source : public FrameSource {
@@ -41,12 +41,12 @@ public:
     kpn::Status start() override;
     ReadResult read(int timeoutMs) override;
     void stop() override;
+    bool absent() const override { return absent_; }
 
     // The negotiated format as a fourcc string, empty before streaming.
     const std::string& format() const { return format_; }
     int width() const { return width_; }
     int height() const { return height_; }
-    uint64_t disconnects() const { return disconnects_; }
     uint64_t corruptFrames() const { return corrupt_; }
 
 private:
@@ -60,7 +60,6 @@ private:
     kpn::Status setupBuffers();
     void closeDevice();
     ReadResult disconnected(const std::string& why);
-    ReadResult retryOpen(int timeoutMs);
 
     V4l2Config config_;
     std::unique_ptr<DeviceLayer> ownedDev_;
@@ -71,9 +70,7 @@ private:
     std::string format_;
     uint32_t fourcc_ = 0;
     int width_ = 0, height_ = 0, stride_ = 0;
-    std::chrono::steady_clock::time_point nextRetry_{};
-    std::string lastProblem_;
-    uint64_t disconnects_ = 0;
+    bool absent_ = false;
     uint64_t corrupt_ = 0;
 };
 

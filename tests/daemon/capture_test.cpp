@@ -1,6 +1,8 @@
 // Capture: the V4L2 source against a fake device (formats, strides,
-// timestamps, ENODEV and resume), the pixel conversions, the newest-frame
-// drop policy and the replay source feeding a backend.
+// timestamps, ENODEV and resume), getting a lost camera back
+// (ReacquiringSource, on a scripted camera and on V4L2), the pixel
+// conversions, the newest-frame drop policy and the replay source feeding a
+// backend.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -14,6 +16,7 @@
 #include "newest_frame_slot.h"
 #include "passthrough_backend.h"
 #include "pixel_convert.h"
+#include "reacquiring_source.h"
 #include "replay_source.h"
 #include "v4l2_source.h"
 
@@ -33,7 +36,7 @@ V4l2Config cfg(int w, int h, std::vector<std::string> formats = {"GREY", "YUYV",
 }
 
 // Reads until a frame arrives or `tries` reads passed.
-ReadResult readFrame(V4l2Source& s, int tries = 50) {
+ReadResult readFrame(FrameSource& s, int tries = 50) {
     ReadResult r;
     for (int i = 0; i < tries; ++i) {
         r = s.read(5);
@@ -102,9 +105,29 @@ TEST(V4l2Source, NotACaptureDeviceIsAClearError) {
     EXPECT_NE(st.error().message.find("not a video capture device"), std::string::npos);
 }
 
-TEST(V4l2Source, EnodevThenResumeWhenTheDeviceReturns) {
+TEST(V4l2Source, EnodevReleasesTheBuffersAndAnAbsentDeviceSaysSo) {
     FakeV4l2Device dev({V4L2_PIX_FMT_GREY}, 32, 24);
     V4l2Source src(cfg(32, 24), dev);
+    ASSERT_TRUE(src.start());
+    EXPECT_FALSE(src.absent());
+    dev.produce(1);
+    ASSERT_EQ(readFrame(src).status, ReadStatus::Frame);
+    dev.unplug();
+    auto r = src.read(5);
+    EXPECT_EQ(r.status, ReadStatus::Disconnected);
+    EXPECT_EQ(r.detail, "device disappeared (ENODEV)");
+    EXPECT_EQ(dev.mapped(), 0);  // buffers released
+    src.stop();
+    auto again = src.start();
+    ASSERT_FALSE(again);
+    EXPECT_TRUE(src.absent());
+    EXPECT_EQ(again.error().message, "/dev/fake-camera: cannot open: No such file or directory");
+}
+
+// Through ReacquiringSource, as slamd runs it.
+TEST(V4l2Source, EnodevThenResumeWhenTheDeviceReturns) {
+    FakeV4l2Device dev({V4L2_PIX_FMT_GREY}, 32, 24);
+    ReacquiringSource src(std::make_unique<V4l2Source>(cfg(32, 24), dev), 10);
     ASSERT_TRUE(src.start());
     dev.produce(1);
     ASSERT_EQ(readFrame(src).status, ReadStatus::Frame);
@@ -132,15 +155,147 @@ TEST(V4l2Source, EnodevThenResumeWhenTheDeviceReturns) {
 TEST(V4l2Source, AbsentAtStartWaitsForTheDevice) {
     FakeV4l2Device dev({V4L2_PIX_FMT_GREY}, 32, 24);
     dev.unplug();
-    V4l2Source src(cfg(32, 24), dev);
+    ReacquiringSource src(std::make_unique<V4l2Source>(cfg(32, 24), dev), 10);
     ASSERT_TRUE(src.start());
-    EXPECT_EQ(src.read(20).status, ReadStatus::Disconnected);
+    auto r = src.read(20);
+    EXPECT_EQ(r.status, ReadStatus::Disconnected);
+    EXPECT_EQ(r.detail, "/dev/fake-camera: cannot open: No such file or directory");
     dev.plug();
     ReadResult back;
     for (int i = 0; i < 20 && back.detail != "reconnected"; ++i) back = src.read(20);
     EXPECT_EQ(back.detail, "reconnected");
     dev.produce(1);
     EXPECT_EQ(readFrame(src).status, ReadStatus::Frame);
+    EXPECT_EQ(src.disconnects(), 0u);  // never lost while streaming
+}
+
+// A camera whose start() and read() answers are scripted, to drive
+// ReacquiringSource through what V4L2 and libcamera do (libcamera's own
+// removal path needs a camera, which this machine has not).
+class ScriptedCamera : public FrameSource {
+public:
+    struct Log {
+        int starts = 0, stops = 0;
+    };
+    // Each start() takes the next answer: "" streams, "absent:..." fails
+    // as absent, anything else fails for good; the last answer repeats.
+    ScriptedCamera(std::vector<std::string> starts, Log& log) : starts_(std::move(starts)), log_(log) {}
+    std::string describe() const override { return "scripted camera"; }
+    bool live() const override { return true; }
+    kpn::Status start() override {
+        const std::string a = starts_.at(std::min<std::size_t>(static_cast<std::size_t>(log_.starts), starts_.size() - 1));
+        ++log_.starts;
+        absent_ = a.rfind("absent:", 0) == 0;
+        if (a.empty()) {
+            streaming_ = true;
+            return {};
+        }
+        return kpn::Error(absent_ ? a.substr(7) : a);
+    }
+    ReadResult read(int) override {
+        EXPECT_TRUE(streaming_) << "read() of a camera that is not streaming";
+        if (removeNext) {
+            removeNext = false;
+            return {ReadStatus::Disconnected, {}, "camera removed"};
+        }
+        ReadResult r;
+        r.status = ReadStatus::Frame;
+        r.frame.gray = cv::Mat(2, 2, CV_8UC1, cv::Scalar(7));
+        r.frame.sequence = ++sequence_;
+        return r;
+    }
+    void stop() override {
+        ++log_.stops;
+        streaming_ = false;
+    }
+    bool absent() const override { return absent_; }
+
+    bool removeNext = false;
+
+private:
+    std::vector<std::string> starts_;
+    Log& log_;
+    bool absent_ = false, streaming_ = false;
+    uint64_t sequence_ = 0;
+};
+
+ReadResult readUntil(ReacquiringSource& s, const std::string& detail, int tries = 50) {
+    ReadResult r;
+    for (int i = 0; i < tries; ++i) {
+        r = s.read(20);
+        if (r.detail == detail) return r;
+    }
+    return r;
+}
+
+TEST(ReacquiringSource, ARemovedCameraIsStoppedAndStartedAgainUntilItStreams) {
+    ScriptedCamera::Log log;
+    auto owned = std::make_unique<ScriptedCamera>(
+        std::vector<std::string>{"", "absent:libcamera: no camera found", "absent:libcamera: no camera found",
+                                 "libcamera: camera usb-1 is in use by another process", ""},
+        log);
+    ScriptedCamera& cam = *owned;
+    ReacquiringSource src(std::move(owned), 10);
+    ASSERT_TRUE(src.start());
+    ASSERT_EQ(src.read(20).status, ReadStatus::Frame);
+    cam.removeNext = true;
+    auto gone = src.read(20);
+    EXPECT_EQ(gone.status, ReadStatus::Disconnected);
+    EXPECT_EQ(gone.detail, "camera removed");
+    EXPECT_EQ(log.stops, 1);  // stopped at once: its buffers go back
+    EXPECT_EQ(src.disconnects(), 1u);
+    // Until it is back every read says why: how it was lost, then why the
+    // latest try failed, a busy camera included (after it once streamed,
+    // nothing is given up on).
+    std::vector<std::string> seen;
+    ReadResult r;
+    for (int i = 0; i < 50 && r.detail != "reconnected"; ++i) {
+        r = src.read(20);
+        EXPECT_NE(r.status, ReadStatus::Frame);
+        if (seen.empty() || seen.back() != r.detail) seen.push_back(r.detail);
+    }
+    if (!seen.empty() && seen.front() == "camera removed") seen.erase(seen.begin());  // read before the first try
+    EXPECT_EQ(seen, (std::vector<std::string>{"libcamera: no camera found",
+                                              "libcamera: camera usb-1 is in use by another process", "reconnected"}));
+    EXPECT_EQ(log.starts, 5);
+    EXPECT_EQ(src.read(20).status, ReadStatus::Frame);
+    EXPECT_EQ(src.disconnects(), 1u);
+    src.stop();
+    EXPECT_EQ(src.read(20).status, ReadStatus::EndOfStream);
+}
+
+TEST(ReacquiringSource, RetriesNoFasterThanItsInterval) {
+    ScriptedCamera::Log log;
+    ReacquiringSource src(std::make_unique<ScriptedCamera>(std::vector<std::string>{"absent:no camera"}, log), 200);
+    ASSERT_TRUE(src.start());
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(500)) {
+        const ReadResult r = src.read(1);
+        EXPECT_EQ(r.status, ReadStatus::Disconnected);
+        EXPECT_EQ(r.detail, "no camera");  // between tries too, the reads say why
+    }
+    // The start() at 0 and tries at about 200 and 400 ms: never one per read.
+    EXPECT_GE(log.starts, 2);
+    EXPECT_LE(log.starts, 4);
+}
+
+TEST(ReacquiringSource, AbsentAtStartIsWaitedForButOtherStartFailuresAreErrors) {
+    ScriptedCamera::Log log;
+    ReacquiringSource waits(std::make_unique<ScriptedCamera>(std::vector<std::string>{"absent:no camera", ""}, log), 10);
+    ASSERT_TRUE(waits.start());
+    EXPECT_EQ(readUntil(waits, "reconnected").detail, "reconnected");
+    EXPECT_EQ(waits.read(20).status, ReadStatus::Frame);
+    EXPECT_EQ(waits.disconnects(), 0u);
+
+    ScriptedCamera::Log log2;
+    ReacquiringSource fails(
+        std::make_unique<ScriptedCamera>(std::vector<std::string>{"libcamera: camera x offers none of R8/YUV420/NV12"}, log2),
+        10);
+    auto st = fails.start();
+    ASSERT_FALSE(st);
+    EXPECT_EQ(st.error().message, "libcamera: camera x offers none of R8/YUV420/NV12");
+    EXPECT_EQ(fails.read(20).status, ReadStatus::EndOfStream);
+    EXPECT_EQ(log2.starts, 1);
 }
 
 TEST(PixelConvert, RejectsShortAndCorruptBuffers) {
@@ -251,7 +406,14 @@ TEST(LibcameraSource, NoCameraOrBadFormatIsAClearError) {
     EXPECT_TRUE(r.error().message == "libcamera: no camera found" ||
                 r.error().message.rfind("libcamera: CameraManager::start failed", 0) == 0)
         << r.error().message;
+    // No camera is what waiting can fix (slamd then waits for one); a
+    // CameraManager that cannot start is not.
+    EXPECT_EQ(src.absent(), r.error().message == "libcamera: no camera found");
     EXPECT_EQ(src.read(1).status, ReadStatus::EndOfStream);
+    // Started again, it enumerates again and says the same.
+    auto again = src.start();
+    ASSERT_FALSE(again);
+    EXPECT_EQ(again.error().message, r.error().message);
 }
 
 }  // namespace

@@ -95,6 +95,7 @@ TEST(DaemonConfig, OutOfRangeAndBadValuesNameTheKey) {
         {"[daemon]\nref_ratio = 1.5\n", "key 'daemon.ref_ratio': expected a number in [0.05, 1], got '1.5'"},
         {"[daemon]\nload_map_missing = ignore\n",
          "key 'daemon.load_map_missing': expected one of error, empty, got 'ignore'"},
+        {"[libcamera]\nreopen_ms = 5\n", "key 'libcamera.reopen_ms': expected an integer in [10, 60000], got '5'"},
         {"[daemon]\nmap_mode = frozen\n", "key 'daemon.map_mode': expected one of build, localise, got 'frozen'"},
         {"[daemon]\nmax_keyframes = 5\n",
          "slamd.conf: key 'daemon.max_keyframes': expected 0 (no bound) or at least 10, got 5"},

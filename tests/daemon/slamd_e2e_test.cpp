@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "libcamera_source.h"
 #include "slamd_process.h"
 #include "sysfs_file.h"
 #include "temp_dir.h"
@@ -202,6 +203,52 @@ TEST(SlamdEndToEnd, ReplayToTheEndExitsCleanlyAndProcessesEveryFrameWhenFast) {
     EXPECT_EQ(waitExit(pid, 30000), 0) << TempDir::read(t / "slamd.log");
     const std::string traj = TempDir::read(t / "state/trajectory.txt");
     EXPECT_EQ(std::count(traj.begin(), traj.end(), '\n'), 2 + kFrames);
+}
+
+// A camera that is not there when slamd starts (a loose cable, udev still
+// naming the node) is waited for: slamd becomes ready and says why in its
+// status, and still stops cleanly.
+TEST(SlamdEndToEnd, ACameraNotThereAtStartIsWaitedForAndStatusSaysWhy) {
+    TempDir t;
+    writeFakeSysfs(t);
+    const std::string conf = writeConfig(t);
+    const std::string sock = t / "slamd.sock";
+    const std::string node = t / "no-camera";
+    struct Case {
+        std::string source, expect;
+    } cases[] = {
+        {"v4l2", "disconnected: " + node + ": cannot open: No such file or directory"},
+        {"libcamera", "disconnected: libcamera: no camera found"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.source);
+        if (c.source == "libcamera") {
+            LibcameraSource probe(LibcameraConfig{});
+            auto st = probe.start();
+            if (st || !probe.absent()) {
+                std::printf("[ SKIPPED  ] libcamera case: %s\n",
+                            st ? "a camera is attached" : st.error().message.c_str());
+                continue;
+            }
+        }
+        const std::string log = t / (c.source + ".log");
+        NotifySocket notify(t / (c.source + "-notify.sock"));
+        const pid_t pid = spawnSlamd({"--config", conf, "--set", "capture.source=" + c.source, "--set",
+                                      "v4l2.device=" + node, "--set", "v4l2.reopen_ms=50", "--set",
+                                      "libcamera.reopen_ms=50"},
+                                     {"NOTIFY_SOCKET=" + (t / (c.source + "-notify.sock"))}, log);
+        const test::ReapOnExit reap{pid};
+        ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(log);
+        json st = test::waitStatus(sock, 5.0, [&](const json& s) { return s["capture"]["state"] == c.expect; });
+        EXPECT_EQ(st["capture"]["state"], c.expect) << st.dump(1);
+        EXPECT_EQ(st["frames"]["captured"], 0);
+        const CtlRun human = slamctl(sock, "status");
+        EXPECT_NE(human.out.find("[" + c.expect + "]"), std::string::npos) << human.out;
+        ASSERT_EQ(::kill(pid, SIGTERM), 0);
+        EXPECT_EQ(waitExit(pid, 20000), 0) << TempDir::read(log);
+        EXPECT_NE(TempDir::read(log).find("waiting for the camera, trying every 50 ms"), std::string::npos)
+            << TempDir::read(log);
+    }
 }
 
 TEST(SlamdEndToEnd, BadConfigurationFailsNamingFileAndKey) {
