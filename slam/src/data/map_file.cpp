@@ -1,16 +1,12 @@
 #include "slam/data/map_file.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <vector>
 
 #include "fnv1a.h"
+#include "slam/data/durable_file.h"
 
 namespace slam {
 namespace {
@@ -36,6 +32,7 @@ public:
         for (int i = 0; i < 3; ++i) put(T.translation()[i]);
     }
     std::string& buffer() { return buf_; }
+    std::string take() && { return std::move(buf_); }
 
 private:
     std::string buf_;
@@ -80,47 +77,6 @@ private:
     size_t pos_ = 0;
 };
 
-std::string errnoText() { return std::strerror(errno); }
-
-kpn::Status writeDurably(const std::string& path, const std::string& data) {
-    const std::string tmp = path + ".tmp";
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) return kpn::Error(tmp + ": cannot create: " + errnoText());
-    size_t off = 0;
-    while (off < data.size()) {
-        const ssize_t n = ::write(fd, data.data() + off, data.size() - off);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            const std::string e = errnoText();
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            return kpn::Error(tmp + ": write failed: " + e);
-        }
-        off += static_cast<size_t>(n);
-    }
-    if (::fsync(fd) != 0) {
-        const std::string e = errnoText();
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        return kpn::Error(tmp + ": fsync failed: " + e);
-    }
-    ::close(fd);
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string e = errnoText();
-        ::unlink(tmp.c_str());
-        return kpn::Error(path + ": cannot replace with " + tmp + ": " + e);
-    }
-    const std::string dir = std::filesystem::path(path).parent_path().empty()
-                                ? std::string(".")
-                                : std::filesystem::path(path).parent_path().string();
-    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dfd >= 0) {
-        ::fsync(dfd);
-        ::close(dfd);
-    }
-    return {};
-}
-
 }  // namespace
 
 uint64_t mapFileChecksum(std::string_view payload, uint32_t version) {
@@ -129,8 +85,8 @@ uint64_t mapFileChecksum(std::string_view payload, uint32_t version) {
     return h.value();
 }
 
-kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,
-                    const ScaleLevels& levels, uint64_t vocabularyId) {
+std::string encodeMap(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
+                      uint64_t vocabularyId) {
     Writer w;
     w.bytes(kMagic, sizeof(kMagic));
     w.put(kMapFileVersion);
@@ -191,7 +147,12 @@ kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera
     }
     const uint64_t sum = mapFileChecksum(w.buffer(), kMapFileVersion);
     w.put(sum);
-    return writeDurably(path, w.buffer());
+    return std::move(w).take();
+}
+
+kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,
+                    const ScaleLevels& levels, uint64_t vocabularyId) {
+    return writeFileDurably(path, encodeMap(map, camera, levels, vocabularyId));
 }
 
 kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const PinholeCamera& camera,

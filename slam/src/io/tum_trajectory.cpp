@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "slam/data/durable_file.h"
 #include "slam/io/asl_sensor.h"
 #include "text_table.h"
 
@@ -10,18 +11,22 @@ namespace slam {
 
 using detail::TextTable;
 
-kpn::Status writeTumTrajectory(const std::string& path, const Trajectory& trajectory) {
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) return kpn::Error(path + ": cannot open for writing");
+std::string formatTumTrajectory(const Trajectory& trajectory) {
+    std::string out;
+    out.reserve(trajectory.size() * 96);
+    char line[256];
     for (const StampedPose& p : trajectory) {
         const auto& t = p.Twc.translation();
         const auto& q = p.Twc.rotation();
-        std::fprintf(f, "%.9f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", p.timestamp, t.x(), t.y(),
-                     t.z(), q.x(), q.y(), q.z(), q.w());
+        const int n = std::snprintf(line, sizeof line, "%.9f %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", p.timestamp,
+                                    t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+        out.append(line, static_cast<size_t>(std::clamp(n, 0, static_cast<int>(sizeof line) - 1)));
     }
-    const bool ok = std::ferror(f) == 0;
-    if (std::fclose(f) != 0 || !ok) return kpn::Error(path + ": write error");
-    return kpn::Status::success();
+    return out;
+}
+
+kpn::Status writeTumTrajectory(const std::string& path, const Trajectory& trajectory) {
+    return writeFileDurably(path, formatTumTrajectory(trajectory));
 }
 
 kpn::Result<Trajectory> readTumTrajectory(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "kpn/log.h"
+#include "slam/data/durable_file.h"
 #include "slam/data/map_file.h"
 
 namespace slam {
@@ -182,8 +183,13 @@ kpn::Status SlamSystem::finish(BaResultSource& results) {
 }
 
 kpn::Status SlamSystem::saveMap(const std::string& path) const {
-    std::lock_guard lock(stateMutex_);
-    return slam::saveMap(path, map_, camera_, levels_, vocabulary_ ? vocabulary_->id() : 0);
+    std::string bytes;
+    {
+        // Tracking waits only while the map is encoded, not for the disk.
+        std::lock_guard lock(stateMutex_);
+        bytes = encodeMap(map_, camera_, levels_, vocabulary_ ? vocabulary_->id() : 0);
+    }
+    return writeFileDurably(path, bytes);
 }
 
 kpn::Status SlamSystem::loadMap(const std::string& path) {

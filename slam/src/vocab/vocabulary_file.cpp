@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "data/fnv1a.h"
+#include "slam/data/durable_file.h"
 
 namespace slam {
 namespace {
@@ -190,26 +191,9 @@ kpn::Result<VocabularyData> VocabularyFile::read(const std::string& path,
 
 kpn::Status VocabularyFile::write(const std::string& path, const VocabularyData& data) {
     const std::vector<std::uint8_t> bytes = serialise(data);
-    // Write beside the target and rename, so a crash never leaves a torn
-    // vocabulary where the daemon expects a good one.
-    const std::string tmp = path + ".tmp";
-    {
-        std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(tmp.c_str(), "wb"),
-                                                          &std::fclose);
-        if (!f) return bad(tmp, std::string("cannot create: ") + std::strerror(errno));
-        if (std::fwrite(bytes.data(), 1, bytes.size(), f.get()) != bytes.size() ||
-            std::fflush(f.get()) != 0) {
-            const std::string why = std::strerror(errno);
-            std::remove(tmp.c_str());
-            return bad(tmp, "write error: " + why);
-        }
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string why = std::strerror(errno);
-        std::remove(tmp.c_str());
-        return bad(path, "cannot rename " + tmp + " into place: " + why);
-    }
-    return kpn::Status::success();
+    // A crash or power cut never leaves a torn vocabulary where the daemon
+    // expects a good one.
+    return writeFileDurably(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 std::string vocabularyIdString(std::uint64_t id) {

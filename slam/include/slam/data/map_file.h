@@ -6,7 +6,7 @@
 // observations on load, not stored.
 //
 // saveMap() never destroys a previous file: it writes <path>.tmp, fsyncs it,
-// renames it over <path> and fsyncs the folder. Errors name the file and what
+// renames it over <path> and fsyncs the folder (writeFileDurably). Errors name the file and what
 // was wrong (truncated, bad magic, unsupported version, checksum mismatch,
 // camera or vocabulary mismatch).
 
@@ -40,6 +40,11 @@ uint64_t mapFileChecksum(std::string_view payload, uint32_t version);
 
 kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,
                     const ScaleLevels& levels, uint64_t vocabularyId);
+// The bytes saveMap() writes. Encoding needs the map held still; writing
+// them (writeFileDurably) does not, so a running system encodes under its
+// lock and writes after releasing it.
+std::string encodeMap(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
+                      uint64_t vocabularyId);
 
 // Loads into an empty `map`. `camera` and `levels` must match the file's
 // (the keyframes borrow them); `expectedVocabularyId` 0 accepts any.

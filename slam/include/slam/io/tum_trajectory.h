@@ -10,7 +10,10 @@
 
 namespace slam {
 
+// Written durably (slam/data/durable_file.h): a power cut leaves the
+// previous file or the new one, whole.
 kpn::Status writeTumTrajectory(const std::string& path, const Trajectory& trajectory);
+std::string formatTumTrajectory(const Trajectory& trajectory);
 
 // Lines need exactly 8 numbers and strictly increasing stamps; errors name
 // file:line.

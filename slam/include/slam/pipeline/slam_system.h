@@ -123,7 +123,9 @@ public:
     // Every tracked frame's pose through its reference keyframe, so later map
     // corrections (bundle adjustment, loop closing) are reflected.
     // trajectory(), keyFrameTrajectory() and saveMap() may be called from any
-    // thread while a network runs: they wait for the frame in progress.
+    // thread while a network runs: they wait for the frame in progress, and
+    // the frames after it wait for them (saveMap: only while it encodes the
+    // map, not while the file is written).
     Trajectory trajectory() const;
     Trajectory keyFrameTrajectory() const;
     kpn::Status saveMap(const std::string& path) const;
