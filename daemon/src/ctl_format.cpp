@@ -179,6 +179,19 @@ std::string formatStatus(const json& s) {
         if (flag(m, "full")) os << ", full at its bound of " << count(m, "max_keyframes") << " keyframes";
         os << "\n";
     }
+    const json& a = field(m, "autosave");
+    if (field(a, "period_s").is_number()) {
+        os << "autosave:   ";
+        if (field(a, "period_s").get<double>() <= 0)
+            os << "off (map and trajectory written at the stop)";
+        else
+            os << "every " << num(field(a, "period_s"), 0) << " s, "
+               << (field(a, "last_s_ago").is_number() ? "last " + num(field(a, "last_s_ago"), 0) + " s ago in " +
+                                                              num(field(a, "last_ms"), 0) + " ms"
+                                                        : std::string("none yet"));
+        if (field(a, "error").is_string()) os << ", last one failed: " << str(a, "error");
+        os << "\n";
+    }
     const json& p = field(s, "profile");
     os << "profile:    " << str(p, "active") << " (" << str(p, "mode") << ")";
     for (const auto& pr : items(field(p, "profiles")))

@@ -30,6 +30,7 @@ kpn::Status readDaemon(IniFile& ini, DaemonConfig& c) {
         return kpn::Error(ini.name() + ": key 'daemon.max_keyframes': expected 0 (no bound) or at least " +
                           std::to_string(slam::kMinMapKeyFrames) + ", got " + std::to_string(d.maxKeyFrames));
     TRY(ini.getString("daemon", "trajectory_file", d.trajectoryFile));
+    TRY(ini.getInt("daemon", "autosave_s", d.autosaveS, 0, 86400));
     TRY(ini.getInt("daemon", "tick_ms", d.tickMs, 10, 60000));
     TRY(ini.getChoice("daemon", "log_level", d.logLevel, {"debug", "info", "warning", "error"}));
     TRY(ini.getBool("daemon", "exit_at_end", d.exitAtEnd));

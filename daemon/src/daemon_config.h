@@ -51,10 +51,14 @@ struct DaemonSection {
     std::string mapMode = "build";
     // The map's bound in keyframes (0: none): at it, tracking goes on in
     // the map without extending it any more (status map.full).
-    // About 0.25 MB a keyframe at 1000 features, 0.45 MB at 2000 (x86-64):
-    // 4000 keeps an XU4's 2 GB clear of the map.
+    // About 0.11 MB a keyframe at 1000 features, 0.21 MB at 2000 on armhf
+    // (0.20 and 0.45 MB on x86-64): 4000 keeps an XU4's 2 GB clear of the map.
     int maxKeyFrames = 4000;
     std::string trajectoryFile = "trajectory.txt";
+    // Seconds between saves of map_file and trajectory_file while running
+    // (0: only at the stop), so that a power cut loses at most that much.
+    // A save is skipped while no frame was processed since the last one.
+    int autosaveS = 60;
     int tickMs = 1000;
     std::string logLevel = "info";
     bool exitAtEnd = true;  // a replay that ends stops the daemon (as SIGTERM)

@@ -90,8 +90,12 @@ kpn::Status Manager::start() {
     if (config_.governorManual) (void)governor_->setManual(p.name, "configuration", startS_);
     pump_ = std::make_unique<FramePump>(*source_, *backend_);
     if (auto st = pump_->start(); !st) return kpn::Error(st.error()).context("capture");
+    autosaver_ = std::make_unique<Autosaver>(config_.daemon.autosaveS, [this] { return writeStateFiles(false); });
     KPN_LOG_INFO("manager") << "running: " << source_->describe() << " -> " << backend_->name() << ", profile "
-                            << p.name << ", battery " << battery_->describe();
+                            << p.name << ", battery " << battery_->describe()
+                            << (config_.daemon.autosaveS > 0
+                                    ? ", saving the map and trajectory every " + std::to_string(config_.daemon.autosaveS) + " s"
+                                    : std::string(", no autosave"));
     return {};
 }
 
@@ -130,6 +134,7 @@ void Manager::tick() {
     const double now = clock_();
     lastBattery_ = battery_->sample(now);
     applyDecision(governor_->update(lastBattery_, now));
+    if (autosaver_) autosaver_->tick(now, backend_->stats().framesProcessed);
 }
 
 bool Manager::progressing() {
@@ -155,10 +160,18 @@ std::string Manager::summary() const {
 kpn::Status Manager::shutdown() {
     if (stopped_) return {};
     stopped_ = true;
+    if (autosaver_) autosaver_->stop();
     if (pump_) pump_->stop();
     kpn::Status first;
     if (auto st = backend_->drainAndStop(); !st) first = st;
     if (!pump_) return first;  // never started: nothing to write
+    if (auto st = writeStateFiles(true); !st && first) first = st;
+    return first;
+}
+
+kpn::Status Manager::writeStateFiles(bool logEach) {
+    std::lock_guard<std::mutex> lock(saveMutex_);
+    kpn::Status first;
     for (const auto& [name, write] :
          {std::pair<std::string, std::function<kpn::Status(const std::string&)>>{
               config_.daemon.trajectoryFile, [this](const std::string& f) { return backend_->writeTrajectory(f); }},
@@ -166,9 +179,9 @@ kpn::Status Manager::shutdown() {
         auto path = statePath(name);
         kpn::Status st = path ? write(*path) : kpn::Status(path.error());
         if (!st) {
-            KPN_LOG_ERROR("manager") << st.error().message;
+            if (logEach) KPN_LOG_ERROR("manager") << st.error().message;
             if (first) first = st;
-        } else {
+        } else if (logEach) {
             KPN_LOG_INFO("manager") << "wrote " << *path;
         }
     }

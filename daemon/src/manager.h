@@ -8,10 +8,12 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "autosaver.h"
 #include "battery_source.h"
 #include "control_api.h"
 #include "daemon_config.h"
@@ -73,7 +75,11 @@ private:
     kpn::Status applyProfile(int index);
     void applyDecision(const GovernorDecision& d);
     kpn::Result<std::string> statePath(const std::string& path) const;
+    // The trajectory and the map to their files in the state directory (at
+    // the stop and by the autosaver), each attempted; the first error.
+    kpn::Status writeStateFiles(bool logEach);
     nlohmann::json batteryJson() const;
+    nlohmann::json autosaveJson() const;
 
     DaemonConfig config_;
     ProfileSet profiles_;
@@ -85,6 +91,8 @@ private:
     std::unique_ptr<PolicyApplier> applier_;
     std::unique_ptr<Governor> governor_;
     std::unique_ptr<FramePump> pump_;
+    std::mutex saveMutex_;  // one writer of the state files at a time (autosave, slamctl map save, stop)
+    std::unique_ptr<Autosaver> autosaver_;
     std::map<std::string, Mapping> mappings_;
     int applied_ = -1;  // profile the machine runs now
     std::string lastPolicyError_;

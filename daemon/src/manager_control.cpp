@@ -23,6 +23,21 @@ json profileJson(const Profile& p) {
 
 }  // namespace
 
+json Manager::autosaveJson() const {
+    Autosaver::State a;
+    if (autosaver_)
+        a = autosaver_->state();
+    else
+        a.periodS = config_.daemon.autosaveS;
+    return {{"period_s", a.periodS},
+            {"saves", a.saves},
+            {"failures", a.failures},
+            {"last_s_ago", a.lastOkS ? json(clock_() - *a.lastOkS) : json(nullptr)},
+            {"last_ms", a.saves ? json(a.lastDurationS * 1e3) : json(nullptr)},
+            {"error", a.lastError.empty() ? json(nullptr) : json(a.lastError)},
+            {"writing", a.writing}};
+}
+
 json Manager::batteryJson() const {
     return {{"source", battery_->describe()},
             {"valid", lastBattery_.valid},
@@ -107,7 +122,8 @@ json Manager::status() {
                      {"loaded_points", s.mapLoadedPoints},
                      {"mode", s.localisationOnly ? json(*s.localisationOnly ? "localise" : "build") : json(nullptr)},
                      {"max_keyframes", s.mapMaxKeyFrames},
-                     {"full", s.mapFull}}},
+                     {"full", s.mapFull},
+                     {"autosave", autosaveJson()}}},
             {"channels", channels},
             {"processes", processes},
             {"bottleneck", bottleneck}};
@@ -171,7 +187,10 @@ kpn::Result<json> Manager::saveMap(const std::string& path, const std::string& w
     // Sub-folders of the state directory are created on demand ("maps/m1.kmap").
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(*full).parent_path(), ec);
-    if (auto st = backend_->saveMap(*full); !st) return st.error();
+    {
+        std::lock_guard<std::mutex> lock(saveMutex_);  // not beside an autosave of the same file
+        if (auto st = backend_->saveMap(*full); !st) return st.error();
+    }
     KPN_LOG_INFO("control") << "map saved to " << *full << " for " << who;
     return json{{"path", *full}};
 }

@@ -8,8 +8,10 @@
 #include <fstream>
 #include <iomanip>
 #include <numeric>
+#include <sstream>
 
 #include "kpn/log.h"
+#include "slam/data/durable_file.h"
 #include "sysfs_file.h"
 
 namespace slamd {
@@ -149,25 +151,25 @@ kpn::Status PassthroughBackend::reconfigure(const Mapping& mapping) {
 }
 
 kpn::Status PassthroughBackend::saveMap(const std::string& path) {
-    std::ofstream out(path);
-    if (!out) return kpn::Error(path + ": cannot write map file: " + std::strerror(errno));
-    std::lock_guard<std::mutex> lock(mutex_);
-    out << "{\"backend\": \"passthrough\", \"slam\": false, \"frames_processed\": " << processed_
-        << ", \"note\": \"no SLAM ran; this file holds no map\"}\n";
-    if (!out) return kpn::Error(path + ": write failed");
-    return {};
+    std::ostringstream out;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        out << "{\"backend\": \"passthrough\", \"slam\": false, \"frames_processed\": " << processed_
+            << ", \"note\": \"no SLAM ran; this file holds no map\"}\n";
+    }
+    return slam::writeFileDurably(path, out.str());
 }
 
 kpn::Status PassthroughBackend::writeTrajectory(const std::string& path) {
-    std::ofstream out(path);
-    if (!out) return kpn::Error(path + ": cannot write trajectory file: " + std::strerror(errno));
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::ostringstream out;
     out << "# passthrough backend: no SLAM ran, no poses were estimated\n"
         << "# one line per processed frame: timestamp [s]\n"
         << std::setprecision(9) << std::fixed;
-    for (double t : timestamps_) out << t << "\n";
-    if (!out) return kpn::Error(path + ": write failed");
-    return {};
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (double t : timestamps_) out << t << "\n";
+    }
+    return slam::writeFileDurably(path, out.str());
 }
 
 kpn::Status PassthroughBackend::drainAndStop() {

@@ -5,7 +5,9 @@
 // needs, nothing about how SLAM works inside.
 //
 // Thread-safety: implementations must be thread-safe. trySubmit() is called
-// from the capture thread, everything else from the daemon's event loop.
+// from the capture thread, saveMap() and writeTrajectory() also from the
+// autosaver's (daemon/src/autosaver.h), everything else from the daemon's
+// event loop.
 
 #include <chrono>
 #include <cstdint>

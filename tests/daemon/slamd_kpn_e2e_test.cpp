@@ -11,6 +11,7 @@
 // says so in status, and profile switches still work.
 #include <gtest/gtest.h>
 #include <sched.h>
+#include <signal.h>
 
 #include <algorithm>
 #include <chrono>
@@ -487,6 +488,58 @@ TEST(SlamdKpnEndToEnd, ASecondRunStartsInTheSavedMapAndContinuesItsCoordinates) 
                 "%.3f, map units), second's ATE RMSE %.4f m; map %ju -> %ju bytes\n",
                 first->size(), second->size(), common, worst, span, ate->rmse, static_cast<uintmax_t>(savedSize),
                 static_cast<uintmax_t>(std::filesystem::file_size(t / "state/map.kmap")));
+}
+
+// daemon.autosave_s: a power cut (here SIGKILL, which gives slamd no chance
+// to write anything) in the middle of a flight keeps the map and the
+// trajectory of the last save, and the map is one a new run starts in.
+TEST(SlamdKpnEndToEnd, APowerCutMidFlightKeepsTheLastAutosavedMapAndTrajectory) {
+    TempDir t;
+    writeFakeTree(t);
+    const std::string conf = writeConfig(t);
+    const std::string sock = t / "slamd.sock";
+    NotifySocket notify(t / "notify.sock");
+    const pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.autosave_s=1", "--set", "replay.rate=1"},
+                                 {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "cut.log");
+    test::ReapOnExit reap{pid};
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(notify.waitFor("READY=1", 30000)) << TempDir::read(t / "cut.log");
+    // Two good saves after the map has keyframes, while frames still arrive.
+    const json st = waitStatus(sock, 60.0, [](const json& s) {
+        return s["map"]["keyframes"].is_number() && s["map"]["keyframes"].get<int>() >= 5 &&
+               s["map"]["autosave"]["saves"].get<int>() >= 2 && s["map"]["autosave"]["last_s_ago"].is_number();
+    });
+    ASSERT_FALSE(st.empty());
+    const json a = st["map"]["autosave"];
+    EXPECT_EQ(a["period_s"], 1.0) << a.dump();
+    EXPECT_EQ(a["failures"], 0) << a.dump();
+    EXPECT_TRUE(a["error"].is_null()) << a.dump();
+    EXPECT_LT(st["frames"]["processed"].get<int>(), 190) << "the replay nearly ended before the cut";
+    const CtlRun human = slamctl(sock, "status");
+    EXPECT_NE(human.out.find("autosave:   every 1 s, last "), std::string::npos) << human.out;
+    ASSERT_EQ(::kill(pid, SIGKILL), 0);
+    EXPECT_EQ(waitExit(pid, 10000), 128 + SIGKILL);
+
+    auto traj = slam::readTumTrajectory(t / "state/trajectory.txt");
+    ASSERT_TRUE(traj) << traj.error().message;
+    EXPECT_GT(traj->size(), 20u);
+    EXPECT_LT(traj->size(), 200u);
+    ASSERT_TRUE(std::filesystem::exists(t / "state/map.kmap"));
+    // The saved map is whole: a new run starts in it and tracks from the start.
+    const pid_t again = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set",
+                                    "daemon.exit_at_end=true"},
+                                   {}, t / "again.log");
+    const test::ReapOnExit reapAgain{again};
+    ASSERT_EQ(waitExit(again, 120000), 0) << TempDir::read(t / "again.log");
+    EXPECT_NE(TempDir::read(t / "again.log").find("tracking relocalises in it"), std::string::npos)
+        << TempDir::read(t / "again.log");
+    auto resumed = slam::readTumTrajectory(t / "state/trajectory.txt");
+    ASSERT_TRUE(resumed) << resumed.error().message;
+    EXPECT_GT(resumed->size(), 150u) << TempDir::read(t / "again.log");
+    std::printf("[ measured ] cut after %d frames and %d autosaves (last took %.0f ms): trajectory of %zu poses "
+                "and a map of %d+ keyframes kept; the run started in it tracked %zu of 200 frames\n",
+                st["frames"]["processed"].get<int>(), a["saves"].get<int>(), a["last_ms"].get<double>(), traj->size(),
+                st["map"]["keyframes"].get<int>(), resumed->size());
 }
 
 // daemon.map_mode = localise: a flight over a mapped site tracks in the map

@@ -1,0 +1,137 @@
+// The autosaver's schedule (a period after the last save began, only when
+// frames were processed since, a failed save tried again), that a save runs
+// off the caller's thread and one at a time, and what state() reports.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "autosaver.h"
+
+namespace slamd {
+namespace {
+
+// A save that counts its calls and can be made to fail or to block.
+struct FakeSave {
+    std::atomic<int> calls{0};
+    std::atomic<bool> fail{false};
+    std::mutex m;
+    std::condition_variable cv;
+    bool hold = false;
+
+    Autosaver::Save fn() {
+        return [this]() -> kpn::Status {
+            ++calls;
+            std::unique_lock<std::mutex> lock(m);
+            cv.wait(lock, [&] { return !hold; });
+            if (fail) return kpn::Error("/var/lib/slam/map.kmap.tmp: write failed: No space left on device");
+            return {};
+        };
+    }
+    void release() {
+        {
+            std::lock_guard<std::mutex> lock(m);
+            hold = false;
+        }
+        cv.notify_all();
+    }
+};
+
+// Waits until the save in flight, if any, has finished.
+void settle(const Autosaver& a) {
+    for (int i = 0; i < 500 && a.state().writing; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    ASSERT_FALSE(a.state().writing);
+}
+
+TEST(Autosaver, SavesAPeriodAfterTheLastSaveOnlyWhenFramesWereProcessed) {
+    FakeSave save;
+    Autosaver a(10.0, save.fn());
+    a.tick(100.0, 5);  // the period counts from here
+    a.tick(109.0, 50);
+    settle(a);
+    EXPECT_EQ(save.calls, 0);
+    a.tick(110.0, 60);
+    settle(a);
+    EXPECT_EQ(save.calls, 1);
+    auto st = a.state();
+    EXPECT_EQ(st.saves, 1u);
+    EXPECT_EQ(st.failures, 0u);
+    ASSERT_TRUE(st.lastOkS);
+    EXPECT_EQ(*st.lastOkS, 110.0);
+    EXPECT_TRUE(st.lastError.empty());
+    // Nothing processed since: nothing to write, however long it waits.
+    a.tick(125.0, 60);
+    a.tick(500.0, 60);
+    settle(a);
+    EXPECT_EQ(save.calls, 1);
+    a.tick(501.0, 61);
+    settle(a);
+    EXPECT_EQ(save.calls, 2);
+    a.tick(505.0, 99);  // within the period of the last save
+    settle(a);
+    EXPECT_EQ(save.calls, 2);
+}
+
+TEST(Autosaver, AFailedSaveIsReportedAndTriedAgainAPeriodLaterEvenWithoutNewFrames) {
+    FakeSave save;
+    save.fail = true;
+    Autosaver a(5.0, save.fn());
+    a.tick(0.0, 0);
+    a.tick(5.0, 10);
+    settle(a);
+    auto st = a.state();
+    EXPECT_EQ(st.saves, 1u);
+    EXPECT_EQ(st.failures, 1u);
+    EXPECT_FALSE(st.lastOkS);
+    EXPECT_EQ(st.lastError, "/var/lib/slam/map.kmap.tmp: write failed: No space left on device");
+    a.tick(9.0, 10);
+    settle(a);
+    EXPECT_EQ(save.calls, 1);
+    save.fail = false;
+    a.tick(10.0, 10);
+    settle(a);
+    EXPECT_EQ(save.calls, 2);
+    st = a.state();
+    EXPECT_EQ(st.failures, 1u);
+    EXPECT_TRUE(st.lastError.empty());
+    ASSERT_TRUE(st.lastOkS);
+    EXPECT_EQ(*st.lastOkS, 10.0);
+}
+
+TEST(Autosaver, ASaveRunsOffTheCallersThreadOneAtATimeAndStopWaitsForIt) {
+    FakeSave save;
+    save.hold = true;
+    Autosaver a(1.0, save.fn());
+    a.tick(0.0, 0);
+    a.tick(1.0, 1);  // returns while the save is held
+    for (int i = 0; i < 500 && save.calls == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    EXPECT_EQ(save.calls, 1);
+    EXPECT_TRUE(a.state().writing);
+    a.tick(3.0, 2);  // due, but the first still writes: skipped
+    a.tick(4.0, 3);
+    EXPECT_EQ(save.calls, 1);
+    std::thread releaser([&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        save.release();
+    });
+    a.stop();  // returns only after the held save finished
+    EXPECT_FALSE(a.state().writing);
+    EXPECT_EQ(a.state().saves, 1u);
+    releaser.join();
+    a.tick(100.0, 50);  // stopped: no more saves
+    EXPECT_EQ(save.calls, 1);
+}
+
+TEST(Autosaver, PeriodZeroNeverSaves) {
+    FakeSave save;
+    Autosaver a(0.0, save.fn());
+    for (int i = 0; i < 10; ++i) a.tick(1000.0 * i, static_cast<uint64_t>(i));
+    EXPECT_EQ(save.calls, 0);
+    EXPECT_EQ(a.state().periodS, 0.0);
+}
+
+}  // namespace
+}  // namespace slamd
