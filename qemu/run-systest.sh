@@ -60,7 +60,7 @@ qemu_rc=${PIPESTATUS[0]}
 set -e
 
 # --- check the transcript -----------------------------------------------------
-required=(boot notify-unit install vivid slam-start slamctl-status profile-c v4l2-capture slam-stop)
+required=(boot notify-unit install vivid slam-start slamctl-status profile-c v4l2-capture v4l2-reconnect slam-stop)
 fail=0
 echo "run-systest.sh[$arch]: summary (host seconds since qemu start)"
 for s in "${required[@]}"; do

@@ -151,6 +151,33 @@ else
     fi
 fi
 
+# v4l2-reconnect: vivid's Disconnect control emulates a USB unplug (every
+# ioctl then fails with ENODEV and the queue errors out) and the device
+# connects again once its last file handle is closed. slamd must close it,
+# say so in status, reopen it and capture again, without a restart.
+captured() { sed -nE 's/^ *frames: *([0-9]+) captured.*/\1/p' <<<"$status" | head -1; }
+cap_state() { sed -nE 's/^ *capture: .*\[(.*)\]$/\1/p' <<<"$status" | head -1; }
+if [ "${frames:-0}" -le 0 ]; then
+    step v4l2-reconnect FAIL "no V4L2 capture to disconnect (see v4l2-capture)"
+elif ! out=$(v4l2-ctl -d /dev/video0 --set-ctrl=disconnect=1 2>&1); then
+    step v4l2-reconnect FAIL "vivid's disconnect control: $out"
+else
+    status=$(slamctl status 2>&1)
+    before=$(captured); before=${before:-0}
+    is_disconnected() { [[ "$(cap_state)" == disconnected* ]]; }
+    is_back() { local n; n=$(captured); [ "$(cap_state)" = streaming ] && [ "${n:-0}" -gt "$((before + 5))" ]; }
+    if ! poll_status 30 is_disconnected; then
+        step v4l2-reconnect FAIL "capture still '$(cap_state)' 30 s after the disconnect: $(journal 3)"
+    else
+        lost="$(cap_state)" lost_after=$waited
+        if poll_status 60 is_back; then
+            step v4l2-reconnect PASS "'$lost' after $lost_after ms, streaming again $waited ms later, $(captured) frames captured (was $before); $(grep -E '^ *capture:' <<<"$status" | tr -s ' ')"
+        else
+            step v4l2-reconnect FAIL "not back 60 s after '$lost': capture '$(cap_state)', $(captured) frames (was $before): $(journal 4)"
+        fi
+    fi
+fi
+
 # slam-stop: SIGTERM drains the network and writes the trajectory.
 t0=$(date +%s%N)
 stamp=$(mktemp)

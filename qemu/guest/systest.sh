@@ -88,7 +88,7 @@ else
 fi
 
 # --- slamd ------------------------------------------------------------------
-daemon_steps="slam-start slamctl-status profile-c v4l2-capture slam-stop"
+daemon_steps="slam-start slamctl-status profile-c v4l2-capture v4l2-reconnect slam-stop"
 if [ -z "$deb" ] || [ ! -x /usr/bin/slamd ] || [ ! -x /usr/bin/slamctl ]; then
     for s in $daemon_steps; do step "$s" SKIP "slamd/slamctl not installed by the package"; done
 else
