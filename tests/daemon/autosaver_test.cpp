@@ -46,16 +46,20 @@ void settle(const Autosaver& a) {
     ASSERT_FALSE(a.state().writing);
 }
 
+// Ticks at `nowS` with `processed` frames, lets a save it began finish, and
+// returns how many saves were made so far.
+int tickAndCount(Autosaver& a, const FakeSave& save, double nowS, uint64_t processed) {
+    a.tick(nowS, processed);
+    settle(a);
+    return save.calls;
+}
+
 TEST(Autosaver, SavesAPeriodAfterTheLastSaveOnlyWhenFramesWereProcessed) {
     FakeSave save;
     Autosaver a(10.0, save.fn());
     a.tick(100.0, 5);  // the period counts from here
-    a.tick(109.0, 50);
-    settle(a);
-    EXPECT_EQ(save.calls, 0);
-    a.tick(110.0, 60);
-    settle(a);
-    EXPECT_EQ(save.calls, 1);
+    EXPECT_EQ(tickAndCount(a, save, 109.0, 50), 0);
+    EXPECT_EQ(tickAndCount(a, save, 110.0, 60), 1);
     auto st = a.state();
     EXPECT_EQ(st.saves, 1u);
     EXPECT_EQ(st.failures, 0u);
@@ -64,15 +68,9 @@ TEST(Autosaver, SavesAPeriodAfterTheLastSaveOnlyWhenFramesWereProcessed) {
     EXPECT_TRUE(st.lastError.empty());
     // Nothing processed since: nothing to write, however long it waits.
     a.tick(125.0, 60);
-    a.tick(500.0, 60);
-    settle(a);
-    EXPECT_EQ(save.calls, 1);
-    a.tick(501.0, 61);
-    settle(a);
-    EXPECT_EQ(save.calls, 2);
-    a.tick(505.0, 99);  // within the period of the last save
-    settle(a);
-    EXPECT_EQ(save.calls, 2);
+    EXPECT_EQ(tickAndCount(a, save, 500.0, 60), 1);
+    EXPECT_EQ(tickAndCount(a, save, 501.0, 61), 2);
+    EXPECT_EQ(tickAndCount(a, save, 505.0, 99), 2);  // within the period of the last save
 }
 
 TEST(Autosaver, AFailedSaveIsReportedAndTriedAgainAPeriodLaterEvenWithoutNewFrames) {
@@ -80,20 +78,15 @@ TEST(Autosaver, AFailedSaveIsReportedAndTriedAgainAPeriodLaterEvenWithoutNewFram
     save.fail = true;
     Autosaver a(5.0, save.fn());
     a.tick(0.0, 0);
-    a.tick(5.0, 10);
-    settle(a);
+    EXPECT_EQ(tickAndCount(a, save, 5.0, 10), 1);
     auto st = a.state();
     EXPECT_EQ(st.saves, 1u);
     EXPECT_EQ(st.failures, 1u);
     EXPECT_FALSE(st.lastOkS);
     EXPECT_EQ(st.lastError, "/var/lib/slam/map.kmap.tmp: write failed: No space left on device");
-    a.tick(9.0, 10);
-    settle(a);
-    EXPECT_EQ(save.calls, 1);
+    EXPECT_EQ(tickAndCount(a, save, 9.0, 10), 1);
     save.fail = false;
-    a.tick(10.0, 10);
-    settle(a);
-    EXPECT_EQ(save.calls, 2);
+    EXPECT_EQ(tickAndCount(a, save, 10.0, 10), 2);
     st = a.state();
     EXPECT_EQ(st.failures, 1u);
     EXPECT_TRUE(st.lastError.empty());

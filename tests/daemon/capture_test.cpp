@@ -105,18 +105,24 @@ TEST(V4l2Source, NotACaptureDeviceIsAClearError) {
     EXPECT_NE(st.error().message.find("not a video capture device"), std::string::npos);
 }
 
-TEST(V4l2Source, EnodevReleasesTheBuffersAndAnAbsentDeviceSaysSo) {
-    FakeV4l2Device dev({V4L2_PIX_FMT_GREY}, 32, 24);
-    V4l2Source src(cfg(32, 24), dev);
-    ASSERT_TRUE(src.start());
-    EXPECT_FALSE(src.absent());
+// Streams a frame from `src` on `dev`, then unplugs the device: the next
+// read says so and the buffers are released.
+void streamThenUnplug(FrameSource& src, FakeV4l2Device& dev) {
     dev.produce(1);
     ASSERT_EQ(readFrame(src).status, ReadStatus::Frame);
     dev.unplug();
     auto r = src.read(5);
     EXPECT_EQ(r.status, ReadStatus::Disconnected);
     EXPECT_EQ(r.detail, "device disappeared (ENODEV)");
-    EXPECT_EQ(dev.mapped(), 0);  // buffers released
+    EXPECT_EQ(dev.mapped(), 0);
+}
+
+TEST(V4l2Source, EnodevReleasesTheBuffersAndAnAbsentDeviceSaysSo) {
+    FakeV4l2Device dev({V4L2_PIX_FMT_GREY}, 32, 24);
+    V4l2Source src(cfg(32, 24), dev);
+    ASSERT_TRUE(src.start());
+    EXPECT_FALSE(src.absent());
+    ASSERT_NO_FATAL_FAILURE(streamThenUnplug(src, dev));
     src.stop();
     auto again = src.start();
     ASSERT_FALSE(again);
@@ -129,14 +135,8 @@ TEST(V4l2Source, EnodevThenResumeWhenTheDeviceReturns) {
     FakeV4l2Device dev({V4L2_PIX_FMT_GREY}, 32, 24);
     ReacquiringSource src(std::make_unique<V4l2Source>(cfg(32, 24), dev), 10);
     ASSERT_TRUE(src.start());
-    dev.produce(1);
-    ASSERT_EQ(readFrame(src).status, ReadStatus::Frame);
-    dev.unplug();
-    auto r = src.read(5);
-    EXPECT_EQ(r.status, ReadStatus::Disconnected);
-    EXPECT_EQ(r.detail, "device disappeared (ENODEV)");
+    ASSERT_NO_FATAL_FAILURE(streamThenUnplug(src, dev));
     EXPECT_EQ(src.disconnects(), 1u);
-    EXPECT_EQ(dev.mapped(), 0);  // buffers released
     for (int i = 0; i < 5; ++i) EXPECT_EQ(src.read(20).status, ReadStatus::Disconnected);
     EXPECT_EQ(dev.opens(), 1);  // reopen tried, device absent (ENOENT)
     dev.plug();
