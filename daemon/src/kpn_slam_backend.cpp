@@ -194,6 +194,7 @@ BackendStats KpnSlamBackend::stats() const {
         s.localisationOnly = system_.localisationOnly();
         s.mapFull = mapFull_;
         s.mapMaxKeyFrames = system_.config().maxKeyFrames;
+        s.mapRevision = system_.mapRevision();
         if (recentDone_.size() >= 2) {
             const double span = std::chrono::duration<double>(recentDone_.back() - recentDone_.front()).count();
             if (span > 0) s.fps = static_cast<double>(recentDone_.size() - 1) / span;

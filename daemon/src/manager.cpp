@@ -90,7 +90,13 @@ kpn::Status Manager::start() {
     if (config_.governorManual) (void)governor_->setManual(p.name, "configuration", startS_);
     pump_ = std::make_unique<FramePump>(*source_, *backend_);
     if (auto st = pump_->start(); !st) return kpn::Error(st.error()).context("capture");
-    autosaver_ = std::make_unique<Autosaver>(config_.daemon.autosaveS, [this] { return writeStateFiles(false); });
+    // A map loaded from map_file itself is on disk as it is: an autosave
+    // need not write it before it changes (a large map in localisation only).
+    if (const BackendStats bs = backend_->stats(); !bs.mapLoadedFrom.empty()) {
+        auto mapPath = statePath(config_.daemon.mapFile);
+        if (mapPath && *mapPath == bs.mapLoadedFrom) savedMapRevision_ = bs.mapRevision;
+    }
+    autosaver_ = std::make_unique<Autosaver>(config_.daemon.autosaveS, [this] { return writeStateFiles(false, true); });
     KPN_LOG_INFO("manager") << "running: " << source_->describe() << " -> " << backend_->name() << ", profile "
                             << p.name << ", battery " << battery_->describe()
                             << (config_.daemon.autosaveS > 0
@@ -165,24 +171,36 @@ kpn::Status Manager::shutdown() {
     kpn::Status first;
     if (auto st = backend_->drainAndStop(); !st) first = st;
     if (!pump_) return first;  // never started: nothing to write
-    if (auto st = writeStateFiles(true); !st && first) first = st;
+    if (auto st = writeStateFiles(true, false); !st && first) first = st;
     return first;
 }
 
-kpn::Status Manager::writeStateFiles(bool logEach) {
+kpn::Status Manager::writeStateFiles(bool logEach, bool skipUnchangedMap) {
     std::lock_guard<std::mutex> lock(saveMutex_);
+    // Read before the map is encoded: an edit in between is written now and
+    // again next time, never lost.
+    const std::optional<uint64_t> revision = backend_->stats().mapRevision;
+    const bool mapUnchanged = skipUnchangedMap && revision && savedMapRevision_ == revision;
+    struct File {
+        const std::string& name;
+        bool isMap;
+    };
     kpn::Status first;
-    for (const auto& [name, write] :
-         {std::pair<std::string, std::function<kpn::Status(const std::string&)>>{
-              config_.daemon.trajectoryFile, [this](const std::string& f) { return backend_->writeTrajectory(f); }},
-          {config_.daemon.mapFile, [this](const std::string& f) { return backend_->saveMap(f); }}}) {
-        auto path = statePath(name);
-        kpn::Status st = path ? write(*path) : kpn::Status(path.error());
+    for (const File& f : {File{config_.daemon.trajectoryFile, false}, File{config_.daemon.mapFile, true}}) {
+        if (f.isMap && mapUnchanged) {
+            ++unchangedMapSkips_;
+            continue;
+        }
+        auto path = statePath(f.name);
+        kpn::Status st = !path       ? kpn::Status(path.error())
+                         : f.isMap   ? backend_->saveMap(*path)
+                                     : backend_->writeTrajectory(*path);
         if (!st) {
             if (logEach) KPN_LOG_ERROR("manager") << st.error().message;
             if (first) first = st;
-        } else if (logEach) {
-            KPN_LOG_INFO("manager") << "wrote " << *path;
+        } else {
+            if (f.isMap) savedMapRevision_ = revision;
+            if (logEach) KPN_LOG_INFO("manager") << "wrote " << *path;
         }
     }
     return first;

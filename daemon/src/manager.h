@@ -5,6 +5,7 @@
 // thread (the capture thread only talks to the backend). Dependencies come
 // in through the constructor, so tests assemble it from fakes.
 
+#include <atomic>
 #include <functional>
 #include <map>
 #include <memory>
@@ -76,8 +77,10 @@ private:
     void applyDecision(const GovernorDecision& d);
     kpn::Result<std::string> statePath(const std::string& path) const;
     // The trajectory and the map to their files in the state directory (at
-    // the stop and by the autosaver), each attempted; the first error.
-    kpn::Status writeStateFiles(bool logEach);
+    // the stop and by the autosaver), each attempted; the first error. With
+    // `skipUnchangedMap` (autosave) a map whose revision is the one last
+    // written is not written again (a map at its bound, localisation only).
+    kpn::Status writeStateFiles(bool logEach, bool skipUnchangedMap);
     nlohmann::json batteryJson() const;
     nlohmann::json autosaveJson() const;
 
@@ -93,6 +96,8 @@ private:
     std::unique_ptr<FramePump> pump_;
     std::mutex saveMutex_;  // one writer of the state files at a time (autosave, slamctl map save, stop)
     std::unique_ptr<Autosaver> autosaver_;
+    std::optional<uint64_t> savedMapRevision_;  // of the last map written (saveMutex_)
+    std::atomic<uint64_t> unchangedMapSkips_{0};  // autosaves that left the map file as it was
     std::map<std::string, Mapping> mappings_;
     int applied_ = -1;  // profile the machine runs now
     std::string lastPolicyError_;

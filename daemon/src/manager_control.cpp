@@ -35,7 +35,8 @@ json Manager::autosaveJson() const {
             {"last_s_ago", a.lastOkS ? json(clock_() - *a.lastOkS) : json(nullptr)},
             {"last_ms", a.saves ? json(a.lastDurationS * 1e3) : json(nullptr)},
             {"error", a.lastError.empty() ? json(nullptr) : json(a.lastError)},
-            {"writing", a.writing}};
+            {"writing", a.writing},
+            {"map_unchanged", unchangedMapSkips_.load()}};
 }
 
 json Manager::batteryJson() const {

@@ -97,6 +97,9 @@ struct BackendStats {
     // not extended any more.
     bool mapFull = false;
     uint64_t mapMaxKeyFrames = 0;
+    // slam::SlamSystem::mapRevision(): moves when the map's content changes
+    // (none without SLAM: its map file is always written).
+    std::optional<uint64_t> mapRevision;
 };
 
 class SlamBackend {

@@ -543,8 +543,8 @@ TEST(SlamdKpnEndToEnd, APowerCutMidFlightKeepsTheLastAutosavedMapAndTrajectory) 
 }
 
 // daemon.map_mode = localise: a flight over a mapped site tracks in the map
-// without extending it, status says so, and slamctl map build switches
-// mapping back on while frames arrive.
+// without extending it, status says so, autosaves leave the map file alone,
+// and slamctl map build switches mapping back on while frames arrive.
 TEST(SlamdKpnEndToEnd, LocaliseModeTracksInTheLoadedMapWithoutExtendingItUntilSwitchedToBuild) {
     TempDir t;
     writeFakeTree(t);
@@ -553,8 +553,11 @@ TEST(SlamdKpnEndToEnd, LocaliseModeTracksInTheLoadedMapWithoutExtendingItUntilSw
     ASSERT_NO_FATAL_FAILURE(mapTheRoom(t, conf));
 
     NotifySocket notify(t / "notify.sock");
+    const std::string mapFile = t / "state/map.kmap";
+    const auto mapBefore = std::filesystem::last_write_time(mapFile);
+    const std::string mapBytes = TempDir::read(mapFile);
     const pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set", "daemon.map_mode=localise",
-                      "--set", "replay.rate=1", "--set", "daemon.exit_at_end=true"},
+                      "--set", "replay.rate=1", "--set", "daemon.exit_at_end=true", "--set", "daemon.autosave_s=1"},
                      {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "second.log");
     const test::ReapOnExit reap{pid};
     ASSERT_GT(pid, 0);
@@ -569,6 +572,15 @@ TEST(SlamdKpnEndToEnd, LocaliseModeTracksInTheLoadedMapWithoutExtendingItUntilSw
     EXPECT_EQ(st["map"]["max_keyframes"], 4000) << st["map"].dump();
     EXPECT_EQ(st["map"]["full"], false) << st["map"].dump();
     EXPECT_NE(slamctl(sock, "status").out.find(" points), localisation only"), std::string::npos);
+    // Autosaves meanwhile wrote the trajectory but left the unchanged map,
+    // which is the file it was loaded from, as it was.
+    st = waitStatus(sock, 5.0, [](const json& s) { return s["map"]["autosave"]["map_unchanged"].get<int>() >= 1; });
+    EXPECT_GE(st["map"]["autosave"]["map_unchanged"].get<int>(), 1) << st["map"].dump();
+    EXPECT_GE(st["map"]["autosave"]["saves"].get<int>(), 1) << st["map"].dump();
+    EXPECT_EQ(st["map"]["mode"], "localise") << st["map"].dump();
+    EXPECT_GT(std::filesystem::last_write_time(t / "state/trajectory.txt"), mapBefore);  // rewritten
+    EXPECT_EQ(std::filesystem::last_write_time(mapFile), mapBefore);
+    EXPECT_EQ(TempDir::read(mapFile), mapBytes);
 
     const CtlRun build = slamctl(sock, "map build");
     EXPECT_EQ(build.rc, 0) << build.out;

@@ -76,6 +76,7 @@ kpn::Status SlamSystem::applyDue(uint64_t frameId, BaResultSource& results, std:
         if (!sol) return sol.error();
         pending_.pop_front();
         if (!apply) continue;
+        ++mapRevision_;
         if (!job->global) {
             mapping_.apply(*job, *sol);
             continue;
@@ -117,6 +118,7 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
     TrackingResult r = tracking_.track(std::move(frame));
     stages_.tracking += since(t0);
     stages_.keyFrames += r.newKeyFrames.size();
+    if (!r.newKeyFrames.empty() || r.mapReset) ++mapRevision_;
     FrameOutcome out;
     out.frameId = frameId;
     out.mapFull = full;

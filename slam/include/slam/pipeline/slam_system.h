@@ -147,6 +147,12 @@ public:
     // Global adjustments merged into the map (a later loop drops one still
     // in flight, as ORB-SLAM2 aborts it).
     int globalAdjustments() const { return globalAdjustments_; }
+    // Goes up whenever the map's content changes: a keyframe made, an
+    // adjustment or loop correction applied, a reset. Not for the
+    // visibility counters tracking keeps on points, which every frame moves.
+    // A saver compares it with the value at its last save (slamd's autosave
+    // skips rewriting an unchanged map). Any thread.
+    uint64_t mapRevision() const { return mapRevision_.load(); }
     // Seconds spent so far in each stage of the sequential part (steady
     // clock on the calling thread; on one core that is its CPU time).
     // Adjustments solved elsewhere are not in here.
@@ -193,7 +199,8 @@ private:
     mutable std::mutex stateMutex_;
     std::atomic<bool> localisationOnly_{false};
     bool mapFull_ = false;  // at maxKeyFrames for the last frame
-    std::atomic<size_t> keyFramesAfterFrame_{0};  // the map's, after the last frame (or load)
+    std::atomic<size_t> keyFramesAfterFrame_{0};
+    std::atomic<uint64_t> mapRevision_{0};  // the map's, after the last frame (or load)
 };
 
 }  // namespace slam
