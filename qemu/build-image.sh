@@ -73,7 +73,9 @@ build() {
     mv "$tmp/rootfs/.kpnslam-boot/vmlinuz" "$tmp/rootfs/.kpnslam-boot/initrd.img" "$tmp/"
     rmdir "$tmp/rootfs/.kpnslam-boot"
     size_mb=$(( $(du -sm "$tmp/rootfs" | cut -f1) + 512 ))
-    mke2fs -q -t ext4 -L kpnslam-root -d "$tmp/rootfs" "$tmp/rootfs.img" "${size_mb}M"
+    # stdout is the image folder for the caller; mke2fs says "Creating regular
+    # file" there even with -q.
+    mke2fs -q -t ext4 -L kpnslam-root -d "$tmp/rootfs" "$tmp/rootfs.img" "${size_mb}M" >&2
     rm -rf "$tmp/rootfs"
     touch "$tmp/.complete"
     find "$cache" -maxdepth 1 -name "image-$arch-*" ! -name "$(basename "$tmp")" -exec rm -rf {} +
