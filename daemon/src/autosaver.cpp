@@ -13,8 +13,8 @@ Autosaver::Autosaver(double periodS, Save save) : periodS_(periodS), save_(std::
 Autosaver::~Autosaver() { stop(); }
 
 void Autosaver::tick(double nowS, uint64_t processed) {
-    if (periodS_ <= 0 || stopped_ || busy_.load()) return;
-    if (thread_.joinable()) thread_.join();  // the previous save, finished
+    if (periodS_ <= 0 || stopped_ || state().writing) return;
+    if (thread_.joinable()) thread_.join();  // the previous save, finished (or logging that it did)
     // The first period counts from the first tick, as from the start.
     if (!lastBeganS_) lastBeganS_ = nowS;
     // Nothing new since a good save: nothing to write (the drone waits on
@@ -23,7 +23,6 @@ void Autosaver::tick(double nowS, uint64_t processed) {
     if (nowS - *lastBeganS_ < periodS_ || (processed == processedAtLast_ && !failed)) return;
     lastBeganS_ = nowS;
     processedAtLast_ = processed;
-    busy_ = true;
     {
         std::lock_guard<std::mutex> lock(mutex_);
         state_.writing = true;
@@ -52,7 +51,6 @@ void Autosaver::run(double beganS) {
         KPN_LOG_DEBUG("autosave") << "map and trajectory saved in " << took * 1e3 << " ms";
     else
         KPN_LOG_WARN("autosave") << st.error().message << "; trying again in " << periodS_ << " s";
-    busy_ = false;
 }
 
 void Autosaver::stop() {

@@ -11,7 +11,6 @@
 // leaves the previous one whole. A failed save (disk full) is logged, shown
 // in status and tried again a period later; nothing else stops.
 
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -55,11 +54,10 @@ private:
     const double periodS_;
     const Save save_;
     std::thread thread_;
-    std::atomic<bool> busy_{false};
     bool stopped_ = false;
     std::optional<double> lastBeganS_;
     uint64_t processedAtLast_ = 0;
-    mutable std::mutex mutex_;  // guards state_
+    mutable std::mutex mutex_;  // guards state_ (state_.writing: a save is under way)
     State state_;
 };
 
