@@ -152,28 +152,32 @@ else
 fi
 
 # v4l2-reconnect: vivid's Disconnect control emulates a USB unplug (every
-# ioctl then fails with ENODEV and the queue errors out) and the device
+# ioctl then fails with ENODEV, poll reports an error) and the device
 # connects again once its last file handle is closed. slamd must close it,
-# say so in status, reopen it and capture again, without a restart.
+# count the loss, reopen it and capture again, without a restart. The whole
+# cycle can take less than the 2 s between two status polls, so the loss is
+# read from the counter (capture.disconnects), not from a passing state.
 captured() { sed -nE 's/^ *frames: *([0-9]+) captured.*/\1/p' <<<"$status" | head -1; }
 cap_state() { sed -nE 's/^ *capture: .*\[(.*)\]$/\1/p' <<<"$status" | head -1; }
+disconnects() { slamctl --json status 2>/dev/null | grep -o '"disconnects":[0-9]*' | head -1 | cut -d: -f2; }
 if [ "${frames:-0}" -le 0 ]; then
     step v4l2-reconnect FAIL "no V4L2 capture to disconnect (see v4l2-capture)"
-elif ! out=$(v4l2-ctl -d /dev/video0 --set-ctrl=disconnect=1 2>&1); then
-    step v4l2-reconnect FAIL "vivid's disconnect control: $out"
 else
     status=$(slamctl status 2>&1)
     before=$(captured); before=${before:-0}
-    is_disconnected() { [[ "$(cap_state)" == disconnected* ]]; }
-    is_back() { local n; n=$(captured); [ "$(cap_state)" = streaming ] && [ "${n:-0}" -gt "$((before + 5))" ]; }
-    if ! poll_status 30 is_disconnected; then
-        step v4l2-reconnect FAIL "capture still '$(cap_state)' 30 s after the disconnect: $(journal 3)"
+    lost_before=$(disconnects); lost_before=${lost_before:-0}
+    if ! out=$(v4l2-ctl -d /dev/video0 --set-ctrl=disconnect=1 2>&1); then
+        step v4l2-reconnect FAIL "vivid's disconnect control: $out"
     else
-        lost="$(cap_state)" lost_after=$waited
+        is_back() {
+            local n lost
+            n=$(captured) lost=$(disconnects)
+            [ "${lost:-0}" -gt "$lost_before" ] && [ "$(cap_state)" = streaming ] && [ "${n:-0}" -gt "$((before + 5))" ]
+        }
         if poll_status 60 is_back; then
-            step v4l2-reconnect PASS "'$lost' after $lost_after ms, streaming again $waited ms later, $(captured) frames captured (was $before); $(grep -E '^ *capture:' <<<"$status" | tr -s ' ')"
+            step v4l2-reconnect PASS "lost and streaming again within $waited ms: disconnects $lost_before -> $(disconnects), $(captured) frames captured (was $before); $(journalctl -u slam.service -n 40 --no-pager -o cat | grep -E 'trying to get it back|camera is back' | head -2 | tr '\n' ' ')"
         else
-            step v4l2-reconnect FAIL "not back 60 s after '$lost': capture '$(cap_state)', $(captured) frames (was $before): $(journal 4)"
+            step v4l2-reconnect FAIL "60 s after the disconnect: capture '$(cap_state)', disconnects $lost_before -> $(disconnects), $(captured) frames (was $before): $(journal 6)"
         fi
     fi
 fi
