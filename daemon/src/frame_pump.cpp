@@ -60,6 +60,9 @@ void FramePump::setState(const std::string& state, bool ended) {
 void FramePump::run() {
     NewestFrameSlot slot;
     const bool live = source_.live();
+    // A loss counts once, and only of a camera that delivered frames: one
+    // not there yet at start is waited for, not lost.
+    bool streamed = false;
     while (!stop_) {
         if (!slot.empty()) {
             if (backend_.trySubmit(slot.peek())) {
@@ -76,6 +79,7 @@ void FramePump::run() {
         const ReadResult r = source_.read(slot.empty() ? 100 : 2);
         switch (r.status) {
             case ReadStatus::Frame: {
+                streamed = true;
                 const bool dropped = slot.offer(r.frame);
                 std::lock_guard<std::mutex> lock(mutex_);
                 ++stats_.captured;
@@ -87,9 +91,10 @@ void FramePump::run() {
                 if (r.detail == "reconnected") setState("streaming", false);
                 break;
             case ReadStatus::Disconnected: {
-                {
+                if (streamed) {
+                    streamed = false;
                     std::lock_guard<std::mutex> lock(mutex_);
-                    if (stats_.state.rfind("disconnected", 0) != 0) ++stats_.disconnects;
+                    ++stats_.disconnects;
                 }
                 setState("disconnected: " + r.detail, false);  // the latest why; unchanged ones are not signalled
                 break;

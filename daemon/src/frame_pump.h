@@ -23,7 +23,7 @@ struct PumpStats {
     uint64_t captured = 0;
     uint64_t submitted = 0;
     uint64_t dropped = 0;
-    uint64_t disconnects = 0;
+    uint64_t disconnects = 0;    // cameras lost after they delivered frames
     std::string state = "idle";  // "streaming", "disconnected: ...", "ended", "stopped"
     bool ended = false;
     double lastTimestamp = 0.0;

@@ -5,6 +5,7 @@
 // backend.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -194,8 +195,7 @@ public:
     }
     ReadResult read(int) override {
         EXPECT_TRUE(streaming_) << "read() of a camera that is not streaming";
-        if (removeNext) {
-            removeNext = false;
+        if (removeNext.exchange(false)) {
             return {ReadStatus::Disconnected, {}, "camera removed"};
         }
         ReadResult r;
@@ -210,7 +210,7 @@ public:
     }
     bool absent() const override { return absent_; }
 
-    bool removeNext = false;
+    std::atomic<bool> removeNext{false};  // the next read reports the camera removed
 
 private:
     std::vector<std::string> starts_;
@@ -390,6 +390,34 @@ TEST(FramePump, LiveSourceFasterThanTheBackendDropsOlderFrames) {
     EXPECT_LT(bs.latencyS, 0.2);
     // The last frame of the recording always gets through.
     EXPECT_DOUBLE_EQ(backend.processedTimestamps().back(), 100.0 + 79.0 / 200.0);
+}
+
+// capture.disconnects counts cameras lost after they streamed: one not
+// there yet at start is waited for, not lost.
+TEST(FramePump, CountsALossOnlyOfACameraThatStreamed) {
+    PassthroughBackend backend(0.0);
+    ASSERT_TRUE(backend.start(oneProcess()));
+    ScriptedCamera::Log log;
+    auto owned = std::make_unique<ScriptedCamera>(std::vector<std::string>{"absent:no camera", ""}, log);
+    ScriptedCamera& cam = *owned;
+    ReacquiringSource src(std::move(owned), 10);
+    FramePump pump(src, backend);
+    ASSERT_TRUE(pump.start());
+    auto waitFor = [&](auto done) {
+        for (int i = 0; i < 500 && !done(pump.stats()); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        return pump.stats();
+    };
+    PumpStats ps = waitFor([](const PumpStats& p) { return p.captured >= 5; });
+    EXPECT_GE(ps.captured, 5u);
+    EXPECT_EQ(ps.disconnects, 0u);  // absent at first, then streaming: nothing lost
+    EXPECT_EQ(ps.state, "streaming");
+    cam.removeNext = true;
+    const uint64_t before = ps.captured;
+    ps = waitFor([&](const PumpStats& p) { return p.disconnects >= 1 && p.captured > before + 5; });
+    EXPECT_EQ(ps.disconnects, 1u);
+    EXPECT_EQ(ps.state, "streaming");
+    pump.stop();
+    ASSERT_TRUE(backend.drainAndStop());
 }
 
 TEST(LibcameraSource, NoCameraOrBadFormatIsAClearError) {

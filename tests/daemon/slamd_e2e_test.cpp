@@ -242,6 +242,7 @@ TEST(SlamdEndToEnd, ACameraNotThereAtStartIsWaitedForAndStatusSaysWhy) {
         json st = test::waitStatus(sock, 5.0, [&](const json& s) { return s["capture"]["state"] == c.expect; });
         EXPECT_EQ(st["capture"]["state"], c.expect) << st.dump(1);
         EXPECT_EQ(st["frames"]["captured"], 0);
+        EXPECT_EQ(st["capture"]["disconnects"], 0);  // waited for, never lost
         const CtlRun human = slamctl(sock, "status");
         EXPECT_NE(human.out.find("[" + c.expect + "]"), std::string::npos) << human.out;
         ASSERT_EQ(::kill(pid, SIGTERM), 0);
