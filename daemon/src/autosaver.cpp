@@ -30,6 +30,12 @@ void Autosaver::tick(double nowS, uint64_t processed) {
     thread_ = std::thread(&Autosaver::run, this, nowS);
 }
 
+void Autosaver::setPeriod(double periodS) {
+    periodS_ = periodS;
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_.periodS = periodS;
+}
+
 void Autosaver::run(double beganS) {
     const auto t0 = std::chrono::steady_clock::now();
     const kpn::Status st = save_();

@@ -35,6 +35,10 @@ public:
 
     // `processed`: the backend's count of processed frames.
     void tick(double nowS, uint64_t processed);
+    // A new period (SIGHUP), from the same thread as tick(); 0 stops saving.
+    // The next save is due a new period after the last one began, or after
+    // the first tick that saw a period when none has.
+    void setPeriod(double periodS);
     // Waits for a save in flight; tick() starts none afterwards.
     void stop();
 
@@ -51,7 +55,7 @@ public:
 private:
     void run(double beganS);
 
-    const double periodS_;
+    double periodS_;
     const Save save_;
     std::thread thread_;
     bool stopped_ = false;

@@ -214,6 +214,14 @@ void Manager::reload(const DaemonConfig& fresh) {
     governor_ = std::make_unique<Governor>(profiles_, fresh.governor, current, now);
     if (manual) (void)governor_->setManual(profiles_.profiles[static_cast<std::size_t>(current)].name, "reload", now);
     config_.governor = fresh.governor;
+    if (autosaver_ && fresh.daemon.autosaveS != config_.daemon.autosaveS) {
+        autosaver_->setPeriod(fresh.daemon.autosaveS);
+        config_.daemon.autosaveS = fresh.daemon.autosaveS;
+        KPN_LOG_INFO("manager") << "reload: "
+                                << (fresh.daemon.autosaveS > 0
+                                        ? "saving the map and trajectory every " + std::to_string(fresh.daemon.autosaveS) + " s"
+                                        : std::string("autosave off"));
+    }
     if (fresh.source != config_.source || fresh.control.socket != config_.control.socket ||
         fresh.daemon.backend != config_.daemon.backend || fresh.profiles.file != config_.profiles.file)
         KPN_LOG_WARN("manager") << "reload: capture, backend, socket and profile file changes need a restart";

@@ -118,6 +118,22 @@ TEST(Autosaver, ASaveRunsOffTheCallersThreadOneAtATimeAndStopWaitsForIt) {
     EXPECT_EQ(save.calls, 1);
 }
 
+TEST(Autosaver, ANewPeriodTakesEffectFromTheLastSave) {
+    FakeSave save;
+    Autosaver a(0.0, save.fn());
+    EXPECT_EQ(tickAndCount(a, save, 100.0, 10), 0);  // off
+    a.setPeriod(30.0);
+    EXPECT_EQ(a.state().periodS, 30.0);
+    EXPECT_EQ(tickAndCount(a, save, 101.0, 11), 0);  // the first period counts from here
+    EXPECT_EQ(tickAndCount(a, save, 120.0, 12), 0);
+    EXPECT_EQ(tickAndCount(a, save, 131.0, 13), 1);
+    a.setPeriod(5.0);
+    EXPECT_EQ(tickAndCount(a, save, 134.0, 14), 1);
+    EXPECT_EQ(tickAndCount(a, save, 136.0, 15), 2);  // 5 s after the last save
+    a.setPeriod(0.0);
+    EXPECT_EQ(tickAndCount(a, save, 500.0, 99), 2);
+}
+
 TEST(Autosaver, PeriodZeroNeverSaves) {
     FakeSave save;
     Autosaver a(0.0, save.fn());

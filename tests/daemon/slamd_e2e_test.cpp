@@ -356,7 +356,7 @@ TEST(SlamdEndToEnd, WatchdogOnlyWhileThePipelineMakesProgress) {
     EXPECT_EQ(waitExit(pid, 20000), 0);
 }
 
-TEST(SlamdEndToEnd, SighupReloadsTheGovernorSettings) {
+TEST(SlamdEndToEnd, SighupReloadsTheGovernorSettingsAndTheAutosavePeriod) {
     TempDir t;
     writeAslSequence(t);
     writeFakeSysfs(t);
@@ -367,8 +367,10 @@ TEST(SlamdEndToEnd, SighupReloadsTheGovernorSettings) {
     ASSERT_TRUE(notify.waitFor("READY=1", 20000)) << TempDir::read(t / "slamd.log");
     const std::string sock = t / "slamd.sock";
     EXPECT_EQ(json::parse(slamctl(sock, "--json flight-time").out)["result"]["required_flight_time_s"], 60.0);
+    EXPECT_EQ(test::waitStatus(sock, 1.0, [](const json&) { return true; })["map"]["autosave"]["period_s"], 60.0);
     std::string text = TempDir::read(conf);
     text.replace(text.find("required_flight_time_s = 60"), 27, "required_flight_time_s = 300");
+    text.replace(text.find("[daemon]\n"), 9, "[daemon]\nautosave_s = 5\n");
     t.write("slamd.conf", text);
     ASSERT_EQ(::kill(pid, SIGHUP), 0);
     EXPECT_TRUE(notify.waitFor("RELOADING=1", 5000));
@@ -378,6 +380,7 @@ TEST(SlamdEndToEnd, SighupReloadsTheGovernorSettings) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     EXPECT_EQ(ft, 300.0);
+    EXPECT_EQ(test::waitStatus(sock, 1.0, [](const json&) { return true; })["map"]["autosave"]["period_s"], 5.0);
     // A broken file on SIGHUP is refused; the daemon keeps running.
     t.write("slamd.conf", text + "[governor]\nbogus = 1\n");
     ASSERT_EQ(::kill(pid, SIGHUP), 0);
