@@ -412,10 +412,13 @@ TEST(FramePump, CountsALossOnlyOfACameraThatStreamed) {
     EXPECT_EQ(ps.disconnects, 0u);  // absent at first, then streaming: nothing lost
     EXPECT_EQ(ps.state, "streaming");
     cam.removeNext = true;
-    const uint64_t before = ps.captured;
-    ps = waitFor([&](const PumpStats& p) { return p.disconnects >= 1 && p.captured > before + 5; });
+    ps = waitFor([](const PumpStats& p) { return p.disconnects >= 1 && p.state == "streaming"; });
     EXPECT_EQ(ps.disconnects, 1u);
-    EXPECT_EQ(ps.state, "streaming");
+    EXPECT_EQ(ps.state, "streaming");  // back
+    const uint64_t back = ps.captured;
+    ps = waitFor([&](const PumpStats& p) { return p.captured > back + 5; });
+    EXPECT_GT(ps.captured, back + 5);
+    EXPECT_EQ(ps.disconnects, 1u);
     pump.stop();
     ASSERT_TRUE(backend.drainAndStop());
 }
