@@ -40,8 +40,10 @@ void Autosaver::run(double beganS) {
     const auto t0 = std::chrono::steady_clock::now();
     const kpn::Status st = save_();
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double periodS = 0;
     {
         std::lock_guard<std::mutex> lock(mutex_);
+        periodS = state_.periodS;  // periodS_ belongs to the ticking thread (setPeriod)
         ++state_.saves;
         state_.writing = false;
         state_.lastDurationS = took;
@@ -56,7 +58,7 @@ void Autosaver::run(double beganS) {
     if (st)
         KPN_LOG_DEBUG("autosave") << "map and trajectory saved in " << took * 1e3 << " ms";
     else
-        KPN_LOG_WARN("autosave") << st.error().message << "; trying again in " << periodS_ << " s";
+        KPN_LOG_WARN("autosave") << st.error().message << "; trying again in " << periodS << " s";
 }
 
 void Autosaver::stop() {
