@@ -18,8 +18,10 @@ constexpr size_t kFeatureRecordBytes = 5 * sizeof(float) + sizeof(int32_t) + 32;
 
 constexpr uint64_t kVersion1Basis = 1469598103934665603ull;
 
+// Appends to a buffer it borrows.
 class Writer {
 public:
+    explicit Writer(std::string& buf) : buf_(buf) {}
     template <typename T>
     void put(const T& v) {
         static_assert(std::is_trivially_copyable_v<T>);
@@ -31,11 +33,9 @@ public:
         for (double v : {q.w(), q.x(), q.y(), q.z()}) put(v);
         for (int i = 0; i < 3; ++i) put(T.translation()[i]);
     }
-    std::string& buffer() { return buf_; }
-    std::string take() && { return std::move(buf_); }
 
 private:
-    std::string buf_;
+    std::string& buf_;
 };
 
 class Reader {
@@ -85,9 +85,51 @@ uint64_t mapFileChecksum(std::string_view payload, uint32_t version) {
     return h.value();
 }
 
+namespace {
+
+// Bytes of one pose record (Writer::pose).
+constexpr size_t kPoseBytes = 7 * sizeof(double);
+
+}  // namespace
+
+size_t encodedMapSize(const Map& map, const PinholeCamera& camera) {
+    size_t n = sizeof(kMagic) + sizeof(uint32_t) + sizeof(uint64_t) + 4 * sizeof(double) + 2 * sizeof(int32_t) +
+               camera.intrinsics().distortion.size() * sizeof(double) + sizeof(int32_t) + sizeof(float) +
+               2 * sizeof(uint64_t);
+    n += sizeof(uint64_t);
+    for (const auto& [id, kf] : map.keyframes()) {
+        if (kf->isBad()) continue;
+        n += 2 * sizeof(uint64_t) + sizeof(double) + kPoseBytes + sizeof(int64_t) + sizeof(uint32_t) +
+             kf->loopEdges().size() * sizeof(uint64_t) + sizeof(uint32_t) +
+             static_cast<size_t>(kf->numFeatures()) * kFeatureRecordBytes;
+    }
+    n += sizeof(uint64_t);
+    for (const auto& [id, mp] : map.mapPoints()) {
+        if (mp->isBad()) continue;
+        n += sizeof(uint64_t) + 3 * sizeof(double) + sizeof(int64_t) + sizeof(uint64_t) + 2 * sizeof(int32_t) +
+             sizeof(uint32_t) + mp->observations().size() * (sizeof(uint64_t) + sizeof(int32_t));
+    }
+    return n + sizeof(uint64_t);  // the checksum
+}
+
 std::string encodeMap(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
                       uint64_t vocabularyId) {
-    Writer w;
+    std::string bytes;
+    bytes.reserve(encodedMapSize(map, camera));
+    encodeMapPayload(map, camera, levels, vocabularyId, bytes);
+    sealMap(bytes);
+    return bytes;
+}
+
+void sealMap(std::string& payload) {
+    const uint64_t sum = mapFileChecksum(payload, kMapFileVersion);
+    payload.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+}
+
+void encodeMapPayload(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
+                      uint64_t vocabularyId, std::string& out) {
+    out.clear();
+    Writer w(out);
     w.bytes(kMagic, sizeof(kMagic));
     w.put(kMapFileVersion);
     w.put(vocabularyId);
@@ -145,9 +187,6 @@ std::string encodeMap(const Map& map, const PinholeCamera& camera, const ScaleLe
             w.put(static_cast<int32_t>(o.index));
         }
     }
-    const uint64_t sum = mapFileChecksum(w.buffer(), kMapFileVersion);
-    w.put(sum);
-    return std::move(w).take();
 }
 
 kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,

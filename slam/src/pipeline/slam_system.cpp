@@ -185,12 +185,20 @@ kpn::Status SlamSystem::finish(BaResultSource& results) {
 }
 
 kpn::Status SlamSystem::saveMap(const std::string& path) const {
-    std::string bytes;
+    // Tracking waits only while the map is measured and encoded: not for
+    // the buffer's page faults, the checksum or the disk.
+    size_t size = 0;
     {
-        // Tracking waits only while the map is encoded, not for the disk.
         std::lock_guard lock(stateMutex_);
-        bytes = encodeMap(map_, camera_, levels_, vocabulary_ ? vocabulary_->id() : 0);
+        size = encodedMapSize(map_, camera_);
     }
+    // Faulted in here, with room for what the map gains meanwhile.
+    std::string bytes(size + size / 8 + 4096, '\0');
+    {
+        std::lock_guard lock(stateMutex_);
+        encodeMapPayload(map_, camera_, levels_, vocabulary_ ? vocabulary_->id() : 0, bytes);
+    }
+    sealMap(bytes);
     return writeFileDurably(path, bytes);
 }
 

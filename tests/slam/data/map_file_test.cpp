@@ -80,6 +80,36 @@ TEST(MapFile, CorruptTruncatedAndForeignFilesAreErrors) {
     EXPECT_NE(e.error().message.find("missing.map"), std::string::npos);
 }
 
+// What a running system does in parts (the size, the payload into a buffer
+// allocated beforehand, the checksum after) gives the bytes saveMap()
+// writes, with loop edges, a culled keyframe and a bad point left out; the
+// size is exact, so encodeMap() allocates once.
+TEST(MapFile, ThePayloadSealedAfterwardsIsTheFileAndTheSizeIsExact) {
+    test::MapFixture f(5, 150);
+    std::vector<KeyFramePtr> kfs;
+    for (const auto& [id, kf] : f.map.keyframes()) kfs.push_back(kf);
+    kfs.back()->addLoopEdge(kfs.front());
+    kfs.front()->addLoopEdge(kfs.back());
+    kfs[2]->setBad();
+    f.map.mapPoints().begin()->second->setBad();
+    const std::string path = tempPath("sealed.map");
+    ASSERT_TRUE(saveMap(path, f.map, f.camera, f.levels, 77).ok());
+    const std::string file = readBytes(path);
+    EXPECT_EQ(encodedMapSize(f.map, f.camera), file.size());
+
+    std::string bytes(file.size() * 2, 'x');
+    const size_t capacity = bytes.capacity();
+    encodeMapPayload(f.map, f.camera, f.levels, 77, bytes);
+    EXPECT_EQ(bytes.capacity(), capacity);  // written into the buffer given
+    sealMap(bytes);
+    EXPECT_EQ(bytes, file);
+    EXPECT_EQ(encodeMap(f.map, f.camera, f.levels, 77), file);
+    std::string small;
+    encodeMapPayload(f.map, f.camera, f.levels, 77, small);  // grows
+    sealMap(small);
+    EXPECT_EQ(small, file);
+}
+
 // Version 2 sums with the standard FNV-1a 64 (published test vectors);
 // version 1 files, summed from a mistyped basis, still load; a version this
 // build does not know is named as such, not as corruption.

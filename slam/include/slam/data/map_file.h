@@ -40,11 +40,20 @@ uint64_t mapFileChecksum(std::string_view payload, uint32_t version);
 
 kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,
                     const ScaleLevels& levels, uint64_t vocabularyId);
-// The bytes saveMap() writes. Encoding needs the map held still; writing
-// them (writeFileDurably) does not, so a running system encodes under its
-// lock and writes after releasing it.
+// The bytes saveMap() writes.
 std::string encodeMap(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
                       uint64_t vocabularyId);
+// encodeMap() in parts, for a running system that holds the map still with
+// a lock for as short a time as it can: the size of encodeMap()'s result
+// (to allocate and fault in its buffer before the encoding, outside the
+// lock: a fresh 13 MB buffer took 35 ms to fault in here); the payload,
+// which needs the map held still, written into `out` (cleared first; a
+// buffer too small grows); and the checksum, appended to the payload by
+// sealMap(), which needs the map no more.
+size_t encodedMapSize(const Map& map, const PinholeCamera& camera);
+void encodeMapPayload(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
+                      uint64_t vocabularyId, std::string& out);
+void sealMap(std::string& payload);
 
 // Loads into an empty `map`. `camera` and `levels` must match the file's
 // (the keyframes borrow them); `expectedVocabularyId` 0 accepts any.
