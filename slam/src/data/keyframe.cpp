@@ -171,6 +171,7 @@ void KeyFrame::setBad() {
     }
     children_.clear();
     bad_ = true;
+    if (badIds_) badIds_->push_back(id_);
     // What stays is what a culled keyframe is still asked for: its id,
     // times and pose through the spanning tree (frames referenced to it).
     // Its features would otherwise stay alive with every frame record.

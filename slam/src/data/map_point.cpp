@@ -36,9 +36,14 @@ int MapPoint::indexIn(const KeyFrame& kf) const {
 
 bool MapPoint::isObservedBy(const KeyFrame& kf) const { return observations_.count(kf.id()) > 0; }
 
+void MapPoint::markBad() {
+    bad_ = true;
+    if (badIds_) badIds_->push_back(id_);
+}
+
 void MapPoint::setBad() {
     if (bad_) return;
-    bad_ = true;
+    markBad();
     auto obs = std::move(observations_);
     observations_.clear();
     for (auto& [id, o] : obs)
@@ -61,7 +66,7 @@ void MapPoint::replaceWith(const MapPointPtr& other) {
     other->increaseFound(found_);
     other->increaseVisible(visible_);
     other->computeDistinctiveDescriptor();
-    bad_ = true;
+    markBad();
     replacedBy_ = other;
     reference_.reset();
 }

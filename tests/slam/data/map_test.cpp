@@ -115,5 +115,50 @@ TEST(Map, ReplacementMovesObservations) {
     EXPECT_EQ(b->numObservations(), before);  // same keyframes observed both
 }
 
+// purgeBad() visits only what was set bad since the last purge (culled
+// points, replaced ones, culled keyframes), and those it drops exactly; the
+// lists follow the objects when maps are swapped (loading) and a map
+// cleared (a reset) forgets its objects, which set bad later record nothing.
+TEST(Map, PurgeDropsExactlyWhatWasSetBadWhateverTheWay) {
+    test::MapFixture f(5, 200);
+    const size_t points = f.map.numMapPoints();
+    f.map.mapPoints().at(3)->setBad();
+    f.map.mapPoints().at(10)->replaceWith(f.map.mapPoints().at(20));
+    const MapPointPtr fewViews = f.map.mapPoints().at(6);  // seen by keyframes 0, 3 and 4
+    ASSERT_EQ(fewViews->numObservations(), 3);
+    fewViews->eraseObservation(*f.map.keyframes().at(4));  // too few views left: bad
+    ASSERT_TRUE(fewViews->isBad());
+    const KeyFramePtr culled = f.map.keyframes().at(3);
+    culled->setBad();
+    std::vector<uint64_t> badBefore;
+    for (const auto& [id, mp] : f.map.mapPoints())
+        if (mp->isBad()) badBefore.push_back(id);
+    f.map.purgeBad();
+    for (const auto& [id, mp] : f.map.mapPoints()) EXPECT_FALSE(mp->isBad()) << "point " << id;
+    EXPECT_EQ(f.map.numMapPoints(), points - badBefore.size());
+    EXPECT_EQ(f.map.keyframes().count(3), 0u);
+    EXPECT_EQ(f.map.numKeyFrames(), 4u);
+    f.map.purgeBad();  // nothing new: nothing changes
+    EXPECT_EQ(f.map.numMapPoints(), points - badBefore.size());
+
+    Map other;
+    other.swap(f.map);
+    other.mapPoints().at(5)->setBad();
+    other.keyframes().at(4)->setBad();
+    f.map.purgeBad();
+    other.purgeBad();
+    EXPECT_EQ(other.mapPoints().count(5), 0u);
+    EXPECT_EQ(other.keyframes().count(4), 0u);
+    EXPECT_EQ(other.numKeyFrames(), 3u);
+
+    const MapPointPtr survivor = other.mapPoints().begin()->second;
+    const KeyFramePtr kept = other.keyframes().at(2);
+    other.clear();
+    EXPECT_TRUE(survivor->isBad());
+    kept->setBad();  // a record still holds it after the reset
+    other.purgeBad();
+    EXPECT_EQ(other.numKeyFrames(), 0u);
+}
+
 }  // namespace
 }  // namespace slam

@@ -94,6 +94,8 @@ public:
     void setBad();
     // Breaks every owning link (map teardown).
     void clearLinks();
+    // The map's business (Map::addKeyFrame): null, when in no map, records nothing.
+    void setBadIds(BadIds* ids) { badIds_ = ids; }
 
     // Median depth of the keyframe's map points (scale normalisation, baselines).
     double sceneMedianDepth() const;
@@ -127,6 +129,7 @@ private:
     bool firstConnection_ = true;
     bool origin_ = false;
     bool bad_ = false;
+    BadIds* badIds_ = nullptr;
 };
 
 // The pose of a keyframe, following the spanning tree for culled ones (each

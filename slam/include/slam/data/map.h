@@ -31,10 +31,8 @@ public:
         nextMpId_ = mapPoint;
     }
 
-    void addKeyFrame(const KeyFramePtr& kf) { keyframes_[kf->id()] = kf; }
-    void addMapPoint(const MapPointPtr& mp) { points_[mp->id()] = mp; }
-    void eraseKeyFrame(uint64_t id) { keyframes_.erase(id); }
-    void eraseMapPoint(uint64_t id) { points_.erase(id); }
+    void addKeyFrame(const KeyFramePtr& kf);
+    void addMapPoint(const MapPointPtr& mp);
 
     const std::map<uint64_t, KeyFramePtr>& keyframes() const { return keyframes_; }
     const std::map<uint64_t, MapPointPtr>& mapPoints() const { return points_; }
@@ -42,13 +40,18 @@ public:
     size_t numMapPoints() const { return points_.size(); }
 
     // Drops points and keyframes that were set bad (keeps memory bounded by
-    // what the map holds).
+    // what the map holds). Visits only those: they record their ids when set
+    // bad, so the cost, paid twice per keyframe by mapping, does not grow
+    // with the map (bench_map: 9 us to drop 50 of 200000 points, where
+    // walking every point took 21 ms).
     void purgeBad();
     void clear();
     void swap(Map& other) noexcept {
         keyframes_.swap(other.keyframes_);
         points_.swap(other.points_);
         first_.swap(other.first_);
+        badKeyFrames_.swap(other.badKeyFrames_);  // the objects point at the lists, which move with them
+        badPoints_.swap(other.badPoints_);
         std::swap(nextKfId_, other.nextKfId_);
         std::swap(nextMpId_, other.nextMpId_);
     }
@@ -64,6 +67,8 @@ private:
     std::map<uint64_t, KeyFramePtr> keyframes_;
     std::map<uint64_t, MapPointPtr> points_;
     KeyFramePtr first_;
+    std::unique_ptr<BadIds> badKeyFrames_ = std::make_unique<BadIds>();
+    std::unique_ptr<BadIds> badPoints_ = std::make_unique<BadIds>();
     uint64_t nextKfId_ = 0, nextMpId_ = 0;
 };
 

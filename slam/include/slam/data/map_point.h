@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -21,6 +22,10 @@ class MapPoint;
 struct ScaleLevels;
 using KeyFramePtr = std::shared_ptr<KeyFrame>;
 using MapPointPtr = std::shared_ptr<MapPoint>;
+
+// Where an object in a map records its id when it is set bad, so that
+// Map::purgeBad() visits only those (Map owns the lists).
+using BadIds = std::vector<uint64_t>;
 
 class MapPoint {
 public:
@@ -55,6 +60,8 @@ public:
     // Moves all observations to `other` and sets this point bad.
     void replaceWith(const MapPointPtr& other);
     const MapPointPtr& replacement() const { return replacedBy_; }
+    // The map's business (Map::addMapPoint): null, when in no map, records nothing.
+    void setBadIds(BadIds* ids) { badIds_ = ids; }
 
     void increaseVisible(int n = 1) { visible_ += n; }
     void increaseFound(int n = 1) { found_ += n; }
@@ -101,7 +108,10 @@ private:
     MapPointPtr replacedBy_;
     double minDistance_ = 0, maxDistance_ = 0;
     int visible_ = 1, found_ = 1;
+    BadIds* badIds_ = nullptr;
     bool bad_ = false;
+
+    void markBad();
 };
 
 }  // namespace slam
