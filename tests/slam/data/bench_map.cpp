@@ -2,21 +2,20 @@
 // (not a test), each against the way it was done before, in this process:
 //   bench_map [--benchmark_filter=Purge]
 // * BM_Purge/<points>/<way>: dropping the 50 points a keyframe's culling
-//   set bad. way 0 walks every point for them first, as purgeBad() did;
-//   way 1 is Map::purgeBad(), which visits only the points set bad.
+//   set bad. Way 0 (now) is Map::purgeBad(), which visits only the points
+//   set bad; way 1 (before) walks every point for them first, as
+//   purgeBad() did.
 // * BM_SaveLocked/<points>/<way>: what a map save holds the SLAM lock for.
-//   way 0 encodes into a buffer that grows and sums the bytes there, as
-//   before; way 1 measures the size and encodes into a buffer allocated
-//   and faulted in beforehand (untimed), the checksum left to after the
-//   lock (SlamSystem::saveMap). Way 0 understates the former cost: the
+//   Way 0 (now) measures the size and encodes into a buffer allocated and
+//   faulted in beforehand (untimed), the checksum left to after the lock
+//   (SlamSystem::saveMap); way 1 (before) encodes into a buffer that grows
+//   and sums the bytes there. Way 1 understates the former cost: the
 //   allocator hands the freed buffer back from one iteration to the next,
 //   where a save once a minute faults it in again.
-// After the table: way 0 / way 1 per benchmark and size.
-#include <cstdio>
+// After the table: before / now per benchmark and size.
 #include <map>
+#include <memory>
 #include <string>
-#include <utility>
-#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -38,7 +37,7 @@ MapFixture& fixture(int points) {
 
 void BM_Purge(benchmark::State& state) {
     MapFixture& f = fixture(static_cast<int>(state.range(0)));
-    const bool walk = state.range(1) == 0;
+    const bool walk = state.range(1) == 1;
     auto next = f.map.mapPoints().begin();
     for (auto _ : state) {
         state.PauseTiming();
@@ -58,7 +57,7 @@ BENCHMARK(BM_Purge)->ArgsProduct({{20000, 200000}, {0, 1}})->Iterations(100)->Un
 
 void BM_SaveLocked(benchmark::State& state) {
     MapFixture& f = fixture(static_cast<int>(state.range(0)));
-    const bool before = state.range(1) == 0;
+    const bool before = state.range(1) == 1;
     for (auto _ : state) {
         std::string bytes;
         if (before) {
@@ -82,37 +81,9 @@ void BM_SaveLocked(benchmark::State& state) {
 }
 BENCHMARK(BM_SaveLocked)->ArgsProduct({{20000, 200000}, {0, 1}})->Unit(benchmark::kMillisecond);
 
-// Keeps each run's CPU time to print way 0 / way 1 after the table.
-class RatioReporter : public benchmark::ConsoleReporter {
-public:
-    void ReportRuns(const std::vector<Run>& runs) override {
-        ConsoleReporter::ReportRuns(runs);
-        for (const Run& r : runs) {
-            if (r.run_type != Run::RT_Iteration || r.repetition_index > 0) continue;
-            const std::string name = r.benchmark_name();  // BM_<what>/<points>/<way>[/iterations:..]
-            const size_t a = name.find('/'), b = name.find('/', a + 1);
-            const std::string key = name.substr(0, b);
-            const bool before = name.compare(b + 1, 1, "0") == 0;
-            (before ? before_ : after_)[key] = r.GetAdjustedCPUTime();
-        }
-    }
-    void Finalize() override {
-        ConsoleReporter::Finalize();
-        std::printf("\n%-24s %12s %12s %8s\n", "benchmark/points", "way 0", "way 1", "0 / 1");
-        for (const auto& [key, t0] : before_) {
-            const auto t1 = after_.find(key);
-            if (t1 == after_.end()) continue;
-            std::printf("%-24s %12.3f %12.3f %8.1f\n", key.c_str(), t0, t1->second, t0 / t1->second);
-        }
-    }
-
-private:
-    std::map<std::string, double> before_, after_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-    RatioReporter reporter;
+    kpnslam::test::TwoWayRatioReporter reporter("now", "before");
     return kpnslam::test::runBenchmarks(argc, argv, &reporter);
 }

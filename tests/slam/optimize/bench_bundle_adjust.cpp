@@ -1,7 +1,8 @@
 // Micro benchmark of bundleAdjust (not a test): the dense against the sparse
 // Schur solver on local-BA shaped problems of growing size, to place
 // kBADenseSchurMaxPoses. After Google Benchmark's table it prints the
-// sparse/dense CPU ratio per size, both measured in this process:
+// sparse/dense CPU ratio per size (poses including the 2 fixed), both
+// measured in this process:
 //   bench_bundle_adjust [--benchmark_filter=/60/] [--benchmark_repetitions=3]
 //
 // The scene is a corridor: keyframes 1.5 m apart looking sideways at a wall
@@ -85,36 +86,9 @@ BENCHMARK(BM_BundleAdjust)
     ->ArgsProduct({{20, 40, 60, 80, 120, 160, 240}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 
-// Keeps each run's CPU time so that the ratio is printed after the table.
-class RatioReporter : public benchmark::ConsoleReporter {
-public:
-    void ReportRuns(const std::vector<Run>& runs) override {
-        ConsoleReporter::ReportRuns(runs);
-        for (const Run& r : runs) {
-            if (r.run_type != Run::RT_Iteration || r.repetition_index > 0) continue;
-            const std::string name = r.benchmark_name();  // BM_BundleAdjust/<poses>/<sparse>
-            const size_t a = name.find('/'), b = name.rfind('/');
-            const int poses = std::stoi(name.substr(a + 1, b - a - 1));
-            (name.substr(b + 1) == "1" ? sparse_ : dense_)[poses] = r.GetAdjustedCPUTime();
-        }
-    }
-    void Finalize() override {
-        ConsoleReporter::Finalize();
-        std::printf("\nfree poses   dense ms   sparse ms   sparse/dense\n");
-        for (const auto& [poses, d] : dense_) {
-            const auto s = sparse_.find(poses);
-            if (s == sparse_.end()) continue;
-            std::printf("%10d %10.1f %11.1f %14.2f\n", poses - 2, d, s->second, s->second / d);
-        }
-    }
-
-private:
-    std::map<int, double> dense_, sparse_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-    RatioReporter reporter;
+    kpnslam::test::TwoWayRatioReporter reporter("dense ms", "sparse ms");
     return kpnslam::test::runBenchmarks(argc, argv, &reporter);
 }
