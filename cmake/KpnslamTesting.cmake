@@ -29,3 +29,21 @@ function(kpnslam_add_test name)
             RUN_SERIAL ${T_RUN_SERIAL}
             ENVIRONMENT "KPNSLAM_DATA=${KPNSLAM_DATA_DIR};KPNSLAM_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()
+
+# kpnslam_add_benchmark(<name> SOURCES <files...> LIBS <targets...>
+#                       [INCLUDES <dirs...>])
+# A Google Benchmark executable (a micro benchmark, not a test: ctest does
+# not run it), built when KPNSLAM_BUILD_BENCHMARKS is on, with the helpers
+# of tests/common (bench_main.h) and KPNSLAM_DATA_DIR for those that read
+# a sequence.
+function(kpnslam_add_benchmark name)
+    if(NOT KPNSLAM_BUILD_BENCHMARKS)
+        return()
+    endif()
+    cmake_parse_arguments(B "" "" "SOURCES;LIBS;INCLUDES" ${ARGN})
+    find_package(benchmark REQUIRED)
+    add_executable(${name} ${B_SOURCES})
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/common ${B_INCLUDES})
+    target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark kpnslam::warnings)
+    target_compile_definitions(${name} PRIVATE KPNSLAM_DATA_DIR="${KPNSLAM_DATA_DIR}")
+endfunction()

@@ -5,14 +5,8 @@ kpnslam_add_test(test_slam_feature
 # The internals test reaches the extractor's private building blocks.
 target_include_directories(test_slam_feature PRIVATE ${PROJECT_SOURCE_DIR}/slam/src)
 
-if(KPNSLAM_BUILD_BENCHMARKS)
-    find_package(benchmark REQUIRED)
-    # Micro benchmark, not a test: ./bench_orb [--benchmark_filter=...]
-    add_executable(bench_orb bench_orb.cpp)
-    target_include_directories(bench_orb PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
-    target_link_libraries(bench_orb PRIVATE slam::slam benchmark::benchmark kpnslam::warnings)
-    target_compile_definitions(bench_orb PRIVATE KPNSLAM_DATA_DIR="${KPNSLAM_DATA_DIR}")
-endif()
+# Micro benchmark: ./bench_orb [--benchmark_filter=...]
+kpnslam_add_benchmark(bench_orb SOURCES bench_orb.cpp LIBS slam::slam)
 
 kpnslam_add_test(test_slam_feature_dataset
     SOURCES orb_dataset_test.cpp

@@ -4,10 +4,5 @@ kpnslam_add_test(test_slam_match
     LIBS slam::slam
     LABELS unit)
 
-if(KPNSLAM_BUILD_BENCHMARKS)
-    find_package(benchmark REQUIRED)
-    # Micro benchmark, not a test: ./bench_descriptor
-    add_executable(bench_descriptor bench_descriptor.cpp)
-    target_include_directories(bench_descriptor PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
-    target_link_libraries(bench_descriptor PRIVATE slam::slam benchmark::benchmark kpnslam::warnings)
-endif()
+# Micro benchmark: ./bench_descriptor
+kpnslam_add_benchmark(bench_descriptor SOURCES bench_descriptor.cpp LIBS slam::slam)

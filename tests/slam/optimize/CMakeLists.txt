@@ -8,12 +8,7 @@ kpnslam_add_test(test_slam_optimize
 target_include_directories(test_slam_optimize PRIVATE ${CMAKE_SOURCE_DIR}/slam/src/optimize
                                                       ${CMAKE_SOURCE_DIR}/tests/slam/solve)
 
-if(KPNSLAM_BUILD_BENCHMARKS)
-    find_package(benchmark REQUIRED)
-    # Micro benchmark, not a test: ./bench_bundle_adjust [--benchmark_filter=...]
-    add_executable(bench_bundle_adjust bench_bundle_adjust.cpp)
-    target_include_directories(bench_bundle_adjust PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
-    target_link_libraries(bench_bundle_adjust PRIVATE slam::slam benchmark::benchmark
-                                                      kpnslam::warnings)
-    target_include_directories(bench_bundle_adjust PRIVATE ${CMAKE_SOURCE_DIR}/tests/slam/solve)
-endif()
+# Micro benchmark: ./bench_bundle_adjust [--benchmark_filter=...]; scenes
+# from the solver tests' synthetic helpers.
+kpnslam_add_benchmark(bench_bundle_adjust SOURCES bench_bundle_adjust.cpp LIBS slam::slam
+                      INCLUDES ${CMAKE_SOURCE_DIR}/tests/slam/solve)
