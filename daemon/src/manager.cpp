@@ -96,7 +96,7 @@ kpn::Status Manager::start() {
         auto mapPath = statePath(config_.daemon.mapFile);
         if (mapPath && *mapPath == bs.mapLoadedFrom) savedMapRevision_ = bs.mapRevision;
     }
-    autosaver_ = std::make_unique<Autosaver>(config_.daemon.autosaveS, [this] { return writeStateFiles(false, true); });
+    autosaver_ = std::make_unique<Autosaver>(config_.daemon.autosaveS, [this] { return writeStateFiles(false); });
     KPN_LOG_INFO("manager") << "running: " << source_->describe() << " -> " << backend_->name() << ", profile "
                             << p.name << ", battery " << battery_->describe()
                             << (config_.daemon.autosaveS > 0
@@ -171,16 +171,23 @@ kpn::Status Manager::shutdown() {
     kpn::Status first;
     if (auto st = backend_->drainAndStop(); !st) first = st;
     if (!pump_) return first;  // never started: nothing to write
-    if (auto st = writeStateFiles(true, false); !st && first) first = st;
+    if (auto st = writeStateFiles(true); !st && first) first = st;
     return first;
 }
 
-kpn::Status Manager::writeStateFiles(bool logEach, bool skipUnchangedMap) {
+kpn::Status Manager::writeStateFiles(bool logEach) {
     std::lock_guard<std::mutex> lock(saveMutex_);
     // Read before the map is encoded: an edit in between is written now and
     // again next time, never lost.
     const std::optional<uint64_t> revision = backend_->stats().mapRevision;
-    const bool mapUnchanged = skipUnchangedMap && revision && savedMapRevision_ == revision;
+    bool mapUnchanged = revision && savedMapRevision_ == revision;
+    // ...and still there: one removed or moved away (copied off the board)
+    // is written again.
+    if (mapUnchanged) {
+        auto path = statePath(config_.daemon.mapFile);
+        std::error_code ec;
+        mapUnchanged = path && std::filesystem::is_regular_file(*path, ec);
+    }
     struct File {
         const std::string& name;
         bool isMap;
@@ -189,6 +196,8 @@ kpn::Status Manager::writeStateFiles(bool logEach, bool skipUnchangedMap) {
     for (const File& f : {File{config_.daemon.trajectoryFile, false}, File{config_.daemon.mapFile, true}}) {
         if (f.isMap && mapUnchanged) {
             ++unchangedMapSkips_;
+            if (logEach)
+                KPN_LOG_INFO("manager") << "map unchanged since it was written: left " << *statePath(f.name) << " as it is";
             continue;
         }
         auto path = statePath(f.name);

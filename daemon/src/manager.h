@@ -77,10 +77,12 @@ private:
     void applyDecision(const GovernorDecision& d);
     kpn::Result<std::string> statePath(const std::string& path) const;
     // The trajectory and the map to their files in the state directory (at
-    // the stop and by the autosaver), each attempted; the first error. With
-    // `skipUnchangedMap` (autosave) a map whose revision is the one last
-    // written is not written again (a map at its bound, localisation only).
-    kpn::Status writeStateFiles(bool logEach, bool skipUnchangedMap);
+    // the stop and by the autosaver), each attempted; the first error. A map
+    // whose revision is the one last written, and whose file is still there,
+    // is not written again (a map at its bound, localisation only: at 4000
+    // keyframes a 260 MB file, whose rewrite at the stop could outlast the
+    // unit's TimeoutStopSec on slow storage).
+    kpn::Status writeStateFiles(bool logEach);
     nlohmann::json batteryJson() const;
     nlohmann::json autosaveJson() const;
 

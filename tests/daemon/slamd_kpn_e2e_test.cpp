@@ -597,5 +597,44 @@ TEST(SlamdKpnEndToEnd, LocaliseModeTracksInTheLoadedMapWithoutExtendingItUntilSw
     EXPECT_GT(traj->size(), 190u) << "tracked from the first frames, in the loaded map";
 }
 
+// The stop, too, leaves a map file alone that holds the map as it is (a
+// large map flown in localisation only: its rewrite is wasted flash wear
+// and can outlast TimeoutStopSec), but writes it again when it went away
+// meanwhile (copied off the board and removed).
+TEST(SlamdKpnEndToEnd, TheStopLeavesAnUnchangedMapFileAloneButWritesOneThatWentAway) {
+    TempDir t;
+    writeFakeTree(t);
+    const std::string conf = writeConfig(t);
+    ASSERT_NO_FATAL_FAILURE(mapTheRoom(t, conf));
+    const std::string mapFile = t / "state/map.kmap";
+    const auto mapBefore = std::filesystem::last_write_time(mapFile);
+    const std::string mapBytes = TempDir::read(mapFile);
+
+    const pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set", "daemon.map_mode=localise",
+                                  "--set", "daemon.exit_at_end=true"},
+                                 {}, t / "second.log");
+    ASSERT_GT(pid, 0);
+    ASSERT_EQ(waitExit(pid, 120000), 0) << TempDir::read(t / "second.log");
+    const std::string log = TempDir::read(t / "second.log");
+    EXPECT_NE(log.find("map unchanged since it was written: left " + mapFile + " as it is"), std::string::npos) << log;
+    EXPECT_EQ(std::filesystem::last_write_time(mapFile), mapBefore);
+    EXPECT_EQ(TempDir::read(mapFile), mapBytes);
+    EXPECT_GT(std::filesystem::last_write_time(t / "state/trajectory.txt"), mapBefore);  // written as always
+
+    // Removed while the third flight (paced, 10 s) runs: the stop writes it.
+    NotifySocket notify(t / "notify.sock");
+    const pid_t third = spawnSlamd({"--config", conf, "--set", "daemon.load_map=map.kmap", "--set",
+                                    "daemon.map_mode=localise", "--set", "replay.rate=1", "--set", "daemon.exit_at_end=true"},
+                                   {"NOTIFY_SOCKET=" + (t / "notify.sock")}, t / "third.log");
+    const test::ReapOnExit reap{third};
+    ASSERT_GT(third, 0);
+    ASSERT_TRUE(notify.waitFor("READY=1", 30000)) << TempDir::read(t / "third.log");
+    ASSERT_TRUE(std::filesystem::remove(mapFile));
+    ASSERT_EQ(waitExit(third, 60000), 0) << TempDir::read(t / "third.log");
+    EXPECT_NE(TempDir::read(t / "third.log").find("wrote " + mapFile), std::string::npos) << TempDir::read(t / "third.log");
+    ASSERT_TRUE(std::filesystem::exists(mapFile));
+    EXPECT_EQ(std::filesystem::file_size(mapFile), mapBytes.size());  // the same map, its counters aside
+}
+
 }  // namespace
 }  // namespace slamd
