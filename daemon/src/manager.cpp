@@ -171,6 +171,16 @@ kpn::Status Manager::shutdown() {
     kpn::Status first;
     if (auto st = backend_->drainAndStop(); !st) first = st;
     if (!pump_) return first;  // never started: nothing to write
+    // The run in one line, for the journal (and for the end-to-end tests,
+    // which hold a trajectory against the frames that reached SLAM).
+    {
+        const BackendStats s = backend_->stats();
+        const PumpStats ps = pump_->stats();
+        auto line = KPN_LOG_INFO("manager");
+        line << "run: " << ps.captured << " frames captured, " << ps.dropped << " dropped while the backend was busy, "
+             << s.framesProcessed << " processed, " << ps.disconnects << " camera losses";
+        if (s.mapKeyFrames) line << "; map of " << *s.mapKeyFrames << " keyframes, " << s.mapPoints.value_or(0) << " points";
+    }
     if (auto st = writeStateFiles(true); !st && first) first = st;
     return first;
 }

@@ -420,6 +420,14 @@ TEST(SlamdKpnEndToEnd, RefusedCgroupCpusetAtStartKeepsRunningWithoutItAndSaysSo)
 
 // A first flight: the whole replay as fast as possible, then its stop, which
 // leaves the map in t/state/map.kmap.
+// The frames that reached SLAM, from the stop's summary ("run: ... N processed").
+int processedInRun(const std::string& log) {
+    const size_t at = log.find(" processed, ");
+    if (at == std::string::npos) return -1;
+    const size_t from = log.rfind(", ", at);
+    return from == std::string::npos ? -1 : std::stoi(log.substr(from + 2, at - from - 2));
+}
+
 void mapTheRoom(const TempDir& t, const std::string& conf) {
     const pid_t pid = spawnSlamd({"--config", conf, "--set", "daemon.exit_at_end=true"}, {}, t / "first.log");
     ASSERT_GT(pid, 0);
@@ -594,7 +602,15 @@ TEST(SlamdKpnEndToEnd, LocaliseModeTracksInTheLoadedMapWithoutExtendingItUntilSw
 
     auto traj = slam::readTumTrajectory(t / "state/trajectory.txt");
     ASSERT_TRUE(traj) << traj.error().message;
-    EXPECT_GT(traj->size(), 190u) << "tracked from the first frames, in the loaded map";
+    // Paced at the camera's rate, a backend that falls behind on a loaded
+    // machine drops frames before SLAM (185 poses of 200 were seen once
+    // with two SLAM runs beside it): every frame that reached it counts.
+    const int processed = processedInRun(log);
+    ASSERT_GT(processed, 150) << log;
+    const size_t run = log.find("run: ");
+    std::printf("[ measured ] %s; %zu poses\n", log.substr(run, log.find('\n', run) - run).c_str(), traj->size());
+    EXPECT_GT(traj->size() + 10, static_cast<size_t>(processed))
+        << "tracked from the first frames, in the loaded map (" << processed << " processed)";
 }
 
 // The stop, too, leaves a map file alone that holds the map as it is (a
