@@ -18,16 +18,24 @@ constexpr size_t kFeatureRecordBytes = 5 * sizeof(float) + sizeof(int32_t) + 32;
 
 constexpr uint64_t kVersion1Basis = 1469598103934665603ull;
 
-// Appends to a buffer it borrows.
+// Appends to a buffer it borrows (std::string), or only counts the bytes
+// (ByteCount): the one encoding serves both, so the size can never disagree
+// with what is written.
+struct ByteCount {
+    size_t n = 0;
+    void append(const char*, size_t k) { n += k; }
+};
+
+template <typename Out>
 class Writer {
 public:
-    explicit Writer(std::string& buf) : buf_(buf) {}
+    explicit Writer(Out& out) : out_(out) {}
     template <typename T>
     void put(const T& v) {
         static_assert(std::is_trivially_copyable_v<T>);
-        buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+        out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
     }
-    void bytes(const void* p, size_t n) { buf_.append(static_cast<const char*>(p), n); }
+    void bytes(const void* p, size_t n) { out_.append(static_cast<const char*>(p), n); }
     void pose(const SE3& T) {
         const auto& q = T.rotation();
         for (double v : {q.w(), q.x(), q.y(), q.z()}) put(v);
@@ -35,7 +43,7 @@ public:
     }
 
 private:
-    std::string& buf_;
+    Out& out_;
 };
 
 class Reader {
@@ -85,33 +93,6 @@ uint64_t mapFileChecksum(std::string_view payload, uint32_t version) {
     return h.value();
 }
 
-namespace {
-
-// Bytes of one pose record (Writer::pose).
-constexpr size_t kPoseBytes = 7 * sizeof(double);
-
-}  // namespace
-
-size_t encodedMapSize(const Map& map, const PinholeCamera& camera) {
-    size_t n = sizeof(kMagic) + sizeof(uint32_t) + sizeof(uint64_t) + 4 * sizeof(double) + 2 * sizeof(int32_t) +
-               camera.intrinsics().distortion.size() * sizeof(double) + sizeof(int32_t) + sizeof(float) +
-               2 * sizeof(uint64_t);
-    n += sizeof(uint64_t);
-    for (const auto& [id, kf] : map.keyframes()) {
-        if (kf->isBad()) continue;
-        n += 2 * sizeof(uint64_t) + sizeof(double) + kPoseBytes + sizeof(int64_t) + sizeof(uint32_t) +
-             kf->loopEdges().size() * sizeof(uint64_t) + sizeof(uint32_t) +
-             static_cast<size_t>(kf->numFeatures()) * kFeatureRecordBytes;
-    }
-    n += sizeof(uint64_t);
-    for (const auto& [id, mp] : map.mapPoints()) {
-        if (mp->isBad()) continue;
-        n += sizeof(uint64_t) + 3 * sizeof(double) + sizeof(int64_t) + sizeof(uint64_t) + 2 * sizeof(int32_t) +
-             sizeof(uint32_t) + mp->observations().size() * (sizeof(uint64_t) + sizeof(int32_t));
-    }
-    return n + sizeof(uint64_t);  // the checksum
-}
-
 std::string encodeMap(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
                       uint64_t vocabularyId) {
     std::string bytes;
@@ -126,10 +107,11 @@ void sealMap(std::string& payload) {
     payload.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
 }
 
-void encodeMapPayload(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
-                      uint64_t vocabularyId, std::string& out) {
-    out.clear();
-    Writer w(out);
+namespace {
+
+template <typename Out>
+void encode(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels, uint64_t vocabularyId, Out& out) {
+    Writer<Out> w(out);
     w.bytes(kMagic, sizeof(kMagic));
     w.put(kMapFileVersion);
     w.put(vocabularyId);
@@ -187,6 +169,21 @@ void encodeMapPayload(const Map& map, const PinholeCamera& camera, const ScaleLe
             w.put(static_cast<int32_t>(o.index));
         }
     }
+}
+
+}  // namespace
+
+size_t encodedMapSize(const Map& map, const PinholeCamera& camera) {
+    ByteCount count;
+    // The levels only give values, never sizes.
+    encode(map, camera, ScaleLevels{}, 0, count);
+    return count.n + sizeof(uint64_t);  // and the checksum
+}
+
+void encodeMapPayload(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
+                      uint64_t vocabularyId, std::string& out) {
+    out.clear();
+    encode(map, camera, levels, vocabularyId, out);
 }
 
 kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,
