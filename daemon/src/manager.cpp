@@ -190,27 +190,23 @@ kpn::Status Manager::writeStateFiles(bool logEach) {
     // Read before the map is encoded: an edit in between is written now and
     // again next time, never lost.
     const std::optional<uint64_t> revision = backend_->stats().mapRevision;
-    bool mapUnchanged = revision && savedMapRevision_ == revision;
-    // ...and still there: one removed or moved away (copied off the board)
-    // is written again.
-    if (mapUnchanged) {
-        auto path = statePath(config_.daemon.mapFile);
-        std::error_code ec;
-        mapUnchanged = path && std::filesystem::is_regular_file(*path, ec);
-    }
+    const bool mapWritten = revision && savedMapRevision_ == revision;
     struct File {
         const std::string& name;
         bool isMap;
     };
     kpn::Status first;
     for (const File& f : {File{config_.daemon.trajectoryFile, false}, File{config_.daemon.mapFile, true}}) {
-        if (f.isMap && mapUnchanged) {
+        auto path = statePath(f.name);
+        // A map written at this revision is left alone while its file is
+        // there; one removed or moved away (copied off the board) is written
+        // again.
+        std::error_code ec;
+        if (f.isMap && mapWritten && path && std::filesystem::is_regular_file(*path, ec)) {
             ++unchangedMapSkips_;
-            if (logEach)
-                KPN_LOG_INFO("manager") << "map unchanged since it was written: left " << *statePath(f.name) << " as it is";
+            if (logEach) KPN_LOG_INFO("manager") << "map unchanged since it was written: left " << *path << " as it is";
             continue;
         }
-        auto path = statePath(f.name);
         kpn::Status st = !path       ? kpn::Status(path.error())
                          : f.isMap   ? backend_->saveMap(*path)
                                      : backend_->writeTrajectory(*path);
