@@ -1,10 +1,13 @@
 #include "slam/data/map_file.h"
 
+#include "slam/data/durable_file.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <random>
 #include <fstream>
 
 #include "map_fixture.h"
@@ -263,6 +266,26 @@ TEST(MapFile, FailedWriteKeepsPreviousFile) {
     EXPECT_EQ(std::filesystem::file_size(path), size);
     Map m;
     EXPECT_TRUE(loadMap(path, m, f.camera, f.levels, 1).ok());
+}
+
+TEST(DurableFile, ALargeFileGoesOutInPiecesEachCountedAndArrivesWhole) {
+    // Two whole pieces and a tail, every byte distinct enough to catch a
+    // piece written twice or skipped.
+    std::string bytes(2 * kDurableChunk + 12345, '\0');
+    std::mt19937 rng(7);
+    for (char& b : bytes) b = static_cast<char>(rng());
+    const std::string path = tempPath("large.bin");
+    const uint64_t before = durableBytesWritten();
+    ASSERT_TRUE(writeFileDurably(path, bytes).ok());
+    EXPECT_EQ(durableBytesWritten() - before, bytes.size());
+    EXPECT_TRUE(readBytes(path) == bytes);
+    EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+    // A small file and an empty one count what they hold.
+    ASSERT_TRUE(writeFileDurably(path, "0 1 2 3\n").ok());
+    EXPECT_EQ(durableBytesWritten() - before, bytes.size() + 8);
+    ASSERT_TRUE(writeFileDurably(path, "").ok());
+    EXPECT_EQ(durableBytesWritten() - before, bytes.size() + 8);
+    EXPECT_EQ(std::filesystem::file_size(path), 0u);
 }
 
 }  // namespace
