@@ -19,10 +19,17 @@
 #include "kpn/log.h"
 #include "manager.h"
 #include "sd_notifier.h"
+#include "slam/data/durable_file.h"
+#include "stop_keepalive.h"
 
 namespace slamd {
 
 namespace {
+
+// A stop that still writes after kStopCheckS gets kStopExtendS more, again
+// and again while it goes on (the unit's TimeoutStopSec is 30 s).
+constexpr double kStopCheckS = 5.0;
+constexpr double kStopExtendS = 30.0;
 
 double monotonicS() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -193,7 +200,24 @@ int runDaemon(const SlamdOptions& options) {
     governorTimer.stop();
     watchdogTimer.stop();
     server.stop();
-    const auto st = manager.shutdown();
+    kpn::Status st;
+    {
+        // Writing a large map can outlast TimeoutStopSec: ask for more time
+        // while bytes still reach storage (stop_keepalive.h).
+        StopKeepalive keepalive(
+            [] { return slam::durableBytesWritten(); },
+            [&notifier, first = true](double s) mutable {
+                if (first)
+                    KPN_LOG_INFO("slamd") << "stopping takes long but still writes ("
+                                          << slam::durableBytesWritten() / (1u << 20)
+                                          << " MiB written so far): asking the service manager for " << s
+                                          << " s more at a time while it goes on";
+                first = false;
+                notifier.extendTimeout(s);
+            },
+            kStopCheckS, kStopExtendS);
+        st = manager.shutdown();
+    }
     ::close(sigfd);
     KPN_LOG_INFO("slamd") << "stopped";
     return st ? 0 : 1;

@@ -18,6 +18,10 @@ void SdNotifier::reloading() { send("RELOADING=1"); }
 void SdNotifier::stopping() { send("STOPPING=1"); }
 void SdNotifier::watchdog() { send("WATCHDOG=1"); }
 
+void SdNotifier::extendTimeout(double seconds) {
+    send("EXTEND_TIMEOUT_USEC=" + std::to_string(static_cast<uint64_t>(seconds * 1e6)));
+}
+
 void SdNotifier::status(const std::string& line) {
     if (line == lastStatus_) return;
     lastStatus_ = line;

@@ -13,6 +13,9 @@ public:
     void stopping();
     void status(const std::string& line);
     void watchdog();
+    // EXTEND_TIMEOUT_USEC: the current state (here: stopping) may last `seconds`
+    // more from now. Safe from another thread than the other calls.
+    void extendTimeout(double seconds);
     // WatchdogSec of the unit in seconds, 0 when the watchdog is off.
     double watchdogIntervalS() const;
 

@@ -36,6 +36,7 @@ add_library(daemon_core STATIC
     ${CMAKE_CURRENT_LIST_DIR}/command_dispatcher.cpp
     ${CMAKE_CURRENT_LIST_DIR}/control_server.cpp
     ${CMAKE_CURRENT_LIST_DIR}/sd_notifier.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/stop_keepalive.cpp
     ${CMAKE_CURRENT_LIST_DIR}/autosaver.cpp
     ${CMAKE_CURRENT_LIST_DIR}/manager.cpp
     ${CMAKE_CURRENT_LIST_DIR}/manager_control.cpp

@@ -7,6 +7,7 @@ if(TARGET daemon_core)
     kpnslam_add_test(test_daemon_capture
         SOURCES capture_test.cpp fake_v4l2_device.cpp LIBS daemon_core LABELS unit)
     kpnslam_add_test(test_daemon_autosaver SOURCES autosaver_test.cpp LIBS daemon_core LABELS unit)
+    kpnslam_add_test(test_daemon_stop_keepalive SOURCES stop_keepalive_test.cpp LIBS daemon_core LABELS unit)
     kpnslam_add_test(test_daemon_ctl_format SOURCES ctl_format_test.cpp LIBS daemon_core LABELS unit)
     kpnslam_add_test(test_daemon_control SOURCES control_test.cpp LIBS daemon_core LABELS integration)
     kpnslam_add_test(test_daemon_e2e SOURCES slamd_e2e_test.cpp LIBS daemon_core LABELS integration TIMEOUT 120)
