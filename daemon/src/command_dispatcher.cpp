@@ -134,7 +134,13 @@ DispatchResult CommandDispatcher::run(const json& req, const PeerCredentials& pe
         if (action != "save") return fromResult(api_.setMapMode(action, who(peer)));
         if (!req.contains("path") || !req["path"].is_string())
             return reply(error("bad_request", "'map save' needs a string field 'path'", id));
-        return fromResult(api_.saveMap(req["path"], who(peer)));
+        DispatchResult d;
+        d.later = [this, path = req["path"].get<std::string>(), by = who(peer), id](DispatchResult::Send send) {
+            api_.saveMap(path, by, [send = std::move(send), id](kpn::Result<json> r) {
+                send(r ? ok(std::move(r.value()), id) : error("failed", r.error().message, id));
+            });
+        };
+        return d;
     }
     return reply(error("unknown_command",
                        "unknown command '" + cmd + "' (status, watch, unwatch, poses, profile, flight_time, map)", id));

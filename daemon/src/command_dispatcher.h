@@ -3,9 +3,11 @@
 // the JSON, checks the command and its arguments, enforces that control
 // commands come from a permitted peer, and calls the ControlApi. Never
 // throws: anything malformed becomes an error reply. A watch request is
-// validated here and returned to the server, which owns the streaming.
+// validated here and returned to the server, which owns the streaming, and
+// so is a reply that comes later (`map save`).
 // Thread-compatible.
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -21,6 +23,10 @@ struct DispatchResult {
     std::optional<double> watchRateHz;  // set: start (or re-rate) a watch
     bool unwatch = false;
     std::optional<bool> poses;  // set: start (true) or stop (false) the pose stream
+    // Set: `reply` is not the answer; the caller calls later(send) once, and
+    // send(answer) comes once, from any thread, when the work is done.
+    using Send = std::function<void(nlohmann::json)>;
+    std::function<void(Send)> later;
 };
 
 class CommandDispatcher {

@@ -88,6 +88,7 @@ void ControlServer::onAccept() {
             continue;
         }
         c->peer = *cred;
+        c->serial = nextSerial_++;
         if (auto st = loop_.add(fd, EPOLLIN | EPOLLRDHUP, [this, fd](uint32_t ev) { onClient(fd, ev); }); !st) {
             KPN_LOG_WARN("control") << st.error().message;
             ::close(fd);
@@ -116,12 +117,15 @@ void ControlServer::onClient(int fd, uint32_t events) {
             }
             if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
             if (n < 0 && errno == EINTR) continue;
-            // EOF or error: answer what was sent, then go.
+            // EOF or error: answer what was sent, then go. A reply still to
+            // come is waited for, unless the client is gone both ways.
             c.closing = true;
-            if (c.out.empty())
+            if (!c.out.empty())
+                (void)loop_.modify(fd, EPOLLOUT);
+            else if (c.pending == 0 || (events & (EPOLLHUP | EPOLLERR)))
                 drop(fd);
             else
-                (void)loop_.modify(fd, EPOLLOUT);
+                (void)loop_.modify(fd, 0);
             return;
         }
     }
@@ -136,6 +140,13 @@ void ControlServer::handleLine(Client& c, const LineBuffer::Item& item) {
     if (item.line.empty()) return;
     const int fd = c.fd;
     DispatchResult r = dispatcher_.dispatch(item.line, c.peer);
+    if (r.later) {
+        ++c.pending;
+        r.later([this, serial = c.serial](nlohmann::json reply) {
+            loop_.post([this, serial, reply = std::move(reply)] { sendLater(serial, reply); });
+        });
+        return;
+    }
     send(c, r.reply);
     if (!clients_.count(fd)) return;  // dropped while sending: `c` is gone
     if (r.unwatch) c.watch.reset();
@@ -171,6 +182,16 @@ void ControlServer::publishPoses(const std::vector<nlohmann::json>& results) {
         }
 }
 
+void ControlServer::sendLater(uint64_t serial, const nlohmann::json& msg) {
+    for (auto& [fd, c] : clients_)
+        if (c->serial == serial) {
+            --c->pending;
+            send(*c, msg);
+            return;
+        }
+    // The client went away meanwhile: nobody to tell.
+}
+
 void ControlServer::send(Client& c, const nlohmann::json& msg) {
     c.out += msg.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     c.out += '\n';
@@ -191,14 +212,17 @@ void ControlServer::flush(Client& c) {
         }
         if (n < 0 && errno == EINTR) continue;
         if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-            (void)loop_.modify(c.fd, EPOLLIN | EPOLLRDHUP | EPOLLOUT);
+            (void)loop_.modify(c.fd, c.closing ? EPOLLOUT : EPOLLIN | EPOLLRDHUP | EPOLLOUT);
             return;
         }
         drop(c.fd);  // EPIPE and friends: the client is gone
         return;
     }
     if (c.closing) {
-        drop(c.fd);
+        if (c.pending == 0)
+            drop(c.fd);
+        else
+            (void)loop_.modify(c.fd, 0);  // nothing to read any more; a reply to come
         return;
     }
     (void)loop_.modify(c.fd, EPOLLIN | EPOLLRDHUP);

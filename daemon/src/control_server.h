@@ -4,7 +4,10 @@
 // one EventLoop; a client that sends garbage gets an error reply, one that
 // stops reading while watching is disconnected once 1 MiB is queued for it.
 // The listening socket is either bound here or inherited from systemd
-// (socket activation). Bound to the event-loop thread.
+// (socket activation). A reply that comes later (`map save`) goes to the
+// client that asked, if it is still connected, when the work is done; the
+// client's other requests are answered meanwhile. Bound to the event-loop
+// thread.
 
 #include <map>
 #include <memory>
@@ -46,6 +49,7 @@ public:
 private:
     struct Client {
         int fd = -1;
+        uint64_t serial = 0;  // unique for the server's life (an fd is reused)
         PeerCredentials peer;
         LineBuffer in{64 * 1024};
         std::string out;
@@ -53,7 +57,8 @@ private:
         uint64_t watchSeq = 0;
         bool poses = false;
         uint64_t posesSeq = 0;
-        bool closing = false;
+        bool closing = false;  // the client sent EOF: answer, then drop it
+        int pending = 0;       // replies still to come (sendLater)
     };
 
     void onAccept();
@@ -62,6 +67,7 @@ private:
     void send(Client& c, const nlohmann::json& msg);
     void flush(Client& c);
     void drop(int fd);
+    void sendLater(uint64_t serial, const nlohmann::json& msg);
 
     EventLoop& loop_;
     CommandDispatcher& dispatcher_;
@@ -70,6 +76,7 @@ private:
     bool activated_ = false;
     bool ownsPath_ = false;
     std::map<int, std::unique_ptr<Client>> clients_;
+    uint64_t nextSerial_ = 1;
 };
 
 }  // namespace slamd

@@ -1,6 +1,7 @@
 #include "event_loop.h"
 
 #include <sys/epoll.h>
+#include <sys/eventfd.h>
 #include <sys/timerfd.h>
 #include <unistd.h>
 
@@ -10,10 +11,36 @@
 
 namespace slamd {
 
-EventLoop::EventLoop() : epfd_(::epoll_create1(EPOLL_CLOEXEC)) {}
+EventLoop::EventLoop() : epfd_(::epoll_create1(EPOLL_CLOEXEC)) {
+    postFd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+    // Without either, add() fails for every descriptor and the daemon stops
+    // at its first one with the error; post() then only queues.
+    if (postFd_ >= 0) (void)add(postFd_, EPOLLIN, [this](uint32_t) { runPosted(); });
+}
 
 EventLoop::~EventLoop() {
+    if (postFd_ >= 0) ::close(postFd_);
     if (epfd_ >= 0) ::close(epfd_);
+}
+
+void EventLoop::post(std::function<void()> fn) {
+    {
+        std::lock_guard<std::mutex> lock(postMutex_);
+        posted_.push_back(std::move(fn));
+    }
+    const uint64_t one = 1;
+    (void)!::write(postFd_, &one, sizeof one);
+}
+
+void EventLoop::runPosted() {
+    uint64_t count = 0;
+    (void)!::read(postFd_, &count, sizeof count);
+    std::vector<std::function<void()>> now;
+    {
+        std::lock_guard<std::mutex> lock(postMutex_);
+        now.swap(posted_);
+    }
+    for (auto& fn : now) fn();
 }
 
 kpn::Status EventLoop::add(int fd, uint32_t events, Handler handler) {

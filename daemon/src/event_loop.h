@@ -2,12 +2,15 @@
 // One epoll loop for the whole daemon: signals (signalfd), timers (timerfd),
 // the control socket and its clients, the capture thread's eventfd. Handlers
 // run on the loop's thread and may add or remove descriptors, including
-// their own. Bound to one thread; quit() may be called from a handler.
+// their own. Bound to one thread; quit() may be called from a handler, and
+// post() from any thread.
 
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <vector>
 
 #include "kpn/result.h"
 
@@ -31,11 +34,20 @@ public:
     // Dispatches what is ready within `timeoutMs`, then returns (tests).
     kpn::Status runOnce(int timeoutMs);
     void quit() { quit_ = true; }
+    // Runs `fn` on the loop's thread, in the order posted, at its next
+    // iteration (work finished on another thread: a reply to send). What
+    // the loop does not run before it is destroyed is dropped, not run.
+    void post(std::function<void()> fn);
 
 private:
+    void runPosted();
+
     int epfd_;
+    int postFd_ = -1;  // eventfd: readable while posted_ holds something
     bool quit_ = false;
     std::map<int, std::shared_ptr<Handler>> handlers_;
+    std::mutex postMutex_;
+    std::vector<std::function<void()>> posted_;
 };
 
 // A periodic timerfd; the handler is called once per expiry batch.

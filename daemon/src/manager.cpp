@@ -167,6 +167,7 @@ kpn::Status Manager::shutdown() {
     if (stopped_) return {};
     stopped_ = true;
     if (autosaver_) autosaver_->stop();
+    if (mapSaveThread_.joinable()) mapSaveThread_.join();  // a slamctl map save in flight ends first
     if (pump_) pump_->stop();
     kpn::Status first;
     if (auto st = backend_->drainAndStop(); !st) first = st;

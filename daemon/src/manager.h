@@ -2,8 +2,9 @@
 // slamd's manager: owns the backend, the capture, the battery source, the
 // governor and the policy applier, and answers the control socket. The
 // event loop calls tick() periodically; everything here runs on the loop's
-// thread (the capture thread only talks to the backend). Dependencies come
-// in through the constructor, so tests assemble it from fakes.
+// thread (the capture thread only talks to the backend; saves run on
+// threads of their own). Dependencies come in through the constructor, so
+// tests assemble it from fakes.
 
 #include <atomic>
 #include <functional>
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "autosaver.h"
@@ -69,7 +71,9 @@ public:
     kpn::Result<nlohmann::json> setAutomatic(const std::string& who) override;
     nlohmann::json flightTime() override;
     kpn::Result<nlohmann::json> setFlightTime(double seconds, const std::string& who) override;
-    kpn::Result<nlohmann::json> saveMap(const std::string& path, const std::string& who) override;
+    // On a thread of its own, one at a time (a second request meanwhile is
+    // refused); the stop waits for it.
+    void saveMap(const std::string& path, const std::string& who, Done done) override;
     kpn::Result<nlohmann::json> setMapMode(const std::string& mode, const std::string& who) override;
 
 private:
@@ -98,6 +102,8 @@ private:
     std::unique_ptr<FramePump> pump_;
     std::mutex saveMutex_;  // one writer of the state files at a time (autosave, slamctl map save, stop)
     std::unique_ptr<Autosaver> autosaver_;
+    std::thread mapSaveThread_;  // slamctl map save
+    std::atomic<bool> mapSaving_{false};
     std::optional<uint64_t> savedMapRevision_;  // of the last map written (saveMutex_)
     std::atomic<uint64_t> unchangedMapSkips_{0};  // autosaves that left the map file as it was
     std::map<std::string, Mapping> mappings_;

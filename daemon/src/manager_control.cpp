@@ -182,18 +182,33 @@ kpn::Result<json> Manager::setMapMode(const std::string& mode, const std::string
     return json{{"mode", mode}};
 }
 
-kpn::Result<json> Manager::saveMap(const std::string& path, const std::string& who) {
+void Manager::saveMap(const std::string& path, const std::string& who, Done done) {
     auto full = statePath(path);
-    if (!full) return full.error();
+    if (!full) return done(full.error());
+    if (mapSaving_) return done(kpn::Error("a map save is in progress already; ask again once it has replied"));
     // Sub-folders of the state directory are created on demand ("maps/m1.kmap").
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(*full).parent_path(), ec);
-    {
-        std::lock_guard<std::mutex> lock(saveMutex_);  // not beside an autosave of the same file
-        if (auto st = backend_->saveMap(*full); !st) return st.error();
-    }
-    KPN_LOG_INFO("control") << "map saved to " << *full << " for " << who;
-    return json{{"path", *full}};
+    if (mapSaveThread_.joinable()) mapSaveThread_.join();  // the previous save, done
+    mapSaving_ = true;
+    // The disk's time is spent here, off the event loop: clients, the
+    // governor and the watchdog go on meanwhile.
+    mapSaveThread_ = std::thread([this, full = *full, who, done = std::move(done)] {
+        kpn::Status st;
+        {
+            std::lock_guard<std::mutex> lock(saveMutex_);  // not beside an autosave of the same file
+            st = backend_->saveMap(full);
+        }
+        if (st)
+            KPN_LOG_INFO("control") << "map saved to " << full << " for " << who;
+        else
+            KPN_LOG_WARN("control") << "map save for " << who << " failed: " << st.error().message;
+        mapSaving_ = false;
+        if (st)
+            done(json{{"path", full}});
+        else
+            done(st.error());
+    });
 }
 
 }  // namespace slamd

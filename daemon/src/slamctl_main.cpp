@@ -130,7 +130,9 @@ int main(int argc, char** argv) {
     slamd::CtlClient client;
     if (auto st = client.connect(socket); !st) return fail(st.error().message);
     if (auto st = client.send(req); !st) return fail(st.error().message);
-    auto reply = client.readReply(10000);
+    // A map save replies once the file is on storage: at the map's bound
+    // (about 260 MB) that can take minutes on a slow SD card.
+    auto reply = client.readReply(req.value("action", std::string()) == "save" ? 600000 : 10000);
     if (!reply) return fail(reply.error().message);
     if (cmd != "watch" && cmd != "poses") return show(*reply, json, human);
 

@@ -1,6 +1,7 @@
 // The control socket over a real Unix socket in a temp dir: every command,
 // malformed and oversized requests, permission checks, 50 clients at once,
-// an inherited (socket-activated) listener, blocking as systemd passes it.
+// an inherited (socket-activated) listener, blocking as systemd passes it,
+// and a map save whose reply comes later while other requests are answered.
 #include <gtest/gtest.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
@@ -9,9 +10,12 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 #include "control_server.h"
 #include "ctl_client.h"
@@ -44,9 +48,30 @@ public:
         flight = s;
         return flightTime();
     }
-    kpn::Result<json> saveMap(const std::string& path, const std::string&) override {
+    // Answers at once, or (holdSaves) only when the test finishes it, from
+    // the test's thread, as a save thread would.
+    void saveMap(const std::string& path, const std::string&, Done done) override {
+        std::lock_guard<std::mutex> lock(savesMutex);
         savedMap = path;
-        return json{{"path", "/state/" + path}};
+        if (!holdSaves) return done(json{{"path", "/state/" + path}});
+        held.emplace_back(path, std::move(done));
+    }
+    size_t heldSaves() {
+        std::lock_guard<std::mutex> lock(savesMutex);
+        return held.size();
+    }
+    // The oldest held save ends, written or failed.
+    void finishSave(const std::string& error = "") {
+        std::pair<std::string, Done> s;
+        {
+            std::lock_guard<std::mutex> lock(savesMutex);
+            s = std::move(held.front());
+            held.erase(held.begin());
+        }
+        if (error.empty())
+            s.second(json{{"path", "/state/" + s.first}});
+        else
+            s.second(kpn::Error(error));
     }
     kpn::Result<json> setMapMode(const std::string& m, const std::string&) override {
         mapMode = m;
@@ -58,6 +83,9 @@ public:
     bool manual = false;
     double flight = 1140;
     std::string savedMap, lastWho, mapMode = "build";
+    std::mutex savesMutex;
+    std::atomic<bool> holdSaves{false};
+    std::vector<std::pair<std::string, Done>> held;
 };
 
 // Runs an EventLoop with a ControlServer on its own thread.
@@ -178,6 +206,83 @@ TEST(ControlSocket, EveryCommand) {
 }
 
 // `poses` streams every frame's pose event, in order, to the clients that
+
+// Waits until the fake holds `n` saves (the server dispatches on its own
+// thread).
+bool waitForHeld(FakeApi& api, size_t n) {
+    for (int i = 0; i < 500 && api.heldSaves() < n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return api.heldSaves() == n;
+}
+
+// A map save takes as long as the disk: its reply comes when it is written,
+// and meanwhile the same client and others are answered (the event loop also
+// serves the governor and the watchdog). A failed save says why; a client
+// that half-closed after asking still gets its reply; one that went away is
+// skipped.
+TEST(ControlSocket, AMapSaveRepliesWhenWrittenWhileOtherRequestsAreAnswered) {
+    TempDir t;
+    Harness h(allowSelf(), serverConfig(t));
+    h.api.holdSaves = true;
+    CtlClient a, b;
+    ASSERT_TRUE(a.connect(h.path));
+    ASSERT_TRUE(b.connect(h.path));
+    ASSERT_TRUE(a.send({{"cmd", "map"}, {"action", "save"}, {"path", "maps/m1.kmap"}, {"id", "save"}}));
+    ASSERT_TRUE(waitForHeld(h.api, 1));
+    // While it writes: the asking client and another one are answered.
+    EXPECT_EQ(ask(a, {{"cmd", "status"}, {"id", 1}})["id"], 1);
+    EXPECT_EQ(ask(b, {{"cmd", "profile"}})["result"]["active"], "A");
+    h.api.finishSave();
+    json r = ask(b, {{"cmd", "status"}});  // b gets nothing of a's
+    EXPECT_FALSE(r.contains("id"));
+    auto done = a.readReply(5000);
+    ASSERT_TRUE(done) << done.error().message;
+    EXPECT_EQ((*done)["id"], "save");
+    EXPECT_EQ((*done)["ok"], true);
+    EXPECT_EQ((*done)["result"]["path"], "/state/maps/m1.kmap");
+
+    // A failed save.
+    ASSERT_TRUE(a.send({{"cmd", "map"}, {"action", "save"}, {"path", "full.kmap"}, {"id", 2}}));
+    ASSERT_TRUE(waitForHeld(h.api, 1));
+    h.api.finishSave("/state/full.kmap.tmp: write failed: No space left on device");
+    done = a.readReply(5000);
+    ASSERT_TRUE(done) << done.error().message;
+    EXPECT_EQ((*done)["id"], 2);
+    EXPECT_EQ((*done)["ok"], false);
+    EXPECT_EQ((*done)["error"]["code"], "failed");
+    EXPECT_EQ((*done)["error"]["message"], "/state/full.kmap.tmp: write failed: No space left on device");
+
+    // A client that sends its request and then EOF (echo ... | socat) still
+    // reads the reply, then the server closes the connection.
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::strncpy(addr.sun_path, h.path.c_str(), sizeof addr.sun_path - 1);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    const std::string line = R"({"cmd":"map","action":"save","path":"eof.kmap"})" "\n";
+    ASSERT_EQ(::send(fd, line.data(), line.size(), MSG_NOSIGNAL), static_cast<ssize_t>(line.size()));
+    ::shutdown(fd, SHUT_WR);
+    ASSERT_TRUE(waitForHeld(h.api, 1));
+    EXPECT_EQ(ask(b, {{"cmd", "status"}})["ok"], true);  // the loop goes on meanwhile
+    h.api.finishSave();
+    std::string got;
+    char buf[512];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) got.append(buf, static_cast<size_t>(n));
+    ::close(fd);  // recv returned 0: the server closed after replying
+    EXPECT_EQ(json::parse(got)["result"]["path"], "/state/eof.kmap") << got;
+
+    // A client gone before its reply: nothing to send it, nothing breaks.
+    {
+        CtlClient gone;
+        ASSERT_TRUE(gone.connect(h.path));
+        ASSERT_TRUE(gone.send({{"cmd", "map"}, {"action", "save"}, {"path", "gone.kmap"}}));
+        ASSERT_TRUE(waitForHeld(h.api, 1));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the server sees it go
+    h.api.finishSave();
+    EXPECT_EQ(ask(a, {{"cmd", "status"}, {"id", "last"}})["id"], "last");
+    EXPECT_EQ(ask(b, {{"cmd", "status"}})["ok"], true);
+}
+
 // asked, until they stop it; others get none.
 TEST(ControlSocket, PoseStreamReachesOnlyItsSubscribersInFrameOrder) {
     TempDir t;

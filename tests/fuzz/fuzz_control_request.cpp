@@ -31,9 +31,9 @@ public:
         flight_ = s;
         return flightTime();
     }
-    kpn::Result<json> saveMap(const std::string& path, const std::string&) override {
-        if (path.find("..") != std::string::npos) return kpn::Error("path leaves the state folder");
-        return json{{"path", "/state/" + path}};
+    void saveMap(const std::string& path, const std::string&, Done done) override {
+        if (path.find("..") != std::string::npos) return done(kpn::Error("path leaves the state folder"));
+        done(json{{"path", "/state/" + path}});
     }
     kpn::Result<json> setMapMode(const std::string& mode, const std::string&) override {
         FUZZ_CHECK(mode == "localise" || mode == "build", "a map mode the dispatcher should have refused");
@@ -61,6 +61,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         r = dispatcher.dispatch(line, peer);
     } catch (...) {
         FUZZ_CHECK(false, "dispatch() threw");
+    }
+    if (r.later) {  // a reply that comes later (map save): this fake answers at once
+        int sent = 0;
+        r.later([&](json reply) {
+            r.reply = std::move(reply);
+            ++sent;
+        });
+        FUZZ_CHECK(sent == 1, "a later reply sent other than once");
     }
     FUZZ_CHECK(r.reply.is_object() && r.reply.contains("ok") && r.reply["ok"].is_boolean(),
                "a reply without a boolean 'ok'");
