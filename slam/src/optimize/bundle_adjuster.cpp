@@ -1,6 +1,7 @@
 #include "slam/optimize/bundle_adjuster.h"
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -21,6 +22,18 @@
 namespace slam {
 
 namespace {
+
+std::atomic<uint64_t> iterationsDone{0};
+
+// Counts every iteration; reads nothing of the solve, so the result is the
+// same with it.
+class ProgressCallback final : public ceres::IterationCallback {
+public:
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+        iterationsDone.fetch_add(1, std::memory_order_relaxed);
+        return ceres::SOLVER_CONTINUE;
+    }
+};
 
 class CancelCallback final : public ceres::IterationCallback {
 public:
@@ -67,6 +80,8 @@ double meanSquaredCentreDistance(const std::vector<SE3>& current, const std::vec
 }
 
 }  // namespace
+
+uint64_t bundleAdjustIterations() { return iterationsDone.load(std::memory_order_relaxed); }
 
 BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
                       const std::vector<BAObservation>& obs, const Eigen::Matrix3d& K,
@@ -173,6 +188,8 @@ BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
         solverOptions.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     }
     solverOptions.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    ProgressCallback progress;
+    solverOptions.callbacks.push_back(&progress);
     std::unique_ptr<CancelCallback> callback;
     if (options.cancel) {
         callback = std::make_unique<CancelCallback>(options.cancel);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstring>
 #include <iostream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -127,6 +128,24 @@ TEST(BundleAdjuster, ConvergesAndFlagsOutliers) {
     }
     EXPECT_GE(caught, 0.95 * injected);
     EXPECT_LT(falseAlarm, 0.08 * static_cast<double>(s.obs.size()));
+}
+
+// The process-wide count a stopping slamd watches moves by each iteration,
+// both passes' and those of a concurrent adjustment alike.
+TEST(BundleAdjuster, EveryIterationIsCountedForWhoeverWatchesProgress) {
+    BAScene a = makeScene(62, 6, 400, 0.05);
+    const uint64_t before = bundleAdjustIterations();
+    const BAResult r = bundleAdjust(a.poses, a.points, a.obs, test::intrinsics(), BAOptions{});
+    ASSERT_GT(r.iterations, 2);
+    EXPECT_EQ(bundleAdjustIterations() - before, static_cast<uint64_t>(r.iterations));
+    // Two at once on two threads: none lost.
+    BAScene b = makeScene(63, 6, 400, 0.05), c = makeScene(64, 6, 400, 0.05);
+    BAResult rb, rc;
+    const uint64_t before2 = bundleAdjustIterations();
+    std::thread other([&] { rc = bundleAdjust(c.poses, c.points, c.obs, test::intrinsics(), BAOptions{}); });
+    rb = bundleAdjust(b.poses, b.points, b.obs, test::intrinsics(), BAOptions{});
+    other.join();
+    EXPECT_EQ(bundleAdjustIterations() - before2, static_cast<uint64_t>(rb.iterations + rc.iterations));
 }
 
 TEST(BundleAdjuster, DeterministicBitForBit) {

@@ -5,6 +5,7 @@
 // cancellation the result is bit-identical run to run. Reentrant.
 
 #include <atomic>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -75,5 +76,10 @@ struct BAResult {
 BAResult bundleAdjust(std::vector<BAPose>& poses, std::vector<BAPoint>& points,
                       const std::vector<BAObservation>& obs, const Eigen::Matrix3d& K,
                       const BAOptions& options);
+
+// Solver iterations that bundle adjustments in this process have finished
+// (monotonic, thread-safe): progress that can be seen while a long one runs,
+// such as a global adjustment of a large map that a stop waits for.
+uint64_t bundleAdjustIterations();
 
 }  // namespace slam
