@@ -20,6 +20,7 @@
 #include "manager.h"
 #include "sd_notifier.h"
 #include "slam/data/durable_file.h"
+#include "slam/optimize/bundle_adjuster.h"
 #include "stop_keepalive.h"
 
 namespace slamd {
@@ -202,16 +203,18 @@ int runDaemon(const SlamdOptions& options) {
     server.stop();
     kpn::Status st;
     {
-        // Writing a large map can outlast TimeoutStopSec: ask for more time
-        // while bytes still reach storage (stop_keepalive.h).
+        // Writing a large map, or the drain waiting for the global adjustment
+        // of one, can outlast TimeoutStopSec: ask for more time while bytes
+        // still reach storage or adjustments still iterate (stop_keepalive.h).
         StopKeepalive keepalive(
-            [] { return slam::durableBytesWritten(); },
+            [] { return slam::durableBytesWritten() + slam::bundleAdjustIterations(); },
             [&notifier, first = true](double s) mutable {
                 if (first)
-                    KPN_LOG_INFO("slamd") << "stopping takes long but still writes ("
-                                          << slam::durableBytesWritten() / (1u << 20)
-                                          << " MiB written so far): asking the service manager for " << s
-                                          << " s more at a time while it goes on";
+                    KPN_LOG_INFO("slamd") << "stopping takes long but goes on ("
+                                          << slam::durableBytesWritten() / (1u << 20) << " MiB written, "
+                                          << slam::bundleAdjustIterations()
+                                          << " adjustment iterations so far): asking the service manager for " << s
+                                          << " s more at a time while it does";
                 first = false;
                 notifier.extendTimeout(s);
             },

@@ -2,8 +2,9 @@
 // Keeps systemd from killing a stop that is slow but still going. The unit
 // gives slamd TimeoutStopSec (30 s) to drain the pipeline and write the
 // trajectory and the map; a map near its bound (hundreds of MB) written to a
-// slow SD card can need longer, and a kill then loses the flight since the
-// last autosave. While a StopKeepalive lives, its thread looks at a progress
+// slow SD card, or the global adjustment of such a map that the drain waits
+// for, can need longer, and a kill then loses the flight since the last
+// autosave. While a StopKeepalive lives, its thread looks at a progress
 // count every checkS seconds and, when the count moved since the last look,
 // asks for extendS seconds more (sd_notify EXTEND_TIMEOUT_USEC). A stop that
 // stops moving gets no more: systemd kills it at the later of TimeoutStopSec
