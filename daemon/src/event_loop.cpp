@@ -13,9 +13,10 @@ namespace slamd {
 
 EventLoop::EventLoop() : epfd_(::epoll_create1(EPOLL_CLOEXEC)) {
     postFd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
-    // Without either, add() fails for every descriptor and the daemon stops
-    // at its first one with the error; post() then only queues.
-    if (postFd_ >= 0) (void)add(postFd_, EPOLLIN, [this](uint32_t) { runPosted(); });
+    if (postFd_ < 0)
+        postError_ = std::string("eventfd for work posted to the event loop: ") + std::strerror(errno);
+    else if (auto st = add(postFd_, EPOLLIN, [this](uint32_t) { runPosted(); }); !st)
+        postError_ = st.error().message;
 }
 
 EventLoop::~EventLoop() {
@@ -68,6 +69,9 @@ void EventLoop::remove(int fd) {
 }
 
 kpn::Status EventLoop::runOnce(int timeoutMs) {
+    // Posted work (replies from other threads) would never run: say so
+    // rather than leave clients waiting.
+    if (!postError_.empty()) return kpn::Error(postError_);
     epoll_event events[32];
     const int n = ::epoll_wait(epfd_, events, 32, timeoutMs);
     if (n < 0) {

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "kpn/result.h"
@@ -43,7 +44,8 @@ private:
     void runPosted();
 
     int epfd_;
-    int postFd_ = -1;  // eventfd: readable while posted_ holds something
+    int postFd_ = -1;        // eventfd: readable while posted_ holds something
+    std::string postError_;  // why posting cannot work (run() returns it)
     bool quit_ = false;
     std::map<int, std::shared_ptr<Handler>> handlers_;
     std::mutex postMutex_;

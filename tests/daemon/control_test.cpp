@@ -3,8 +3,10 @@
 // an inherited (socket-activated) listener, blocking as systemd passes it,
 // and a map save whose reply comes later while other requests are answered.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
@@ -141,6 +143,41 @@ json ask(CtlClient& c, const json& req) {
     auto r = c.readReply(5000);
     EXPECT_TRUE(r) << (r ? "" : r.error().message);
     return r ? *r : json();
+}
+
+// Work posted from another thread runs on the loop's thread, in order; a
+// loop that cannot take posted work (no descriptor left for its eventfd)
+// says so when run instead of leaving map-save replies unsent.
+TEST(EventLoop, PostedWorkRunsOnTheLoopInOrderAndALoopWithoutItSaysWhy) {
+    EventLoop loop;
+    std::vector<int> ran;
+    std::thread::id ranOn;
+    std::thread poster([&] {
+        for (int k = 0; k < 3; ++k) loop.post([&, k] {
+            ran.push_back(k);
+            ranOn = std::this_thread::get_id();
+        });
+    });
+    poster.join();
+    ASSERT_TRUE(loop.runOnce(1000));
+    EXPECT_EQ(ran, (std::vector<int>{0, 1, 2}));
+    EXPECT_EQ(ranOn, std::this_thread::get_id());
+
+    // Room for exactly one more descriptor: the epoll set takes it.
+    const int probe = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    ASSERT_GE(probe, 0);
+    ::close(probe);
+    rlimit old{};
+    ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &old), 0);
+    rlimit tight = old;
+    tight.rlim_cur = static_cast<rlim_t>(probe + 1);
+    ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &tight), 0);
+    auto starved = std::make_unique<EventLoop>();
+    ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &old), 0);
+    const kpn::Status st = starved->runOnce(0);
+    ASSERT_FALSE(st);
+    EXPECT_NE(st.error().message.find("eventfd for work posted to the event loop"), std::string::npos)
+        << st.error().message;
 }
 
 TEST(ControlSocket, EveryCommand) {
