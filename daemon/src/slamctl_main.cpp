@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
 
     nlohmann::json req;
     std::string (*human)(const nlohmann::json&) = nullptr;
+    int replyTimeoutMs = 10000;
     const std::string& cmd = args[0];
     if (cmd == "status" && args.size() == 1) {
         req = {{"cmd", "status"}};
@@ -120,6 +121,9 @@ int main(int argc, char** argv) {
     } else if (cmd == "map" && args.size() == 3 && args[1] == "save") {
         req = {{"cmd", "map"}, {"action", "save"}, {"path", args[2]}};
         human = formatMap;
+        // It replies once the file is on storage: at the map's bound (about
+        // 260 MB) that can take minutes on a slow SD card.
+        replyTimeoutMs = 600000;
     } else if (cmd == "map" && args.size() == 2 && (args[1] == "localise" || args[1] == "build")) {
         req = {{"cmd", "map"}, {"action", args[1]}};
         human = formatMapMode;
@@ -130,9 +134,7 @@ int main(int argc, char** argv) {
     slamd::CtlClient client;
     if (auto st = client.connect(socket); !st) return fail(st.error().message);
     if (auto st = client.send(req); !st) return fail(st.error().message);
-    // A map save replies once the file is on storage: at the map's bound
-    // (about 260 MB) that can take minutes on a slow SD card.
-    auto reply = client.readReply(req.value("action", std::string()) == "save" ? 600000 : 10000);
+    auto reply = client.readReply(replyTimeoutMs);
     if (!reply) return fail(reply.error().message);
     if (cmd != "watch" && cmd != "poses") return show(*reply, json, human);
 
