@@ -7,6 +7,14 @@
 
 namespace slam {
 
+namespace {
+// What a culled keyframe holds instead of its features.
+const std::shared_ptr<const std::vector<cv::KeyPoint>>& noFeatures() {
+    static const auto none = std::make_shared<const std::vector<cv::KeyPoint>>();
+    return none;
+}
+}  // namespace
+
 KeyFrame::KeyFrame(uint64_t id, const Frame& frame)
     : id_(id),
       frameId_(frame.id()),
@@ -14,7 +22,7 @@ KeyFrame::KeyFrame(uint64_t id, const Frame& frame)
       Tcw_(frame.pose()),
       camera_(&frame.camera()),
       levels_(&frame.levels()),
-      keysUn_(frame.keysUn()),
+      keysUn_(std::make_shared<const std::vector<cv::KeyPoint>>(frame.keysUn())),
       descriptors_(frame.descriptors()),
       grid_(frame.grid()),
       mapPoints_(frame.mapPoints) {}
@@ -26,7 +34,7 @@ KeyFrame::KeyFrame(const KeyFrameData& d, const PinholeCamera& camera, const Sca
       Tcw_(d.Tcw),
       camera_(&camera),
       levels_(&levels),
-      keysUn_(d.keysUn),
+      keysUn_(std::make_shared<const std::vector<cv::KeyPoint>>(d.keysUn)),
       descriptors_(d.descriptors),
       grid_(d.keysUn, camera.undistortedBounds()),
       mapPoints_(d.keysUn.size()) {}
@@ -175,7 +183,7 @@ void KeyFrame::setBad() {
     // What stays is what a culled keyframe is still asked for: its id,
     // times and pose through the spanning tree (frames referenced to it).
     // Its features would otherwise stay alive with every frame record.
-    keysUn_ = {};
+    keysUn_ = noFeatures();
     descriptors_ = cv::Mat();
     grid_ = FeatureGrid();
     mapPoints_ = {};

@@ -1,8 +1,10 @@
 #include "slam/data/map_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <type_traits>
 #include <vector>
 
 #include "fnv1a.h"
@@ -24,6 +26,40 @@ constexpr uint64_t kVersion1Basis = 1469598103934665603ull;
 struct ByteCount {
     size_t n = 0;
     void append(const char*, size_t k) { n += k; }
+    size_t hole(size_t k) {
+        n += k;
+        return 0;
+    }
+    void patch(size_t, const char*, size_t) {}
+};
+
+// Writes into a buffer from its start, growing it only when it is too
+// small (a buffer sized beforehand is written in place, never filled with
+// zeros first), and leaves holes to be written later; finish() cuts it to
+// what was written.
+class BufferOut {
+public:
+    BufferOut(std::string& s, size_t at) : s_(s), pos_(at) {}
+    void append(const char* p, size_t k) {
+        reserve(k);
+        std::memcpy(s_.data() + pos_, p, k);
+        pos_ += k;
+    }
+    size_t hole(size_t k) {
+        reserve(k);
+        const size_t at = pos_;
+        pos_ += k;
+        return at;
+    }
+    void patch(size_t at, const char* p, size_t k) { std::memcpy(s_.data() + at, p, k); }
+    void finish() { s_.resize(pos_); }
+
+private:
+    void reserve(size_t k) {
+        if (pos_ + k > s_.size()) s_.resize(std::max(2 * s_.size(), pos_ + k));
+    }
+    std::string& s_;
+    size_t pos_;
 };
 
 template <typename Out>
@@ -36,6 +72,13 @@ public:
         out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
     }
     void bytes(const void* p, size_t n) { out_.append(static_cast<const char*>(p), n); }
+    size_t hole(size_t n) { return out_.hole(n); }
+    // Writes `v` at `offset`, in a hole left for it.
+    template <typename T>
+    void patch(size_t offset, const T& v) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        out_.patch(offset, reinterpret_cast<const char*>(&v), sizeof(T));
+    }
     void pose(const SE3& T) {
         const auto& q = T.rotation();
         for (double v : {q.w(), q.x(), q.y(), q.z()}) put(v);
@@ -96,7 +139,7 @@ uint64_t mapFileChecksum(std::string_view payload, uint32_t version) {
 std::string encodeMap(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
                       uint64_t vocabularyId) {
     std::string bytes;
-    bytes.reserve(encodedMapSize(map, camera));
+    bytes.resize(encodedMapSize(map, camera));
     encodeMapPayload(map, camera, levels, vocabularyId, bytes);
     sealMap(bytes);
     return bytes;
@@ -110,7 +153,22 @@ void sealMap(std::string& payload) {
 namespace {
 
 template <typename Out>
-void encode(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels, uint64_t vocabularyId, Out& out) {
+void putFeatures(Writer<Out>& w, const std::vector<cv::KeyPoint>& keys, const cv::Mat& descriptors) {
+    for (const auto& kp : keys) {
+        w.put(kp.pt.x);
+        w.put(kp.pt.y);
+        w.put(kp.angle);
+        w.put(kp.size);
+        w.put(kp.response);
+        w.put(static_cast<int32_t>(kp.octave));
+    }
+    for (int i = 0; i < static_cast<int>(keys.size()); ++i) w.bytes(descriptors.ptr<uint8_t>(i), 32);
+}
+
+// `features(w, kf)` writes the keyframe's features or leaves room for them.
+template <typename Out, typename Features>
+void encode(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels, uint64_t vocabularyId, Out& out,
+            Features&& features) {
     Writer<Out> w(out);
     w.bytes(kMagic, sizeof(kMagic));
     w.put(kMapFileVersion);
@@ -127,12 +185,13 @@ void encode(const Map& map, const PinholeCamera& camera, const ScaleLevels& leve
 
     // Keyframes culled but not purged yet stay out, as bad points do:
     // loading would bring them back to life.
-    size_t goodKeyFrames = 0;
-    for (const auto& [id, kf] : map.keyframes())
-        if (!kf->isBad()) ++goodKeyFrames;
-    w.put(static_cast<uint64_t>(goodKeyFrames));
+    // Counts are written where they belong once known: the map is walked
+    // once (a walk over a flight's points is most of the time it is held).
+    const size_t keyFrameCountAt = w.hole(sizeof(uint64_t));
+    uint64_t goodKeyFrames = 0;
     for (const auto& [id, kf] : map.keyframes()) {
         if (kf->isBad()) continue;
+        ++goodKeyFrames;
         w.put(kf->id());
         w.put(kf->frameId());
         w.put(kf->timestamp());
@@ -141,22 +200,14 @@ void encode(const Map& map, const PinholeCamera& camera, const ScaleLevels& leve
         w.put(static_cast<uint32_t>(kf->loopEdges().size()));
         for (const auto& [lid, l] : kf->loopEdges()) w.put(lid);
         w.put(static_cast<uint32_t>(kf->numFeatures()));
-        for (const auto& kp : kf->keysUn()) {
-            w.put(kp.pt.x);
-            w.put(kp.pt.y);
-            w.put(kp.angle);
-            w.put(kp.size);
-            w.put(kp.response);
-            w.put(static_cast<int32_t>(kp.octave));
-        }
-        for (int i = 0; i < kf->numFeatures(); ++i) w.bytes(kf->descriptor(i), 32);
+        features(w, *kf);
     }
-    size_t goodPoints = 0;
-    for (const auto& [id, mp] : map.mapPoints())
-        if (!mp->isBad()) ++goodPoints;
-    w.put(static_cast<uint64_t>(goodPoints));
+    w.patch(keyFrameCountAt, goodKeyFrames);
+    const size_t pointCountAt = w.hole(sizeof(uint64_t));
+    uint64_t goodPoints = 0;
     for (const auto& [id, mp] : map.mapPoints()) {
         if (mp->isBad()) continue;
+        ++goodPoints;
         w.put(mp->id());
         for (int i = 0; i < 3; ++i) w.put(mp->position()[i]);
         w.put(static_cast<int64_t>(mp->referenceKeyFrame() ? static_cast<int64_t>(mp->referenceKeyFrame()->id()) : -1));
@@ -164,11 +215,16 @@ void encode(const Map& map, const PinholeCamera& camera, const ScaleLevels& leve
         w.put(static_cast<int32_t>(mp->visible()));
         w.put(static_cast<int32_t>(mp->found()));
         w.put(static_cast<uint32_t>(mp->observations().size()));
-        for (const auto& [kid, o] : mp->observations()) {
-            w.put(kid);
-            w.put(static_cast<int32_t>(o.index));
+        if constexpr (std::is_same_v<Out, ByteCount>) {
+            w.hole(mp->observations().size() * (sizeof(uint64_t) + sizeof(int32_t)));  // no walk to count
+        } else {
+            for (const auto& [kid, o] : mp->observations()) {
+                w.put(kid);
+                w.put(static_cast<int32_t>(o.index));
+            }
         }
     }
+    w.patch(pointCountAt, goodPoints);
 }
 
 }  // namespace
@@ -176,14 +232,40 @@ void encode(const Map& map, const PinholeCamera& camera, const ScaleLevels& leve
 size_t encodedMapSize(const Map& map, const PinholeCamera& camera) {
     ByteCount count;
     // The levels only give values, never sizes.
-    encode(map, camera, ScaleLevels{}, 0, count);
+    encode(map, camera, ScaleLevels{}, 0, count, [](Writer<ByteCount>& w, const KeyFrame& kf) {
+        w.hole(static_cast<size_t>(kf.numFeatures()) * kFeatureRecordBytes);
+    });
     return count.n + sizeof(uint64_t);  // and the checksum
 }
 
 void encodeMapPayload(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
                       uint64_t vocabularyId, std::string& out) {
-    out.clear();
-    encode(map, camera, levels, vocabularyId, out);
+    BufferOut buffer(out, 0);
+    encode(map, camera, levels, vocabularyId, buffer, [](Writer<BufferOut>& w, const KeyFrame& kf) {
+        putFeatures(w, kf.keysUn(), kf.descriptors());
+    });
+    buffer.finish();
+}
+
+DeferredFeatures encodeMapPayloadDeferred(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
+                                          uint64_t vocabularyId, std::string& out) {
+    DeferredFeatures later;
+    later.parts.reserve(map.numKeyFrames());
+    BufferOut buffer(out, 0);
+    encode(map, camera, levels, vocabularyId, buffer, [&](Writer<BufferOut>& w, const KeyFrame& kf) {
+        const size_t at = w.hole(static_cast<size_t>(kf.numFeatures()) * kFeatureRecordBytes);
+        later.parts.push_back({at, kf.sharedKeysUn(), kf.descriptors()});
+    });
+    buffer.finish();
+    return later;
+}
+
+void fillMapFeatures(const DeferredFeatures& features, std::string& payload) {
+    for (const DeferredFeatures::Part& p : features.parts) {
+        BufferOut at(payload, p.offset);
+        Writer<BufferOut> w(at);
+        putFeatures(w, *p.keysUn, p.descriptors);
+    }
 }
 
 kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera& camera,

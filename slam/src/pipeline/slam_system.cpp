@@ -185,8 +185,9 @@ kpn::Status SlamSystem::finish(BaResultSource& results) {
 }
 
 kpn::Status SlamSystem::saveMap(const std::string& path) const {
-    // Tracking waits only while the map is measured and encoded: not for
-    // the buffer's page faults, the checksum or the disk.
+    // Tracking waits only while the map is measured and encoded without
+    // the keyframes' features: not for the buffer's page faults, the
+    // features, the checksum or the disk.
     size_t size = 0;
     {
         std::lock_guard lock(stateMutex_);
@@ -194,10 +195,13 @@ kpn::Status SlamSystem::saveMap(const std::string& path) const {
     }
     // Faulted in here, with room for what the map gains meanwhile.
     std::string bytes(size + size / 8 + 4096, '\0');
+    DeferredFeatures features;
     {
         std::lock_guard lock(stateMutex_);
-        encodeMapPayload(map_, camera_, levels_, vocabulary_ ? vocabulary_->id() : 0, bytes);
+        features = encodeMapPayloadDeferred(map_, camera_, levels_, vocabulary_ ? vocabulary_->id() : 0, bytes);
     }
+    fillMapFeatures(features, bytes);
+    features = {};  // lets go of the features of keyframes culled meanwhile
     sealMap(bytes);
     return writeFileDurably(path, bytes);
 }

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <random>
 #include <fstream>
+#include <memory>
+#include <thread>
 
 #include "map_fixture.h"
 
@@ -111,6 +113,65 @@ TEST(MapFile, ThePayloadSealedAfterwardsIsTheFileAndTheSizeIsExact) {
     encodeMapPayload(f.map, f.camera, f.levels, 77, small);  // grows
     sealMap(small);
     EXPECT_EQ(small, file);
+}
+
+// A running save (SlamSystem::saveMap) holds the map still only for the
+// payload without the keyframes' features, and writes those afterwards from
+// buffers it shares with the keyframes. The bytes are the file's even when
+// every keyframe is culled and the map torn down in between: what was held
+// still is what gets written.
+TEST(MapFile, FeaturesWrittenAfterTheLockGiveTheFileEvenWhenTheirKeyframesAreGone) {
+    auto f = std::make_unique<test::MapFixture>(5, 150);
+    f->map.keyframes().rbegin()->second->setBad();  // culled before: left out
+    const std::string path = tempPath("deferred.map");
+    ASSERT_TRUE(saveMap(path, f->map, f->camera, f->levels, 77).ok());
+    const std::string file = readBytes(path);
+
+    std::string bytes(file.size(), 'x');
+    const size_t capacity = bytes.capacity();
+    const DeferredFeatures later = encodeMapPayloadDeferred(f->map, f->camera, f->levels, 77, bytes);
+    EXPECT_EQ(later.parts.size(), f->map.numKeyFrames() - 1);
+    EXPECT_EQ(bytes.size(), file.size() - 8);
+    // The holes are not written yet: they still hold the buffer's filler.
+    ASSERT_FALSE(later.parts.empty());
+    EXPECT_EQ(bytes[later.parts.front().offset], 'x');
+    EXPECT_NE(bytes, file.substr(0, file.size() - 8));
+
+    for (const auto& [id, kf] : f->map.keyframes())
+        if (!kf->isBad()) kf->setBad();
+    f.reset();  // the map, its keyframes and points: gone
+    fillMapFeatures(later, bytes);
+    EXPECT_EQ(bytes.capacity(), capacity);  // written in place
+    sealMap(bytes);
+    EXPECT_EQ(bytes, file);
+
+    // Into a buffer too small, which grows.
+    test::MapFixture g(5, 150);
+    g.map.keyframes().rbegin()->second->setBad();
+    std::string small;
+    fillMapFeatures(encodeMapPayloadDeferred(g.map, g.camera, g.levels, 77, small), small);
+    sealMap(small);
+    EXPECT_EQ(small, file);
+}
+
+// The second part runs while tracking and mapping go on: culling keyframes
+// (setBad() lets go of their features) meanwhile changes none of the bytes
+// and, under ThreadSanitizer, races with nothing.
+TEST(MapFile, FeaturesAreWrittenWhileKeyframesAreCulledOnAnotherThread) {
+    test::MapFixture f(6, 400);
+    const std::string expected = [&] {
+        std::string b;
+        encodeMapPayload(f.map, f.camera, f.levels, 5, b);
+        return b;
+    }();
+    std::string bytes(expected.size(), '\0');
+    const DeferredFeatures later = encodeMapPayloadDeferred(f.map, f.camera, f.levels, 5, bytes);
+    std::thread writer([&] { fillMapFeatures(later, bytes); });
+    for (const auto& [id, kf] : f.map.keyframes())
+        if (!kf->isOrigin()) kf->setBad();
+    f.map.purgeBad();
+    writer.join();
+    EXPECT_EQ(bytes, expected);
 }
 
 // Version 2 sums with the standard FNV-1a 64 (published test vectors);

@@ -46,9 +46,13 @@ public:
 
     const PinholeCamera& camera() const { return *camera_; }
     const ScaleLevels& levels() const { return *levels_; }
-    int numFeatures() const { return static_cast<int>(keysUn_.size()); }
-    const std::vector<cv::KeyPoint>& keysUn() const { return keysUn_; }
+    int numFeatures() const { return static_cast<int>(keysUn_->size()); }
+    const std::vector<cv::KeyPoint>& keysUn() const { return *keysUn_; }
     const cv::Mat& descriptors() const { return descriptors_; }
+    // The features never change while the keyframe holds them (setBad()
+    // lets go of them, never edits them): a holder of these buffers may read
+    // them on any thread without the map's lock (a map save does).
+    const std::shared_ptr<const std::vector<cv::KeyPoint>>& sharedKeysUn() const { return keysUn_; }
     const uint8_t* descriptor(int i) const { return descriptors_.ptr<uint8_t>(i); }
     const FeatureGrid& grid() const { return grid_; }
 
@@ -114,7 +118,7 @@ private:
     SE3 Tcw_;
     const PinholeCamera* camera_;
     const ScaleLevels* levels_;
-    std::vector<cv::KeyPoint> keysUn_;
+    std::shared_ptr<const std::vector<cv::KeyPoint>> keysUn_;  // never null
     cv::Mat descriptors_;
     FeatureGrid grid_;
     std::vector<MapPointPtr> mapPoints_;

@@ -11,8 +11,12 @@
 // camera or vocabulary mismatch).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "kpn/result.h"
 #include "slam/camera/pinhole_camera.h"
@@ -54,6 +58,26 @@ size_t encodedMapSize(const Map& map, const PinholeCamera& camera);
 void encodeMapPayload(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
                       uint64_t vocabularyId, std::string& out);
 void sealMap(std::string& payload);
+
+// The keyframes' features (keypoints and descriptors, 56 bytes each) are
+// most of a map's bytes (a keyframe of 1000 features: 56 KB, against about
+// 12 KB for the points it adds) and never change once a keyframe exists. So
+// the payload can be written in two parts: encodeMapPayloadDeferred(), with
+// the map held still, writes everything else and leaves room for them, which
+// fillMapFeatures() writes afterwards, without the map, from the buffers the
+// first part kept (shared with the keyframes, which may be culled or the map
+// reset meanwhile). Together they give the bytes of encodeMapPayload().
+struct DeferredFeatures {
+    struct Part {
+        size_t offset;  // in the payload
+        std::shared_ptr<const std::vector<cv::KeyPoint>> keysUn;
+        cv::Mat descriptors;
+    };
+    std::vector<Part> parts;
+};
+DeferredFeatures encodeMapPayloadDeferred(const Map& map, const PinholeCamera& camera, const ScaleLevels& levels,
+                                          uint64_t vocabularyId, std::string& out);
+void fillMapFeatures(const DeferredFeatures& features, std::string& payload);
 
 // Loads into an empty `map`. `camera` and `levels` must match the file's
 // (the keyframes borrow them); `expectedVocabularyId` 0 accepts any.
