@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <exception>
+#include <filesystem>
 #include <fstream>
 #include <type_traits>
 #include <vector>
@@ -91,7 +93,7 @@ private:
 
 class Reader {
 public:
-    explicit Reader(const std::string& buf) : buf_(buf) {}
+    explicit Reader(std::string_view buf) : buf_(buf) {}
     template <typename T>
     bool get(T& v) {
         if (pos_ + sizeof(T) > buf_.size()) return false;
@@ -124,7 +126,7 @@ public:
     size_t pos() const { return pos_; }
 
 private:
-    const std::string& buf_;
+    std::string_view buf_;
     size_t pos_ = 0;
 };
 
@@ -275,10 +277,28 @@ kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera
 
 kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const PinholeCamera& camera,
                                  const ScaleLevels& levels, uint64_t expectedVocabularyId) {
+    // A folder opens as a stream on Linux and fails only when read.
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) return kpn::Error(path + ": is a folder, not a map file");
     std::ifstream f(path, std::ios::binary);
     if (!f) return kpn::Error(path + ": cannot open map file");
-    const std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (f.bad()) return kpn::Error(path + ": read failed");
+    // Read at once into a buffer of the file's size: grown as it was read,
+    // a large map's buffer was reallocated up to twice its size, the old
+    // one still held while copied.
+    std::string buf;
+    const auto size = std::filesystem::is_regular_file(path, ec) ? std::filesystem::file_size(path, ec)
+                                                                : static_cast<std::uintmax_t>(-1);
+    if (!ec && size != static_cast<std::uintmax_t>(-1)) {
+        buf.resize(static_cast<size_t>(size));
+        if (!f.read(buf.data(), static_cast<std::streamsize>(size)))
+            return kpn::Error(path + ": read failed (" + std::to_string(f.gcount()) + " of " +
+                              std::to_string(size) + " bytes)");
+    } else try {  // not a regular file (a pipe): as it comes
+        buf.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+        if (f.bad()) return kpn::Error(path + ": read failed");
+    } catch (const std::exception& e) {  // libstdc++'s stream buffer throws on a read error
+        return kpn::Error(path + ": read failed: " + e.what());
+    }
     return parseMap(buf, path, map, camera, levels, expectedVocabularyId);
 }
 
@@ -296,7 +316,8 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
                    std::to_string(kMapFileVersion) + ")");
     uint64_t stored = 0;
     std::memcpy(&stored, buf.data() + buf.size() - 8, 8);
-    const std::string payload = buf.substr(0, buf.size() - 8);
+    // Read in place: a copy would double what a large map's load needs.
+    const std::string_view payload(buf.data(), buf.size() - 8);
     if (mapFileChecksum(payload, version) != stored) return bad("checksum mismatch (file truncated or corrupt)");
     if (!map.keyframes().empty() || !map.mapPoints().empty()) return bad("refusing to load into a non-empty map");
 

@@ -17,9 +17,10 @@
 //   them under the lock too (encodeMapPayload). Both walk the map once, and
 //   the size skips features and observations instead of counting each: the
 //   build before these ways walked it twice more, so way 1 understates what
-//   it held the lock for (a 400- and a 2000-keyframe flight: 16 and 79-83
-//   ms there, measured in a process of its own run by turns with this one,
-//   against 8-10 and 60-64 ms for way 1 and 4.5-5.4 and 38-42 ms for way 0).
+//   it held the lock for (a 400- and a 2000-keyframe flight: 15-17 and
+//   77-80 ms there, measured in a process of its own run by turns with this
+//   one, against 7-9 and 54-62 ms for way 1 and 3.4-4.6 and 34-42 ms for
+//   way 0).
 // After the table: before / now per benchmark and size.
 #include <map>
 #include <memory>
@@ -93,7 +94,7 @@ struct FlightMap {
                 auto mp = std::make_shared<slam::MapPoint>(map.nextMapPointId(),
                                                            Eigen::Vector3d(0.05 * k + 0.01 * i, 0.1, 5.0), kfs[k]);
                 for (int j = 0; j < 4; ++j) {
-                    const int idx = 110 * ((k + j) % 8) + i;  // free in every keyframe it is seen by
+                    const int idx = 110 * j + i;  // a slot of its own in every keyframe that sees it
                     mp->addObservation(kfs[k + j], idx);
                     kfs[k + j]->setMapPoint(idx, mp);
                 }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -89,6 +91,36 @@ TEST(MapFile, CorruptTruncatedAndForeignFilesAreErrors) {
 // allocated beforehand, the checksum after) gives the bytes saveMap()
 // writes, with loop edges, a culled keyframe and a bad point left out; the
 // size is exact, so encodeMap() allocates once.
+// A map file is read at once, into a buffer of its size; what is not a
+// readable file is named, never thrown: a folder, a missing path, and a
+// pipe (read as it comes) that carries a whole map or nothing.
+TEST(MapFile, AFolderOrAMissingFileIsNamedAndAPipeIsReadAsItComes) {
+    test::MapFixture f(3, 60);
+    Map m;
+    const std::string dir = tempPath("a-folder.map");
+    std::filesystem::create_directories(dir);
+    auto r = loadMap(dir, m, f.camera, f.levels, 0);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, dir + ": is a folder, not a map file");
+    r = loadMap(tempPath("missing.map"), m, f.camera, f.levels, 0);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("missing.map: cannot open map file"), std::string::npos);
+
+    const std::string fifo = tempPath("piped.map");
+    std::filesystem::remove(fifo);
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string bytes = encodeMap(f.map, f.camera, f.levels, 0);
+    std::thread writer([&] {
+        std::ofstream out(fifo, std::ios::binary);
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    });
+    r = loadMap(fifo, m, f.camera, f.levels, 0);
+    writer.join();
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r->keyframes, f.map.numKeyFrames());
+    EXPECT_EQ(encodeMap(m, f.camera, f.levels, 0), bytes);
+}
+
 TEST(MapFile, ThePayloadSealedAfterwardsIsTheFileAndTheSizeIsExact) {
     test::MapFixture f(5, 150);
     std::vector<KeyFramePtr> kfs;
