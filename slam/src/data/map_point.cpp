@@ -93,8 +93,7 @@ void MapPoint::computeDistinctiveDescriptor() {
             bestIdx = i;
         }
     }
-    descriptor_ = cv::Mat(1, 32, CV_8U);
-    std::copy(descs[bestIdx], descs[bestIdx] + 32, descriptor_.ptr<uint8_t>(0));
+    std::copy(descs[bestIdx], descs[bestIdx] + 32, descriptor_.begin());
 }
 
 void MapPoint::updateNormalAndDepth(const ScaleLevels& levels) {

@@ -7,6 +7,7 @@
 // never touch the map at the same time, which is also what makes results
 // independent of thread timing.
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -35,8 +36,8 @@ public:
     const Eigen::Vector3d& position() const { return position_; }
     void setPosition(const Eigen::Vector3d& p) { position_ = p; }
     const Eigen::Vector3d& normal() const { return normal_; }
-    const cv::Mat& descriptor() const { return descriptor_; }  // 1x32 CV_8U
-    const uint8_t* descriptorData() const { return descriptor_.ptr<uint8_t>(0); }
+    // The 32-byte ORB descriptor (computeDistinctiveDescriptor()).
+    const uint8_t* descriptorData() const { return descriptor_.data(); }
 
     // Observations ordered by keyframe id, so iteration is deterministic.
     struct Observation {
@@ -102,7 +103,9 @@ private:
     uint64_t firstKfId_;
     Eigen::Vector3d position_;
     Eigen::Vector3d normal_ = Eigen::Vector3d::Zero();
-    cv::Mat descriptor_;
+    // In the object: a 1x32 cv::Mat took two heap blocks and a header, about
+    // 300 bytes a point (a flight's map holds hundreds of thousands).
+    std::array<uint8_t, 32> descriptor_{};
     std::map<uint64_t, Observation> observations_;
     KeyFramePtr reference_;
     MapPointPtr replacedBy_;
