@@ -104,6 +104,41 @@ TEST(Map, PointWithTooFewViewsBecomesBad) {
     for (const auto& [id, kf] : f.map.keyframes()) EXPECT_EQ(kf->mapPoint(1), nullptr);
 }
 
+// A point's descriptor is the one of its views with the least median
+// distance to the others (ORB-SLAM2's rule), a copy held by the point;
+// views of culled keyframes no longer count.
+TEST(Map, ThePointDescriptorIsTheViewClosestToTheOthersAndACopy) {
+    // Keyframes 0-3 see the point with 0x07, 0x01, 0x00, 0xFF in every
+    // byte: distances 64 (0-1), 96 (0-2), 160 (0-3), 32 (1-2), 224 (1-3),
+    // 256 (2-3); the medians (the second of four, with the view itself)
+    // 64, 32, 32, 160: the first of the closest is keyframe 1's.
+    test::MapFixture g(1, 1);  // camera and levels
+    Map m;
+    std::vector<KeyFramePtr> kfs;
+    for (uint8_t b : {uint8_t{0x07}, uint8_t{0x01}, uint8_t{0x00}, uint8_t{0xFF}}) {
+        KeyFrameData d;
+        d.id = m.nextKeyFrameId();
+        d.keysUn = {cv::KeyPoint(100.f, 100.f, 31.f)};
+        d.descriptors = cv::Mat(1, 32, CV_8U, cv::Scalar(b));
+        kfs.push_back(std::make_shared<KeyFrame>(d, g.camera, g.levels));
+        m.addKeyFrame(kfs.back());
+    }
+    auto p = std::make_shared<MapPoint>(m.nextMapPointId(), Eigen::Vector3d(0, 0, 5), kfs[0]);
+    for (const auto& kf : kfs) {
+        p->addObservation(kf, 0);
+        kf->setMapPoint(0, p);
+    }
+    m.addMapPoint(p);
+    p->computeDistinctiveDescriptor();
+    for (int i = 0; i < 32; ++i) ASSERT_EQ(p->descriptorData()[i], 0x01) << i;
+    EXPECT_NE(p->descriptorData(), kfs[1]->descriptor(0));  // its own copy
+    // Keyframe 1 culled: of 0x07, 0x00, 0xFF the medians are 96, 96, 160.
+    kfs[1]->setBad();
+    ASSERT_FALSE(p->isBad());
+    p->computeDistinctiveDescriptor();
+    for (int i = 0; i < 32; ++i) ASSERT_EQ(p->descriptorData()[i], 0x07) << i;
+}
+
 TEST(Map, ReplacementMovesObservations) {
     test::MapFixture f(3, 50);
     auto a = f.map.mapPoints().at(1);  // both seen by all three keyframes
