@@ -11,12 +11,30 @@ namespace slam {
 MapPoint::MapPoint(uint64_t id, const Eigen::Vector3d& position, const KeyFramePtr& reference)
     : id_(id), firstKfId_(reference ? reference->id() : 0), position_(position), reference_(reference) {}
 
+namespace {
+bool keyBefore(const std::pair<uint64_t, MapPoint::Observation>& o, uint64_t id) { return o.first < id; }
+}  // namespace
+
+MapPoint::Observations::iterator MapPoint::find(uint64_t keyFrameId) {
+    auto it = std::lower_bound(observations_.begin(), observations_.end(), keyFrameId, keyBefore);
+    return it != observations_.end() && it->first == keyFrameId ? it : observations_.end();
+}
+
+MapPoint::Observations::const_iterator MapPoint::find(uint64_t keyFrameId) const {
+    auto it = std::lower_bound(observations_.begin(), observations_.end(), keyFrameId, keyBefore);
+    return it != observations_.end() && it->first == keyFrameId ? it : observations_.end();
+}
+
 void MapPoint::addObservation(const KeyFramePtr& kf, int index) {
-    observations_[kf->id()] = Observation{kf, index};
+    auto it = std::lower_bound(observations_.begin(), observations_.end(), kf->id(), keyBefore);
+    if (it != observations_.end() && it->first == kf->id())
+        it->second = Observation{kf, index};
+    else
+        observations_.insert(it, {kf->id(), Observation{kf, index}});
 }
 
 bool MapPoint::eraseObservation(const KeyFrame& kf) {
-    auto it = observations_.find(kf.id());
+    auto it = find(kf.id());
     if (it == observations_.end()) return false;
     const Observation o = it->second;
     if (o.keyframe->mapPoint(o.index).get() == this) o.keyframe->eraseMapPoint(o.index);
@@ -30,11 +48,11 @@ bool MapPoint::eraseObservation(const KeyFrame& kf) {
 }
 
 int MapPoint::indexIn(const KeyFrame& kf) const {
-    auto it = observations_.find(kf.id());
+    auto it = find(kf.id());
     return it == observations_.end() ? -1 : it->second.index;
 }
 
-bool MapPoint::isObservedBy(const KeyFrame& kf) const { return observations_.count(kf.id()) > 0; }
+bool MapPoint::isObservedBy(const KeyFrame& kf) const { return find(kf.id()) != observations_.end(); }
 
 void MapPoint::markBad() {
     bad_ = true;

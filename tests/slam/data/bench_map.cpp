@@ -18,9 +18,9 @@
 //   the size skips features and observations instead of counting each: the
 //   build before these ways walked it twice more, so way 1 understates what
 //   it held the lock for (a 400- and a 2000-keyframe flight: 15-17 and
-//   77-80 ms there, measured in a process of its own run by turns with this
-//   one, against 7-9 and 54-62 ms for way 1 and 3.4-4.6 and 34-42 ms for
-//   way 0).
+//   76-80 ms there, measured in a process of its own run by turns with this
+//   one, against 6-7 and 44-51 ms for way 1 and 2.8-3.3 and 25-31 ms for
+//   way 0, with the points' views in a sorted vector).
 // After the table: before / now per benchmark and size.
 #include <map>
 #include <memory>

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -39,12 +40,15 @@ public:
     // The 32-byte ORB descriptor (computeDistinctiveDescriptor()).
     const uint8_t* descriptorData() const { return descriptor_.data(); }
 
-    // Observations ordered by keyframe id, so iteration is deterministic.
+    // Observations ordered by keyframe id, so iteration is deterministic:
+    // (keyframe id, observation) pairs in a sorted vector. A point has a
+    // handful of views; as a std::map each cost a heap node of 80 bytes.
     struct Observation {
         KeyFramePtr keyframe;
         int index;
     };
-    const std::map<uint64_t, Observation>& observations() const { return observations_; }
+    using Observations = std::vector<std::pair<uint64_t, Observation>>;
+    const Observations& observations() const { return observations_; }
     int numObservations() const { return static_cast<int>(observations_.size()); }
     void addObservation(const KeyFramePtr& kf, int index);
     // Returns true when the point lost so many views that it was set bad.
@@ -106,7 +110,7 @@ private:
     // In the object: a 1x32 cv::Mat took two heap blocks and a header, about
     // 300 bytes a point (a flight's map holds hundreds of thousands).
     std::array<uint8_t, 32> descriptor_{};
-    std::map<uint64_t, Observation> observations_;
+    Observations observations_;
     KeyFramePtr reference_;
     MapPointPtr replacedBy_;
     double minDistance_ = 0, maxDistance_ = 0;
@@ -115,6 +119,8 @@ private:
     bool bad_ = false;
 
     void markBad();
+    Observations::iterator find(uint64_t keyFrameId);
+    Observations::const_iterator find(uint64_t keyFrameId) const;
 };
 
 }  // namespace slam
