@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace slam {
 
@@ -17,6 +19,8 @@ FeatureGrid::FeatureGrid(const std::vector<cv::KeyPoint>& keypoints,
     invCellW_ = 1.0f / cellW_;
     invCellH_ = 1.0f / cellH_;
 
+    if (keypoints.size() > UINT32_MAX)
+        throw std::length_error("FeatureGrid: " + std::to_string(keypoints.size()) + " keypoints, more than it indexes");
     points_.reserve(keypoints.size());
     spanMinX_ = minX_;
     spanMinY_ = minY_;
@@ -41,8 +45,8 @@ FeatureGrid::FeatureGrid(const std::vector<cv::KeyPoint>& keypoints,
     }
     for (size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
     cellIndex_.resize(points_.size());
-    std::vector<size_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-    for (size_t i = 0; i < points_.size(); ++i) cellIndex_[fill[cellOfPoint[i]]++] = i;
+    std::vector<uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+    for (size_t i = 0; i < points_.size(); ++i) cellIndex_[fill[cellOfPoint[i]]++] = static_cast<uint32_t>(i);
 }
 
 int FeatureGrid::colOf(float x) const {

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -67,8 +68,10 @@ private:
     // Extent of the keypoints themselves, which may exceed the bounds.
     float spanMinX_ = 0, spanMaxX_ = 0, spanMinY_ = 0, spanMaxY_ = 0;
     std::vector<Point> points_;
-    std::vector<size_t> cellStart_;  // cols * rows + 1 offsets into cellIndex_
-    std::vector<size_t> cellIndex_;  // keypoint indices, cell by cell, ascending
+    // 32 bits: a keyframe keeps its grid for the map's life, and the 3073
+    // offsets of the default grid took 24 KB at 64 bits.
+    std::vector<uint32_t> cellStart_;  // cols * rows + 1 offsets into cellIndex_
+    std::vector<uint32_t> cellIndex_;  // keypoint indices, cell by cell, ascending
 };
 
 }  // namespace slam
