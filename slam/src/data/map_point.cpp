@@ -11,26 +11,22 @@ namespace slam {
 MapPoint::MapPoint(uint64_t id, const Eigen::Vector3d& position, const KeyFramePtr& reference)
     : id_(id), firstKfId_(reference ? reference->id() : 0), position_(position), reference_(reference) {}
 
-namespace {
-bool keyBefore(const std::pair<uint64_t, MapPoint::Observation>& o, uint64_t id) { return o.first < id; }
-}  // namespace
-
-MapPoint::Observations::iterator MapPoint::find(uint64_t keyFrameId) {
-    auto it = std::lower_bound(observations_.begin(), observations_.end(), keyFrameId, keyBefore);
-    return it != observations_.end() && it->first == keyFrameId ? it : observations_.end();
+MapPoint::Observations::const_iterator MapPoint::lowerBound(uint64_t keyFrameId) const {
+    return std::lower_bound(observations_.begin(), observations_.end(), keyFrameId,
+                            [](const auto& o, uint64_t id) { return o.first < id; });
 }
 
 MapPoint::Observations::const_iterator MapPoint::find(uint64_t keyFrameId) const {
-    auto it = std::lower_bound(observations_.begin(), observations_.end(), keyFrameId, keyBefore);
+    const auto it = lowerBound(keyFrameId);
     return it != observations_.end() && it->first == keyFrameId ? it : observations_.end();
 }
 
 void MapPoint::addObservation(const KeyFramePtr& kf, int index) {
-    auto it = std::lower_bound(observations_.begin(), observations_.end(), kf->id(), keyBefore);
-    if (it != observations_.end() && it->first == kf->id())
-        it->second = Observation{kf, index};
+    const auto at = lowerBound(kf->id());
+    if (at != observations_.end() && at->first == kf->id())
+        observations_[static_cast<size_t>(at - observations_.begin())].second = Observation{kf, index};
     else
-        observations_.insert(it, {kf->id(), Observation{kf, index}});
+        observations_.insert(at, {kf->id(), Observation{kf, index}});
 }
 
 bool MapPoint::eraseObservation(const KeyFrame& kf) {

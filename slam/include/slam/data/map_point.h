@@ -119,7 +119,8 @@ private:
     bool bad_ = false;
 
     void markBad();
-    Observations::iterator find(uint64_t keyFrameId);
+    // First view of a keyframe id not below `keyFrameId`; find(): of exactly it, or end().
+    Observations::const_iterator lowerBound(uint64_t keyFrameId) const;
     Observations::const_iterator find(uint64_t keyFrameId) const;
 };
 
