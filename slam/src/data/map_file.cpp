@@ -277,18 +277,19 @@ kpn::Status saveMap(const std::string& path, const Map& map, const PinholeCamera
 
 kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const PinholeCamera& camera,
                                  const ScaleLevels& levels, uint64_t expectedVocabularyId) {
-    // A folder opens as a stream on Linux and fails only when read.
+    // One look at what the path is: a folder opens as a stream on Linux and
+    // fails only when read; a regular file's size sizes the buffer.
     std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) return kpn::Error(path + ": is a folder, not a map file");
+    const auto kind = std::filesystem::status(path, ec);
+    if (std::filesystem::is_directory(kind)) return kpn::Error(path + ": is a folder, not a map file");
     std::ifstream f(path, std::ios::binary);
     if (!f) return kpn::Error(path + ": cannot open map file");
     // Read at once into a buffer of the file's size: grown as it was read,
     // a large map's buffer was reallocated up to twice its size, the old
     // one still held while copied.
     std::string buf;
-    const auto size = std::filesystem::is_regular_file(path, ec) ? std::filesystem::file_size(path, ec)
-                                                                : static_cast<std::uintmax_t>(-1);
-    if (!ec && size != static_cast<std::uintmax_t>(-1)) {
+    const std::uintmax_t size = std::filesystem::is_regular_file(kind) ? std::filesystem::file_size(path, ec) : 0;
+    if (std::filesystem::is_regular_file(kind) && !ec) {
         buf.resize(static_cast<size_t>(size));
         if (!f.read(buf.data(), static_cast<std::streamsize>(size)))
             return kpn::Error(path + ": read failed (" + std::to_string(f.gcount()) + " of " +

@@ -111,7 +111,8 @@ FlightMap& flight(int keyframes) {
 }
 
 // What the lock is held for: the size, then the payload into a buffer
-// faulted in beforehand, with the features (way 0, now) or without them.
+// faulted in beforehand, without the features (way 0, now; they are written
+// after, untimed) or with them (way 1, before).
 void saveLocked(benchmark::State& state, const slam::Map& map, const slam::PinholeCamera& camera,
                 const slam::ScaleLevels& levels, bool before) {
     for (auto _ : state) {
