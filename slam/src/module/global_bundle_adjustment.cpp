@@ -17,8 +17,8 @@ BaJob makeGlobalBaJob(const Map& map, const ScaleLevels& levels, uint64_t keyFra
     job.global = true;
     job.applyAtFrame = applyAtFrame;
     job.options.iterations = params.iterations;
-    job.options.refineIterations = 0;
-    job.options.removeOutliers = false;
+    job.options.refineIterations = params.refineIterations;
+    job.options.removeOutliers = params.refineIterations > 0;
 
     std::map<uint64_t, int> poseIndex;
     for (const auto& [id, kf] : map.keyframes()) {
@@ -39,6 +39,7 @@ BaJob makeGlobalBaJob(const Map& map, const ScaleLevels& levels, uint64_t keyFra
 
 GlobalBaMerge applyGlobalBa(Map& map, const ScaleLevels& levels, const BaJob& job, const BaSolution& sol) {
     GlobalBaMerge merge;
+    merge.outliers = eraseOutlierObservations(map, job, sol);
     const auto& kfs = map.keyframes();
     // Each keyframe moved: its pose before and after.
     MovedKeyFrames moved;
@@ -68,6 +69,7 @@ GlobalBaMerge applyGlobalBa(Map& map, const ScaleLevels& levels, const BaJob& jo
         propagateCorrections(map, levels, moved, 0, 0, [&](uint64_t id) { return inJob.count(id) > 0; });
     merge.propagatedKeyFrames = p.keyFrames;
     merge.propagatedPoints = p.points;
+    map.purgeBad();  // points left with two views or fewer by the outliers
     return merge;
 }
 

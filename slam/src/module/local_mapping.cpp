@@ -105,9 +105,9 @@ Propagated propagateCorrections(Map& map, const ScaleLevels& levels, MovedKeyFra
     return n;
 }
 
-int LocalMapping::apply(const BaJob& job, const BaSolution& sol) {
-    const auto& kfs = map_.keyframes();
-    const auto& mps = map_.mapPoints();
+int eraseOutlierObservations(Map& map, const BaJob& job, const BaSolution& sol) {
+    const auto& kfs = map.keyframes();
+    const auto& mps = map.mapPoints();
     int outliers = 0;
     for (size_t k = 0; k < job.observations.size() && k < sol.outlierObservation.size(); ++k) {
         if (!sol.outlierObservation[k]) continue;
@@ -124,6 +124,13 @@ int LocalMapping::apply(const BaJob& job, const BaSolution& sol) {
         mp->eraseObservation(*kf);
         ++outliers;
     }
+    return outliers;
+}
+
+int LocalMapping::apply(const BaJob& job, const BaSolution& sol) {
+    const auto& kfs = map_.keyframes();
+    const auto& mps = map_.mapPoints();
+    const int outliers = eraseOutlierObservations(map_, job, sol);
     MovedKeyFrames moved;
     for (size_t i = 0; i < job.poses.size(); ++i) {
         if (job.poses[i].fixed) continue;

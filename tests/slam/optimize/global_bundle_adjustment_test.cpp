@@ -1,5 +1,7 @@
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <tuple>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -86,6 +88,51 @@ TEST(GlobalBundleAdjustment, RefinesEveryKeyFrameAndPointWithTheOldestFixed) {
     EXPECT_GT(before, 2.0);
     EXPECT_LT(after, 0.05) << "before " << before;
     EXPECT_TRUE(f.map.keyframes().at(0)->pose().matrix().isApprox(first.matrix()));
+}
+
+// Wrong links, as a loop's fusion can make across the loop: in keyframe 3,
+// ten pairs of points over 100 px apart swap their features. The
+// kernel alone fits them; the second pass drops them and refines without
+// them, and the merge erases them from the map.
+TEST(GlobalBundleAdjustment, ObservationsStillWrongAfterTheKernelAreErasedFromTheMap) {
+    auto run = [](int refineIterations) {
+        test::MapFixture f(6, 300, 3);
+        const KeyFramePtr kf = f.map.keyframes().at(3);
+        std::vector<std::pair<MapPointPtr, int>> wrong;
+        for (int a = 1, b = 151; wrong.size() < 20; ++a, ++b) {
+            const MapPointPtr pa = kf->mapPoint(a), pb = kf->mapPoint(b);
+            if (!pa || !pb) continue;  // keyframe 3 sees three points in four
+            const cv::Point2f d = kf->keysUn()[static_cast<size_t>(a)].pt - kf->keysUn()[static_cast<size_t>(b)].pt;
+            if (std::hypot(d.x, d.y) < 100.f) continue;
+            pa->eraseObservation(*kf);
+            pb->eraseObservation(*kf);
+            kf->setMapPoint(b, pa);
+            pa->addObservation(kf, b);
+            kf->setMapPoint(a, pb);
+            pb->addObservation(kf, a);
+            wrong.emplace_back(pa, b);
+            wrong.emplace_back(pb, a);
+        }
+        disturb(f, 4);
+        GlobalBaParams params;
+        params.refineIterations = refineIterations;
+        const BaJob job = makeGlobalBaJob(f.map, f.levels, 5, 40, params);
+        const GlobalBaMerge m = applyGlobalBa(f.map, f.levels, job, solveBaJob(job));
+        int stillLinked = 0;
+        for (const auto& [mp, index] : wrong) stillLinked += mp->indexIn(*kf) == index ? 1 : 0;
+        return std::make_tuple(m.outliers, stillLinked, meanReprojection(f));
+    };
+    const auto [outliers, linked, error] = run(GlobalBaParams{}.refineIterations);
+    EXPECT_EQ(outliers, 20);
+    EXPECT_EQ(linked, 0);
+    EXPECT_LT(error, 0.05);
+    // One pass (ORB-SLAM2's) reports the same outliers after it, but the
+    // points were fitted to them: the other views are off by more.
+    const auto [outliersOnePass, linkedOnePass, errorOnePass] = run(0);
+    std::printf("mean reprojection error of the remaining views: %.3f px after two passes, %.3f after one\n", error,
+                errorOnePass);
+    EXPECT_EQ(outliersOnePass, 20);
+    EXPECT_GT(errorOnePass, 2 * error);
 }
 
 // Keyframes and points created while the adjustment was in flight follow the

@@ -72,9 +72,9 @@ TEST(LoopClosingEndToEnd, RoomLoopIsClosedAndTheDriftRemoved) {
         if (out.globalBa) {
             ++globalMerges;
             std::printf("frame %zu: global adjustment merged: %d keyframes and %d points adjusted, %d keyframes and "
-                        "%d points created meanwhile moved with it\n",
+                        "%d points created meanwhile moved with it, %d observations erased as outliers\n",
                         i, out.globalBa->adjustedKeyFrames, out.globalBa->adjustedPoints,
-                        out.globalBa->propagatedKeyFrames, out.globalBa->propagatedPoints);
+                        out.globalBa->propagatedKeyFrames, out.globalBa->propagatedPoints, out.globalBa->outliers);
             EXPECT_GT(out.globalBa->adjustedKeyFrames, 50);
         }
         for (const auto& l : out.loops) {

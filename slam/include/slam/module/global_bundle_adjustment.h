@@ -22,7 +22,21 @@ namespace slam {
 
 struct GlobalBaParams {
     bool enabled = true;
-    int iterations = 10;  // ORB-SLAM2's, Huber kernel, one pass
+    int iterations = 10;  // ORB-SLAM2's, Huber kernel
+    // Then, as in a local adjustment, the observations still beyond the
+    // chi-square bound are dropped (and erased from the map by the merge)
+    // and the rest refined without the kernel; ORB-SLAM2's global
+    // adjustment stops after its first pass. A loop's fusion can link
+    // points across the loop wrongly, and the kernel alone still fits them:
+    // measured on room_loop (scene seed 1, coarse-level keypoints placed at
+    // their pixels' centres, orb_extractor.cpp), the pose graph left ATE
+    // 0.0057 m and one pass took it to 0.0139 m at a lower cost (converged:
+    // 20 or 50 iterations give 0.0142 m); with the second pass 0.0057 m, 5
+    // observations erased. Where one pass went well it costs little: scene
+    // seeds 2 and 3 0.0049 and 0.0044 against 0.0047 and 0.0042 m; with
+    // ORB-SLAM2's keypoint positions, seeds 1-3 0.0065, 0.0047 and 0.0045
+    // against 0.0060, 0.0046 and 0.0044 m.
+    int refineIterations = 10;
 };
 
 // The job for the map as it is now; `keyFrameId` names the loop's current
@@ -35,6 +49,7 @@ struct GlobalBaMerge {
     int propagatedKeyFrames = 0; // created after the copy, moved with their parent
     int adjustedPoints = 0;
     int propagatedPoints = 0;    // moved with their reference keyframe
+    int outliers = 0;            // observations erased from the map
 };
 
 // Merges the solution into the map as it is at the due frame.

@@ -115,6 +115,10 @@ struct BaSolution {
 // Solves a job (thread-safe: touches nothing but its arguments).
 BaSolution solveBaJob(const BaJob& job);
 
+// Erases from the map the observations the solution found to be outliers
+// (keyframe and point both still good and still linked); returns how many.
+int eraseOutlierObservations(Map& map, const BaJob& job, const BaSolution& sol);
+
 struct LocalMappingStats {
     int newPoints = 0;
     int culledPoints = 0;
