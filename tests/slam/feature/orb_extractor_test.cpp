@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <thread>
 
@@ -184,6 +185,55 @@ TEST(OrbExtractor, ConcurrentExtractionMatchesSequential) {
         EXPECT_TRUE(identical(a2, ref2));
         EXPECT_TRUE(identical(b1, ref1));
     }
+}
+
+// Where a feature found on a coarse level is reported: cv::resize puts the
+// centre of level pixel x over image coordinate (x + 0.5) * W0 / Wl - 0.5,
+// pixel centres at integers as in the camera model. Taking x * 1.2^l
+// instead put features of level 7 1.3 px up and left of where they are.
+// Seen here as features found on levels 0-2 of an image and three levels
+// up in the same image zoomed by 1.2^3: on average they lie where the zoom
+// sends them.
+TEST(OrbExtractor, CoarseLevelsReportWhereTheirPixelsLieInTheImage) {
+    OrbExtractor orb(OrbParams{});
+    constexpr int kLevels = 3;
+    const double zoom = std::pow(1.2, kLevels);
+    const cv::Mat A = cv::getRotationMatrix2D(cv::Point2f(376, 240), 0, zoom);
+    int n = 0;
+    double dx = 0, dy = 0;
+    for (uint64_t seed : {7, 8, 9, 10}) {
+        const cv::Mat img = test::makeTexture(kVga, seed);
+        const Features f1 = extract(orb, img), f2 = extract(orb, test::warp(img, A, kVga));
+        for (size_t i = 0; i < f1.kps.size(); ++i) {
+            if (f1.kps[i].octave > 2) continue;
+            const cv::Point2f p = test::apply(A, f1.kps[i].pt);
+            if (p.x < 40 || p.y < 40 || p.x > 712 || p.y > 440) continue;
+            int best = -1, bestDist = 257, second = 257;
+            for (int j = 0; j < f2.desc.rows; ++j) {
+                const int d = descriptorDistance(f1.desc.ptr<uint8_t>(static_cast<int>(i)), f2.desc.ptr<uint8_t>(j));
+                if (d < bestDist) {
+                    second = bestDist;
+                    bestDist = d;
+                    best = j;
+                } else if (d < second) {
+                    second = d;
+                }
+            }
+            if (best < 0 || bestDist > 50 || 5 * bestDist >= 4 * second) continue;
+            const cv::KeyPoint& k2 = f2.kps[static_cast<size_t>(best)];
+            if (k2.octave != f1.kps[i].octave + kLevels || cv::norm(k2.pt - p) > 0.1 * static_cast<double>(k2.size)) continue;
+            dx += static_cast<double>(k2.pt.x - p.x);
+            dy += static_cast<double>(k2.pt.y - p.y);
+            ++n;
+        }
+    }
+    ASSERT_GE(n, 100);
+    dx /= n;
+    dy /= n;
+    std::printf("%d features from levels 0-2 to levels 3-5, %d up: mean offset (%.3f, %.3f) px\n", n, kLevels, dx, dy);
+    // x * 1.2^l gave (-0.39, -0.23).
+    EXPECT_NEAR(dx, 0.0, 0.1);
+    EXPECT_NEAR(dy, 0.0, 0.1);
 }
 
 // Repeatability under a similarity transform: brute-force mutual nearest

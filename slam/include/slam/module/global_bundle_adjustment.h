@@ -33,7 +33,7 @@ struct GlobalBaParams {
     // 0.0057 m and one pass took it to 0.0139 m at a lower cost (converged:
     // 20 or 50 iterations give 0.0142 m); with the second pass 0.0057 m, 5
     // observations erased. Where one pass went well it costs little: scene
-    // seeds 2 and 3 0.0049 and 0.0044 against 0.0047 and 0.0042 m; with
+    // seeds 2 and 3 0.0049 and 0.0042 against 0.0047 and 0.0042 m; with
     // ORB-SLAM2's keypoint positions, seeds 1-3 0.0065, 0.0047 and 0.0045
     // against 0.0060, 0.0046 and 0.0044 m.
     int refineIterations = 10;
