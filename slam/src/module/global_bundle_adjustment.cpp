@@ -1,5 +1,7 @@
 #include "slam/module/global_bundle_adjustment.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <unordered_map>
 #include <utility>
@@ -35,6 +37,13 @@ BaJob makeGlobalBaJob(const Map& map, const ScaleLevels& levels, uint64_t keyFra
     for (const auto& [id, mp] : map.mapPoints())
         if (!mp->isBad()) addBaPoint(job, *mp, poseIndex, levels);
     return job;
+}
+
+uint64_t globalBaLagFrames(size_t observations, double fps, int minFrames, double observationsPerSecond) {
+    const uint64_t least = static_cast<uint64_t>(std::max(1, minFrames));
+    if (!(observationsPerSecond > 0.0) || !(fps > 0.0)) return least;
+    const double frames = std::ceil(static_cast<double>(observations) * fps / observationsPerSecond);
+    return frames < static_cast<double>(least) ? least : static_cast<uint64_t>(frames);
 }
 
 GlobalBaMerge applyGlobalBa(Map& map, const ScaleLevels& levels, const BaJob& job, const BaSolution& sol) {

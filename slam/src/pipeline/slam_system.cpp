@@ -155,8 +155,10 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
             out.loops.push_back(loop_->correct(*loop));
             tracking_.onMapCorrected();
             if (config_.globalBa.enabled) {
-                const uint64_t due = frameId + static_cast<uint64_t>(std::max(1, config_.globalBaLagFrames));
-                BaJob global = makeGlobalBaJob(map_, levels_, kf->id(), due, config_.globalBa);
+                BaJob global = makeGlobalBaJob(map_, levels_, kf->id(), 0, config_.globalBa);
+                global.applyAtFrame =
+                    frameId + globalBaLagFrames(global.observations.size(), camera_.intrinsics().fps,
+                                                config_.globalBaLagFrames, config_.globalBaObservationsPerSecond);
                 if (!global.poses.empty()) {
                     auto shared = std::make_shared<const BaJob>(std::move(global));
                     addPending(shared);

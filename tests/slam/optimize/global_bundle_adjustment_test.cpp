@@ -204,6 +204,19 @@ TEST(LocalBundleAdjustment, ApplyingMovesWhatWasCreatedWhileInFlight) {
     }
 }
 
+// The lag grows with the job and the camera's rate, never below the fixed
+// one, and is the fixed one alone when no solver rate is given.
+TEST(GlobalBundleAdjustment, TheLagCoversTheSolveAtTheGivenRateAndAtLeastTheFixedOne) {
+    EXPECT_EQ(globalBaLagFrames(60000, 20.0, 20, 0.0), 20u);
+    EXPECT_EQ(globalBaLagFrames(1000, 20.0, 20, 8000.0), 20u);
+    EXPECT_EQ(globalBaLagFrames(60000, 20.0, 20, 8000.0), 150u);  // 7.5 s at 20 Hz
+    EXPECT_EQ(globalBaLagFrames(60001, 20.0, 20, 8000.0), 151u);
+    EXPECT_EQ(globalBaLagFrames(60000, 10.0, 20, 8000.0), 75u);   // the same 7.5 s at 10 Hz
+    EXPECT_EQ(globalBaLagFrames(2000000, 20.0, 20, 8000.0), 5000u);
+    EXPECT_EQ(globalBaLagFrames(60000, 0.0, 20, 8000.0), 20u);    // no camera rate: the fixed lag
+    EXPECT_EQ(globalBaLagFrames(0, 20.0, 0, 8000.0), 1u);         // never in the frame that made it
+}
+
 TEST(GlobalBundleAdjustment, NoJobForAMapOfOneKeyFrame) {
     test::MapFixture f(1, 50, 7);
     EXPECT_TRUE(makeGlobalBaJob(f.map, f.levels, 0, 10, {}).poses.empty());

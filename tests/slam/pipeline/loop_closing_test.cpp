@@ -2,10 +2,11 @@
 // a loop flown around the room is detected and closed, blanked frames are
 // recovered by relocalisation, and a saved map is tracked in again, with
 // mapping or localisation only.
-// Measured on room_loop: the loop closes at frame 440 (keyframe 206 with 0)
-// and its global adjustment is merged at frame 460; ATE 0.0063 m, against
-// 0.0081 m with the pose graph alone (slam-run --no-global-ba) and 0.0222 m
-// without loop closing.
+// Measured on room_loop: the loop closes at frame 445 (keyframe 138 with 0);
+// its global adjustment, 59 727 observations, is merged at frame 595
+// (SlamConfig::globalBaObservationsPerSecond); ATE 0.0055 m, against 0.0080
+// m for the frames before the loop before it closed and 0.0134 m without loop
+// closing.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -63,14 +64,27 @@ TEST(LoopClosingEndToEnd, RoomLoopIsClosedAndTheDriftRemoved) {
     Trajectory beforeLoop;
     std::vector<LoopReport> loops;
     int globalMerges = 0;
+    uint64_t mergeDue = 0;
     for (size_t i = 0; i < (*seq)->size(); ++i) {
         auto img = (*seq)->image(i);
         ASSERT_TRUE(img.ok());
         // What the trajectory was just before the first correction.
         if (loops.empty()) beforeLoop = sys.trajectory();
         auto out = sys.processFrame(i, (*seq)->timestamp(i), sys.features(*img));
+        for (const auto& job : out.baJobs) {
+            if (!job->global) continue;
+            // Due later the more the map holds (SlamConfig::globalBaObservationsPerSecond).
+            mergeDue = i + globalBaLagFrames(job->observations.size(), c.cam->intrinsics().fps,
+                                             c.config.globalBaLagFrames, c.config.globalBaObservationsPerSecond);
+            EXPECT_EQ(job->applyAtFrame, mergeDue);
+            EXPECT_GT(job->applyAtFrame, i + static_cast<uint64_t>(c.config.globalBaLagFrames))
+                << job->observations.size() << " observations";
+            std::printf("frame %zu: global adjustment of %zu observations, due at frame %llu\n", i,
+                        job->observations.size(), static_cast<unsigned long long>(mergeDue));
+        }
         if (out.globalBa) {
             ++globalMerges;
+            EXPECT_EQ(i, mergeDue);
             std::printf("frame %zu: global adjustment merged: %d keyframes and %d points adjusted, %d keyframes and "
                         "%d points created meanwhile moved with it, %d observations erased as outliers\n",
                         i, out.globalBa->adjustedKeyFrames, out.globalBa->adjustedPoints,
@@ -88,8 +102,10 @@ TEST(LoopClosingEndToEnd, RoomLoopIsClosedAndTheDriftRemoved) {
     }
     ASSERT_TRUE(sys.finish().ok());
     ASSERT_FALSE(loops.empty()) << "no loop closed on room_loop";
-    EXPECT_EQ(globalMerges, static_cast<int>(loops.size())) << "each loop is followed by a global adjustment";
-    EXPECT_EQ(sys.globalAdjustments(), globalMerges);
+    // Merged in the run, or by finish() when due after the last frame (the
+    // loop 150 frames before the end, as room_loop's nearly is).
+    EXPECT_EQ(sys.globalAdjustments(), static_cast<int>(loops.size())) << "each loop is followed by a global adjustment";
+    EXPECT_EQ(globalMerges + (mergeDue >= (*seq)->size() ? 1 : 0), sys.globalAdjustments());
     EXPECT_GT(loops.front().currentKeyFrame, loops.front().loopKeyFrame + 100) << "a loop must join distant keyframes";
     const Trajectory after = sys.trajectory();
     const double ateBefore = ateOf(beforeLoop, **seq);
@@ -130,7 +146,7 @@ TEST(LoopClosingEndToEnd, RoomLoopIsClosedAndTheDriftRemoved) {
     auto src = makeSequenceSource(**seq, false);
     ASSERT_TRUE(net.run(*src).ok());
     EXPECT_EQ(netSys.loopsClosed(), static_cast<int>(loops.size()));
-    EXPECT_EQ(netSys.globalAdjustments(), globalMerges);
+    EXPECT_EQ(netSys.globalAdjustments(), sys.globalAdjustments());
     const Trajectory netTraj = netSys.trajectory();
     ASSERT_EQ(netTraj.size(), after.size());
     for (size_t i = 0; i < after.size(); ++i) {

@@ -44,6 +44,13 @@ struct GlobalBaParams {
 BaJob makeGlobalBaJob(const Map& map, const ScaleLevels& levels, uint64_t keyFrameId, uint64_t applyAtFrame,
                       const GlobalBaParams& params);
 
+// Frames from a loop's frame to the merge of its global adjustment: at
+// least `minFrames`, and as many as a camera at `fps` gives while a solver
+// gets through `observationsPerSecond` of the job's observations (0: the
+// fixed lag alone). A function of the map, not of the machine, so the
+// result stays deterministic while the lag grows with the work.
+uint64_t globalBaLagFrames(size_t observations, double fps, int minFrames, double observationsPerSecond);
+
 struct GlobalBaMerge {
     int adjustedKeyFrames = 0;   // given the solution's pose
     int propagatedKeyFrames = 0; // created after the copy, moved with their parent

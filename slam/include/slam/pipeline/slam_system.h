@@ -43,11 +43,24 @@ struct SlamConfig {
     LocalMappingParams mapping;
     // Used when the system has a vocabulary.
     LoopClosingParams loop;
-    // After each loop correction; applied this many frames after the loop's
-    // frame, solved meanwhile off the tracking path (the network's
-    // LoopClosing process). Part of the result's definition like baLagFrames.
+    // After each loop correction; solved off the tracking path (the
+    // network's LoopClosing process) and applied globalBaLagFrames frames
+    // after the loop's frame, or later for a larger map: when a camera at
+    // its rate has given the frames a solver needs for the job at
+    // globalBaObservationsPerSecond (globalBaLagFrames()). Tracking waits
+    // for an adjustment not solved when due, so a fixed lag stalled the pose
+    // stream after a loop in a large map or on a slow board. Part of the
+    // result's definition like baLagFrames. The rate budgets a Cortex-A15 at
+    // 1.8 GHz (the XU4's big core LC runs on in map3) as roughly ten times
+    // slower per core than this project's x86 development host (stock
+    // ORB-SLAM2: 4.9 fps on the XU4 in the paper, 42-55 fps on the MH05
+    // segment here; not measured on a board): measured here, sequentially,
+    // room_loop's adjustment of 59 727 observations took 0.70-0.72 s, about
+    // 12 us each, so about 8000 per second on the board. room_loop's is due
+    // 150 frames after its loop instead of 20.
     GlobalBaParams globalBa;
     int globalBaLagFrames = 20;
+    double globalBaObservationsPerSecond = 8000;
     // A bound on the map (0: none): a frame that finds this many keyframes
     // in the map creates none, as in localisation only. Keyframes are culled
     // only when a new one is mapped, so a map at its bound stays there: from
