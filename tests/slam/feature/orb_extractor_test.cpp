@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <thread>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <opencv2/core/utility.hpp>
@@ -187,6 +188,24 @@ TEST(OrbExtractor, ConcurrentExtractionMatchesSequential) {
     }
 }
 
+// Nearest neighbour of descriptor `row` of `d` among `other`'s rows, with
+// Lowe's ratio test (0.8): its row (-1 when ambiguous) and distance.
+std::pair<int, int> nearest(const cv::Mat& d, int row, const cv::Mat& other) {
+    int best = -1, bestDist = 257, secondDist = 257;
+    for (int j = 0; j < other.rows; ++j) {
+        const int dist = descriptorDistance(d.ptr<uint8_t>(row), other.ptr<uint8_t>(j));
+        if (dist < bestDist) {
+            secondDist = bestDist;
+            bestDist = dist;
+            best = j;
+        } else if (dist < secondDist) {
+            secondDist = dist;
+        }
+    }
+    if (5 * bestDist >= 4 * secondDist) best = -1;
+    return {best, bestDist};
+}
+
 // Where a feature found on a coarse level is reported: cv::resize puts the
 // centre of level pixel x over image coordinate (x + 0.5) * W0 / Wl - 0.5,
 // pixel centres at integers as in the camera model. Taking x * 1.2^l
@@ -208,20 +227,11 @@ TEST(OrbExtractor, CoarseLevelsReportWhereTheirPixelsLieInTheImage) {
             if (f1.kps[i].octave > 2) continue;
             const cv::Point2f p = test::apply(A, f1.kps[i].pt);
             if (p.x < 40 || p.y < 40 || p.x > 712 || p.y > 440) continue;
-            int best = -1, bestDist = 257, second = 257;
-            for (int j = 0; j < f2.desc.rows; ++j) {
-                const int d = descriptorDistance(f1.desc.ptr<uint8_t>(static_cast<int>(i)), f2.desc.ptr<uint8_t>(j));
-                if (d < bestDist) {
-                    second = bestDist;
-                    bestDist = d;
-                    best = j;
-                } else if (d < second) {
-                    second = d;
-                }
-            }
-            if (best < 0 || bestDist > 50 || 5 * bestDist >= 4 * second) continue;
+            const auto [best, bestDist] = nearest(f1.desc, static_cast<int>(i), f2.desc);
+            if (best < 0 || bestDist > 50) continue;
             const cv::KeyPoint& k2 = f2.kps[static_cast<size_t>(best)];
-            if (k2.octave != f1.kps[i].octave + kLevels || cv::norm(k2.pt - p) > 0.1 * static_cast<double>(k2.size)) continue;
+            if (k2.octave != f1.kps[i].octave + kLevels) continue;
+            if (cv::norm(k2.pt - p) > 0.1 * static_cast<double>(k2.size)) continue;
             dx += static_cast<double>(k2.pt.x - p.x);
             dy += static_cast<double>(k2.pt.y - p.y);
             ++n;
@@ -253,22 +263,6 @@ Repeatability repeatability(double angleDeg, double scale, uint64_t seed) {
     const cv::Mat warped = test::warp(img, A, kVga);
     const Features f1 = extract(orb, img), f2 = extract(orb, warped);
 
-    // Nearest neighbour with Lowe's ratio test (0.8); -1 when ambiguous.
-    auto nearest = [](const cv::Mat& d, int row, const cv::Mat& other) {
-        int best = -1, bestDist = 257, secondDist = 257;
-        for (int j = 0; j < other.rows; ++j) {
-            const int dist = descriptorDistance(d.ptr<uint8_t>(row), other.ptr<uint8_t>(j));
-            if (dist < bestDist) {
-                secondDist = bestDist;
-                bestDist = dist;
-                best = j;
-            } else if (dist < secondDist) {
-                secondDist = dist;
-            }
-        }
-        if (5 * bestDist >= 4 * secondDist) best = -1;
-        return std::make_pair(best, bestDist);
-    };
     // Rotation of the image direction (image axes, y down).
     const double a = A.at<double>(0, 0), b = A.at<double>(1, 0);
     const double turnDeg = std::atan2(b, a) * 180.0 / CV_PI;

@@ -104,7 +104,8 @@ TEST(LoopClosingEndToEnd, RoomLoopIsClosedAndTheDriftRemoved) {
     ASSERT_FALSE(loops.empty()) << "no loop closed on room_loop";
     // Merged in the run, or by finish() when due after the last frame (the
     // loop 150 frames before the end, as room_loop's nearly is).
-    EXPECT_EQ(sys.globalAdjustments(), static_cast<int>(loops.size())) << "each loop is followed by a global adjustment";
+    EXPECT_EQ(sys.globalAdjustments(), static_cast<int>(loops.size()))
+        << "each loop is followed by a global adjustment";
     EXPECT_EQ(globalMerges + (mergeDue >= (*seq)->size() ? 1 : 0), sys.globalAdjustments());
     EXPECT_GT(loops.front().currentKeyFrame, loops.front().loopKeyFrame + 100) << "a loop must join distant keyframes";
     const Trajectory after = sys.trajectory();
