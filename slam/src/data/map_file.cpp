@@ -288,8 +288,9 @@ kpn::Result<MapFileInfo> loadMap(const std::string& path, Map& map, const Pinhol
     // a large map's buffer was reallocated up to twice its size, the old
     // one still held while copied.
     std::string buf;
-    const std::uintmax_t size = std::filesystem::is_regular_file(kind) ? std::filesystem::file_size(path, ec) : 0;
-    if (std::filesystem::is_regular_file(kind) && !ec) {
+    const bool regular = std::filesystem::is_regular_file(kind);
+    const std::uintmax_t size = regular ? std::filesystem::file_size(path, ec) : 0;
+    if (regular && !ec) {
         buf.resize(static_cast<size_t>(size));
         if (!f.read(buf.data(), static_cast<std::streamsize>(size)))
             return kpn::Error(path + ": read failed (" + std::to_string(f.gcount()) + " of " +

@@ -155,6 +155,7 @@ kpn::Result<FrameOutcome> SlamSystem::processFrame(uint64_t frameId, double time
             out.loops.push_back(loop_->correct(*loop));
             tracking_.onMapCorrected();
             if (config_.globalBa.enabled) {
+                // Due once its size is known: the lag grows with it.
                 BaJob global = makeGlobalBaJob(map_, levels_, kf->id(), 0, config_.globalBa);
                 global.applyAtFrame =
                     frameId + globalBaLagFrames(global.observations.size(), camera_.intrinsics().fps,
