@@ -7,6 +7,11 @@
 #include <opencv2/calib3d.hpp>
 
 namespace slam {
+namespace {
+
+constexpr int kUndistortIterations = 5;
+
+}  // namespace
 
 kpn::Result<PinholeCamera> PinholeCamera::create(const CameraIntrinsics& in) {
     auto bad = [](const std::string& what) { return kpn::Error("invalid calibration: " + what); };
@@ -67,7 +72,34 @@ std::vector<cv::Point2f> PinholeCamera::undistortPoints(const std::vector<cv::Po
     if (!distorted() || pts.empty()) return pts;
     std::vector<cv::Point2f> out;
     cv::Mat Km = K();
-    cv::undistortPoints(pts, out, Km, distCoeffs(), cv::noArray(), Km);
+    // OpenCV's default, spelled out (and what ORB-SLAM2 uses): 5 fixed-point
+    // iterations, which stop short of the model by up to 0.12 px near the
+    // corners of a EuRoC image. Iterated to convergence (50 iterations, as
+    // the synthetic renderer draws the lens), the distorted synthetic room
+    // is tracked far better (room_short?distort=1 ATE 0.0073 -> 0.0025 m)
+    // but the EuRoC MH05 segment worse on all 8 RANSAC seeds measured (mean
+    // 0.0300 -> 0.0385 m; seeds 0-3 at 10 iterations 0.0349, at 3 0.083),
+    // as if its calibration overstated the distortion at the border (not
+    // verified; docs/accuracy.md).
+    cv::undistortPoints(pts, out, Km, distCoeffs(), cv::noArray(), Km,
+                        cv::TermCriteria(cv::TermCriteria::COUNT, kUndistortIterations, 0.01));
+    return out;
+}
+
+std::vector<cv::Point2f> PinholeCamera::distortPoints(const std::vector<cv::Point2f>& pts) const {
+    if (!distorted() || pts.empty()) return pts;
+    std::vector<cv::Point3d> rays;
+    rays.reserve(pts.size());
+    for (const auto& p : pts) {
+        const Eigen::Vector3d r = unproject({static_cast<double>(p.x), static_cast<double>(p.y)});
+        rays.emplace_back(r.x(), r.y(), 1.0);
+    }
+    std::vector<cv::Point2d> projected;
+    const cv::Mat zero = cv::Mat::zeros(3, 1, CV_64F);
+    cv::projectPoints(rays, zero, zero, K(), distCoeffs(), projected);
+    std::vector<cv::Point2f> out;
+    out.reserve(projected.size());
+    for (const auto& p : projected) out.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
     return out;
 }
 

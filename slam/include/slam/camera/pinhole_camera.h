@@ -52,6 +52,9 @@ public:
 
     // Distorted pixels -> undistorted pixels.
     std::vector<cv::Point2f> undistortPoints(const std::vector<cv::Point2f>& pts) const;
+    // Undistorted pixels -> distorted pixels (the lens model applied; an
+    // undistortPoints() round trip is exact to its iterations' tolerance).
+    std::vector<cv::Point2f> distortPoints(const std::vector<cv::Point2f>& pts) const;
 
     // Bounds of the undistorted image (min x, max x, min y, max y), so that
     // projected points can be tested for visibility.
