@@ -11,6 +11,7 @@
 
 #include "fnv1a.h"
 #include "slam/data/durable_file.h"
+#include "slam/feature/pyramid_geometry.h"
 
 namespace slam {
 namespace {
@@ -21,6 +22,35 @@ constexpr char kMagic[8] = {'K', 'P', 'N', 'S', 'M', 'A', 'P', '\0'};
 constexpr size_t kFeatureRecordBytes = 5 * sizeof(float) + sizeof(int32_t) + 32;
 
 constexpr uint64_t kVersion1Basis = 1469598103934665603ull;
+// The first version whose keypoints lie where their level's pixels do.
+constexpr uint32_t kPixelCentreVersion = 3;
+
+// A keyframe's features from a file before kPixelCentreVersion: a feature
+// found at pixel x of level l was stored (undistorted) from x * scale^l;
+// it moves to pyramidLevelToImage(x). Level 0 stays. The move is made on the
+// distorted image, where the pyramid was, and carried over as the
+// difference of two undistortions, so that the undistortion's round-trip
+// error does not move a feature.
+void moveToPixelCentres(std::vector<cv::KeyPoint>& keysUn, const PinholeCamera& camera, const ScaleLevels& levels) {
+    std::vector<size_t> which;
+    std::vector<cv::Point2f> un;
+    for (size_t i = 0; i < keysUn.size(); ++i)
+        if (keysUn[i].octave > 0) {
+            which.push_back(i);
+            un.push_back(keysUn[i].pt);
+        }
+    if (which.empty()) return;
+    const std::vector<cv::Point2f> raw = camera.distortPoints(un);
+    std::vector<cv::Point2f> moved(raw.size());
+    for (size_t k = 0; k < raw.size(); ++k) {
+        const float inv = levels.invScale[static_cast<size_t>(keysUn[which[k]].octave)];
+        const int w = camera.width(), h = camera.height();
+        moved[k] = {pyramidLevelToImage(raw[k].x * inv, w, pyramidLevelExtent(w, inv)),
+                    pyramidLevelToImage(raw[k].y * inv, h, pyramidLevelExtent(h, inv))};
+    }
+    const std::vector<cv::Point2f> from = camera.undistortPoints(raw), to = camera.undistortPoints(moved);
+    for (size_t k = 0; k < which.size(); ++k) keysUn[which[k]].pt += to[k] - from[k];
+}
 
 // Appends to a buffer it borrows (std::string), or only counts the bytes
 // (ByteCount): the one encoding serves both, so the size can never disagree
@@ -313,7 +343,7 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
     // The version first: a newer format's checksum may be another.
     uint32_t version = 0;
     std::memcpy(&version, buf.data() + sizeof(kMagic), sizeof(version));
-    if (version != 1 && version != kMapFileVersion)
+    if (version < 1 || version > kMapFileVersion)
         return bad("unsupported map file version " + std::to_string(version) + " (this build reads 1 to " +
                    std::to_string(kMapFileVersion) + ")");
     uint64_t stored = 0;
@@ -348,6 +378,10 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
         c.width != cur.width || c.height != cur.height)
         return bad("made with another camera calibration (fx " + std::to_string(c.fx) + ", " + std::to_string(c.width) +
                    "x" + std::to_string(c.height) + ")");
+    for (size_t i = 0; i < c.distortion.size(); ++i)
+        if (!(std::abs(c.distortion[i] - cur.distortion[i]) <= 1e-9))
+            return bad("made with another camera calibration (distortion coefficient " + std::to_string(i) + " " +
+                       std::to_string(c.distortion[i]) + ", the camera's " + std::to_string(cur.distortion[i]) + ")");
     if (nl != levels.levels || !(std::abs(info.scaleFactor - levels.scaleFactor) <= 1e-6f))
         return bad("made with other ORB pyramid settings (" + std::to_string(nl) + " levels)");
     uint64_t nextKf = 0, nextMp = 0, nkf = 0;
@@ -397,6 +431,7 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
                 return feature("orientation " + std::to_string(kp.angle) + " outside [0, 360] degrees");
             kp.octave = oct;
         }
+        if (info.version < kPixelCentreVersion) moveToPixelCentres(d.keysUn, camera, levels);
         d.descriptors = cv::Mat(static_cast<int>(n), 32, CV_8U);
         if (n && !r.bytes(d.descriptors.data, static_cast<size_t>(n) * 32)) return truncated();
         parents[d.id] = parent;

@@ -8,6 +8,7 @@
 #include "feature/grid_fast.h"
 #include "feature/orb_descriptor.h"
 #include "feature/quadtree.h"
+#include "slam/feature/pyramid_geometry.h"
 #include "kpn/log.h"
 
 namespace slam {
@@ -82,8 +83,7 @@ void OrbExtractor::buildPyramid(const cv::Mat& gray, std::vector<cv::Mat>& pyram
     pyramid.resize(scale_.size());
     pyramid[0] = gray;
     for (size_t l = 1; l < pyramid.size(); ++l) {
-        const cv::Size size(static_cast<int>(std::lround(gray.cols * invScale_[l])),
-                            static_cast<int>(std::lround(gray.rows * invScale_[l])));
+        const cv::Size size(pyramidLevelExtent(gray.cols, invScale_[l]), pyramidLevelExtent(gray.rows, invScale_[l]));
         if (size.width < 1 || size.height < 1) {
             pyramid[l] = cv::Mat();
             continue;
@@ -131,27 +131,23 @@ void OrbExtractor::extract(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypo
         cv::GaussianBlur(image, blurred, cv::Size(7, 7), 2, 2,
                          cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED);
         const float scale = scale_[l];
-        // Where the level's pixels lie in the image: cv::resize puts the
-        // centre of level pixel x over (x + 0.5) * W0 / Wl - 0.5 of the
-        // level above, and so of the image, pixel centres at integers as in
-        // the camera model. ORB-SLAM2's x * 1.2^l puts features of level 7
-        // up to 1.3 px up and left of where they are (W0 / Wl also differs
-        // from 1.2^l by the rounding of level sizes), a bias that changes
-        // with the level a point is seen at. Measured, RANSAC seeds 0-3:
-        // room_short ATE 0.0087 -> 0.0055 m, MH05 segment 0.0345 -> 0.0303 m
-        // (every seed better); KITTI-200 0.936 -> 1.034 m (8 seeds: 0.929
-        // -> 1.063, 7 of them worse), the same bow of scale drift a little
-        // deeper (docs/accuracy.md).
-        const float toX = static_cast<float>(gray.cols) / static_cast<float>(image.cols);
-        const float toY = static_cast<float>(gray.rows) / static_cast<float>(image.rows);
+        // Keypoints where the level's pixels lie in the image
+        // (pyramidLevelToImage). ORB-SLAM2's x * 1.2^l puts features of
+        // level 7 up to 1.3 px up and left of where they are (W0 / Wl also
+        // differs from 1.2^l by the rounding of level sizes), a bias that
+        // changes with the level a point is seen at. Measured, RANSAC seeds
+        // 0-3: room_short ATE 0.0087 -> 0.0055 m, MH05 segment 0.0345 ->
+        // 0.0303 m (every seed better); KITTI-200 0.936 -> 1.034 m (8 seeds:
+        // 0.929 -> 1.063, 7 of them worse), the same bow of scale drift a
+        // little deeper (docs/accuracy.md).
         for (cv::KeyPoint kp : perLevel[l]) {
             const int x = static_cast<int>(kp.pt.x), y = static_cast<int>(kp.pt.y);
             kp.angle = descriptor_->orientation(image, x, y);
             descriptor_->describe(blurred, x, y, kp.angle, descriptors.ptr<uint8_t>(row++));
             kp.octave = static_cast<int>(l);
             kp.size = static_cast<float>(kPatchSize) * scale;
-            kp.pt.x = (kp.pt.x + 0.5f) * toX - 0.5f;
-            kp.pt.y = (kp.pt.y + 0.5f) * toY - 0.5f;
+            kp.pt.x = pyramidLevelToImage(kp.pt.x, gray.cols, image.cols);
+            kp.pt.y = pyramidLevelToImage(kp.pt.y, gray.rows, image.rows);
             keypoints.push_back(kp);
         }
     }

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "map_fixture.h"
+#include "slam/feature/pyramid_geometry.h"
 
 namespace slam {
 namespace {
@@ -221,7 +222,7 @@ TEST(MapFile, VersionOneFilesStillLoadAndTheChecksumIsStandardFnv1aFromVersionTw
     const std::string bytes = readBytes(path);
     uint32_t version = 0;
     std::memcpy(&version, bytes.data() + 8, 4);
-    EXPECT_EQ(version, 2u);
+    EXPECT_EQ(version, kMapFileVersion);
     auto rewrite = [&](uint32_t v, uint32_t sumAs) {
         std::string b = bytes;
         std::memcpy(b.data() + 8, &v, 4);
@@ -244,11 +245,109 @@ TEST(MapFile, VersionOneFilesStillLoadAndTheChecksumIsStandardFnv1aFromVersionTw
     auto mixed = loadMap(rewrite(1, 2), wrongSum, f.camera, f.levels, 0);
     ASSERT_FALSE(mixed.ok());
     EXPECT_NE(mixed.error().message.find("checksum mismatch"), std::string::npos) << mixed.error().message;
+    Map v2;
+    auto two = loadMap(rewrite(2, 2), v2, f.camera, f.levels, 0);
+    ASSERT_TRUE(two.ok()) << two.error().message;
+    EXPECT_EQ(two->version, 2u);
     Map future;
-    const std::string p3 = rewrite(3, 2);
-    auto three = loadMap(p3, future, f.camera, f.levels, 0);
-    ASSERT_FALSE(three.ok());
-    EXPECT_EQ(three.error().message, p3 + ": unsupported map file version 3 (this build reads 1 to 2)");
+    const std::string p4 = rewrite(4, 2);
+    auto four = loadMap(p4, future, f.camera, f.levels, 0);
+    ASSERT_FALSE(four.ok());
+    EXPECT_EQ(four.error().message, p4 + ": unsupported map file version 4 (this build reads 1 to 3)");
+}
+
+// Files before version 3 hold a feature found at pixel x of level l at
+// x * 1.2^l (ORB-SLAM2's placement); loading moves it to where that pixel
+// lies, (x + 0.5) * W0 / Wl - 0.5, as the extractor now places it: on the
+// distorted image, where the pyramid was. A version 3 file loads as written,
+// and a file made with other distortion coefficients is refused.
+TEST(MapFile, FeaturesOfFilesBeforeVersionThreeMoveToWhereTheirLevelPixelsLie) {
+    CameraIntrinsics in;
+    in.fx = 458.654;
+    in.fy = 457.296;
+    in.cx = 367.215;
+    in.cy = 248.375;
+    in.width = 752;
+    in.height = 480;
+    in.distortion = {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05, 0.0};
+    for (const bool distorted : {false, true}) {
+        SCOPED_TRACE(distorted ? "EuRoC distortion" : "no distortion");
+        CameraIntrinsics ci = in;
+        if (!distorted) ci.distortion = {0, 0, 0, 0, 0};
+        const PinholeCamera camera = *PinholeCamera::create(ci);
+        const ScaleLevels levels = ScaleLevels::fromParams(OrbParams{});
+        // Level pixels spread over the image, at every level.
+        struct Feature {
+            int level;
+            float x, y;  // level pixel
+        };
+        std::vector<Feature> features;
+        for (int l = 0; l < levels.levels; ++l) {
+            const int wl = pyramidLevelExtent(ci.width, levels.invScale[static_cast<size_t>(l)]);
+            const int hl = pyramidLevelExtent(ci.height, levels.invScale[static_cast<size_t>(l)]);
+            for (float fx : {0.1f, 0.5f, 0.9f})
+                for (float fy : {0.15f, 0.85f})
+                    features.push_back({l, std::round(fx * static_cast<float>(wl - 1)),
+                                        std::round(fy * static_cast<float>(hl - 1))});
+        }
+        auto undistorted = [&](const std::vector<cv::Point2f>& raw) { return camera.undistortPoints(raw); };
+        std::vector<cv::Point2f> oldRaw, newRaw;
+        for (const Feature& ft : features) {
+            const float s = levels.scale[static_cast<size_t>(ft.level)];
+            oldRaw.emplace_back(ft.x * s, ft.y * s);
+            const float inv = levels.invScale[static_cast<size_t>(ft.level)];
+            newRaw.emplace_back(pyramidLevelToImage(ft.x, ci.width, pyramidLevelExtent(ci.width, inv)),
+                                pyramidLevelToImage(ft.y, ci.height, pyramidLevelExtent(ci.height, inv)));
+        }
+        const std::vector<cv::Point2f> oldUn = undistorted(oldRaw), newUn = undistorted(newRaw);
+
+        Map map;
+        KeyFrameData d;
+        d.id = map.nextKeyFrameId();
+        d.descriptors = cv::Mat::zeros(static_cast<int>(features.size()), 32, CV_8U);
+        for (size_t i = 0; i < features.size(); ++i)
+            d.keysUn.emplace_back(oldUn[i], 31.f * levels.scale[static_cast<size_t>(features[i].level)], 10.f, 1.f,
+                                  features[i].level);
+        auto kf = std::make_shared<KeyFrame>(d, camera, levels);
+        map.addKeyFrame(kf);
+        map.setFirstKeyFrame(kf);
+        std::string bytes = encodeMap(map, camera, levels, 0);
+        Map asWritten;
+        ASSERT_TRUE(parseMap(bytes, "v3", asWritten, camera, levels, 0).ok());
+        const auto& kept = asWritten.keyframes().begin()->second->keysUn();
+        for (size_t i = 0; i < features.size(); ++i) EXPECT_EQ(kept[i].pt, oldUn[i]) << i;
+
+        const uint32_t two = 2;
+        std::memcpy(bytes.data() + 8, &two, 4);
+        const uint64_t h = mapFileChecksum(std::string_view(bytes).substr(0, bytes.size() - 8), 2);
+        std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+        Map old;
+        auto info = parseMap(bytes, "v2", old, camera, levels, 0);
+        ASSERT_TRUE(info.ok()) << info.error().message;
+        const auto& moved = old.keyframes().begin()->second->keysUn();
+        double worst = 0;
+        for (size_t i = 0; i < features.size(); ++i) {
+            SCOPED_TRACE("level " + std::to_string(features[i].level) + " pixel " + std::to_string(features[i].x) +
+                         ", " + std::to_string(features[i].y));
+            if (features[i].level == 0) {
+                EXPECT_EQ(moved[i].pt, oldUn[i]);
+            }
+            // The round trip through the lens model is exact to 0.002 px.
+            EXPECT_NEAR(moved[i].pt.x, newUn[i].x, 0.005);
+            EXPECT_NEAR(moved[i].pt.y, newUn[i].y, 0.005);
+            EXPECT_EQ(moved[i].octave, features[i].level);
+            worst = std::max(worst, static_cast<double>(cv::norm(moved[i].pt - oldUn[i])));
+        }
+        EXPECT_GT(worst, 1.0);  // level 7 moves by more than a pixel
+
+        CameraIntrinsics other = ci;
+        other.distortion[0] += 0.01;
+        Map refused;
+        auto wrong = parseMap(bytes, "v2", refused, *PinholeCamera::create(other), levels, 0);
+        ASSERT_FALSE(wrong.ok());
+        EXPECT_NE(wrong.error().message.find("distortion coefficient 0"), std::string::npos) << wrong.error().message;
+        EXPECT_EQ(refused.numKeyFrames(), 0u);
+    }
 }
 
 // A file another build (or a bug) wrote with a sound frame but inconsistent

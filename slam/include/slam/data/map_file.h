@@ -33,8 +33,14 @@ struct MapFileInfo {
     size_t keyframes = 0, points = 0;
 };
 
-// Written: 2. Read: 1 and 2, which differ only in the checksum (below).
-constexpr uint32_t kMapFileVersion = 2;
+// Written: 3. Read: 1 to 3. Version 1 differs from 2 only in the checksum
+// (below). Versions 1 and 2 hold keypoints of pyramid level l > 0 where
+// ORB-SLAM2 places them, at the level pixel times scaleFactor^l; loading
+// moves them to where the level's pixels lie in the image
+// (pyramidLevelToImage, slam/feature/pyramid_geometry.h), as the extractor
+// places features since version 3, so that an old map's keyframes and new
+// frames agree on where a feature is.
+constexpr uint32_t kMapFileVersion = 3;
 
 // The file's last 8 bytes: FNV-1a 64 of every byte before them. Version 1
 // files were summed from a mistyped offset basis (the standard one with its
