@@ -431,7 +431,15 @@ kpn::Result<MapFileInfo> parseMap(const std::string& buf, const std::string& nam
                 return feature("orientation " + std::to_string(kp.angle) + " outside [0, 360] degrees");
             kp.octave = oct;
         }
-        if (info.version < kPixelCentreVersion) moveToPixelCentres(d.keysUn, camera, levels);
+        if (info.version < kPixelCentreVersion) {
+            moveToPixelCentres(d.keysUn, camera, levels);
+            // A finite position far outside the image can overflow on the way.
+            for (uint32_t i = 0; i < n; ++i)
+                if (!std::isfinite(d.keysUn[i].pt.x) || !std::isfinite(d.keysUn[i].pt.y))
+                    return bad(kfName + " feature " + std::to_string(i) +
+                               ": position is not finite once moved to where its level's pixels lie (version " +
+                               std::to_string(info.version) + " file)");
+        }
         d.descriptors = cv::Mat(static_cast<int>(n), 32, CV_8U);
         if (n && !r.bytes(d.descriptors.data, static_cast<size_t>(n) * 32)) return truncated();
         parents[d.id] = parent;

@@ -340,6 +340,30 @@ TEST(MapFile, FeaturesOfFilesBeforeVersionThreeMoveToWhereTheirLevelPixelsLie) {
         }
         EXPECT_GT(worst, 1.0);  // level 7 moves by more than a pixel
 
+        // A feature far outside the image (finite, so stored) overflows
+        // when moved through the lens model: refused with the feature
+        // named, nothing loaded.
+        if (distorted) {
+            Map far;
+            KeyFrameData fd = d;
+            fd.id = far.nextKeyFrameId();
+            fd.keysUn[3].pt = {3e38f, 100.f};
+            fd.keysUn[3].octave = 7;
+            auto fk = std::make_shared<KeyFrame>(fd, camera, levels);
+            far.addKeyFrame(fk);
+            far.setFirstKeyFrame(fk);
+            std::string fb = encodeMap(far, camera, levels, 0);
+            std::memcpy(fb.data() + 8, &two, 4);
+            const uint64_t fh = mapFileChecksum(std::string_view(fb).substr(0, fb.size() - 8), 2);
+            std::memcpy(fb.data() + fb.size() - 8, &fh, 8);
+            Map none;
+            auto overflow = parseMap(fb, "far", none, camera, levels, 0);
+            ASSERT_FALSE(overflow.ok());
+            EXPECT_NE(overflow.error().message.find("feature 3: position is not finite once moved"), std::string::npos)
+                << overflow.error().message;
+            EXPECT_EQ(none.numKeyFrames(), 0u);
+        }
+
         CameraIntrinsics other = ci;
         other.distortion[0] += 0.01;
         Map refused;
