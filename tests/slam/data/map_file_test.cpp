@@ -16,6 +16,7 @@
 
 #include "map_fixture.h"
 #include "slam/feature/pyramid_geometry.h"
+#include "slam/io/synthetic_sequence.h"
 
 namespace slam {
 namespace {
@@ -262,14 +263,7 @@ TEST(MapFile, VersionOneFilesStillLoadAndTheChecksumIsStandardFnv1aFromVersionTw
 // distorted image, where the pyramid was. A version 3 file loads as written,
 // and a file made with other distortion coefficients is refused.
 TEST(MapFile, FeaturesOfFilesBeforeVersionThreeMoveToWhereTheirLevelPixelsLie) {
-    CameraIntrinsics in;
-    in.fx = 458.654;
-    in.fy = 457.296;
-    in.cx = 367.215;
-    in.cy = 248.375;
-    in.width = 752;
-    in.height = 480;
-    in.distortion = {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05, 0.0};
+    const CameraIntrinsics in = SyntheticSequence::defaultCamera(true);  // EuRoC's cam0
     for (const bool distorted : {false, true}) {
         SCOPED_TRACE(distorted ? "EuRoC distortion" : "no distortion");
         CameraIntrinsics ci = in;
