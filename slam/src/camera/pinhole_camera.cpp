@@ -78,9 +78,10 @@ std::vector<cv::Point2f> PinholeCamera::undistortPoints(const std::vector<cv::Po
     // the synthetic renderer draws the lens), the distorted synthetic room
     // is tracked far better (room_short?distort=1 ATE 0.0073 -> 0.0025 m)
     // but the EuRoC MH05 segment worse on all 8 RANSAC seeds measured (mean
-    // 0.0300 -> 0.0385 m; seeds 0-3 at 10 iterations 0.0349, at 3 0.083),
-    // as if its calibration overstated the distortion at the border (not
-    // verified; docs/accuracy.md).
+    // 0.0300 -> 0.0385 m; seeds 0-3 at 10 iterations 0.0349, at 3 0.083).
+    // A smaller or larger k1 does not account for it: converged, k1 x 0.97 /
+    // 0.99 / 1.01 give 0.145 / 0.0389 / 0.084 m (seeds 0-3). Why the
+    // truncated inverse suits this sequence is not known (docs/accuracy.md).
     cv::undistortPoints(pts, out, Km, distCoeffs(), cv::noArray(), Km,
                         cv::TermCriteria(cv::TermCriteria::COUNT, kUndistortIterations, 0.01));
     return out;
