@@ -40,13 +40,16 @@ void moveToPixelCentres(std::vector<cv::KeyPoint>& keysUn, const PinholeCamera& 
             un.push_back(keysUn[i].pt);
         }
     if (which.empty()) return;
+    const int w = camera.width(), h = camera.height();
+    std::vector<cv::Size> extent;  // per level, as the pyramid sized it
+    for (const float inv : levels.invScale) extent.emplace_back(pyramidLevelExtent(w, inv), pyramidLevelExtent(h, inv));
     const std::vector<cv::Point2f> raw = camera.distortPoints(un);
     std::vector<cv::Point2f> moved(raw.size());
     for (size_t k = 0; k < raw.size(); ++k) {
-        const float inv = levels.invScale[static_cast<size_t>(keysUn[which[k]].octave)];
-        const int w = camera.width(), h = camera.height();
-        moved[k] = {pyramidLevelToImage(raw[k].x * inv, w, pyramidLevelExtent(w, inv)),
-                    pyramidLevelToImage(raw[k].y * inv, h, pyramidLevelExtent(h, inv))};
+        const auto l = static_cast<size_t>(keysUn[which[k]].octave);
+        const float inv = levels.invScale[l];
+        moved[k] = {pyramidLevelToImage(raw[k].x * inv, w, extent[l].width),
+                    pyramidLevelToImage(raw[k].y * inv, h, extent[l].height)};
     }
     const std::vector<cv::Point2f> from = camera.undistortPoints(raw), to = camera.undistortPoints(moved);
     for (size_t k = 0; k < which.size(); ++k) keysUn[which[k]].pt += to[k] - from[k];
